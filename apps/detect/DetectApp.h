@@ -1,0 +1,46 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/io/DriveReader.h>
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace placerec
+{
+/** placerec-detect, the main job, as a class that tests drive directly:
+ * initialize() parses the command line and loads the configuration, run()
+ * reads the drive and writes the run folder.
+ *
+ * Run folder (each file written under a temporary name, then renamed):
+ * - `frames.csv`: one row per frame (time, sensors present, lidar points and
+ *   model, image size, odometry and ground-truth positions when known);
+ * - `odometry.txt`, `gps_enu.txt`: the drive's motion records as TUM
+ *   trajectories, when the rawlog has them;
+ * - `run.json`: what was read, from where, with which configuration; the
+ *   viewer and evaluator find the rawlog and ground truth through it.
+ * The place-recognition stages add their outputs to the same folder. */
+class DetectApp
+{
+   public:
+	/** Returns false (and prints usage) for --help. Throws UsageError,
+	 * OptionsError or InputError for bad arguments, configuration or files. */
+	bool initialize(const std::vector<std::string>& args, std::ostream& out);
+	/** Returns the process exit code. */
+	int run(std::ostream& out);
+
+	const std::string& rawlogPath() const { return m_rawlog; }
+	const std::string& outputDirectory() const { return m_out_dir; }
+
+   private:
+	std::string m_rawlog, m_config, m_out_dir, m_ground_truth;
+	bool m_quiet = false;
+	DriveReaderOptions m_options;
+};
+
+/** The default configuration and sample drive in shareDirectory(). */
+std::string defaultConfigPath();
+std::string defaultSampleRawlog();
+
+}  // namespace placerec

@@ -1,0 +1,67 @@
+# The project's library (core algorithms + MRPT adaptors) and the MRPT plugin.
+
+set(PLACEREC_SOURCES
+  src/app/CommandLine.cpp
+  src/app/ProgressBar.cpp
+  src/app/ShareDirectory.cpp
+  src/core/BeamTable.cpp
+  src/core/FrameGrouper.cpp
+  src/core/LidarCloud.cpp
+  src/core/Trajectory.cpp
+  src/config/AppConfig.cpp
+  src/config/OptionsBase.cpp
+  src/io/AtomicFile.cpp
+  src/io/CloudFiles.cpp
+  src/io/DriveReader.cpp
+  src/io/KittiFiles.cpp
+  src/io/LidarAdaptor.cpp
+  src/io/MotionAdaptor.cpp
+  src/io/PclCloudFiles.cpp
+  src/io/RawlogReader.cpp
+  src/io/RawlogWriter.cpp
+  src/io/StereoAdaptor.cpp
+  src/io/TumFile.cpp
+  src/obs/CObservationAppearance.cpp
+)
+
+add_library(placerec SHARED ${PLACEREC_SOURCES})
+add_library(placerec::placerec ALIAS placerec)
+target_compile_features(placerec PUBLIC cxx_std_17)
+target_include_directories(placerec PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(placerec
+  PUBLIC mrpt::obs mrpt::maps mrpt::topography Eigen3::Eigen
+         opencv_core
+  PRIVATE mrpt::vision opencv_imgproc opencv_imgcodecs opencv_calib3d)
+
+# PCL is private: only PclCloudFiles.cpp includes it.
+target_link_libraries(placerec PRIVATE PkgConfig::PCL_IO)
+target_compile_options(placerec PRIVATE -Wall -Wextra)
+set_target_properties(placerec PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# The plugin: a module MRPT's loadPluginModules() dlopen()s; loading it
+# registers the project's serializable classes.
+add_library(placerec_mrpt_plugin MODULE plugin/PlaceRecPlugin.cpp)
+target_link_libraries(placerec_mrpt_plugin PRIVATE placerec)
+set_target_properties(placerec_mrpt_plugin PROPERTIES
+  BUILD_RPATH "${CMAKE_BINARY_DIR}/lib"
+  INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
+
+# Exported CMake package: find_package(placerec) gives placerec::placerec.
+install(TARGETS placerec EXPORT placerecTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS placerec_mrpt_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT placerecTargets NAMESPACE placerec::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placerec)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(placerecConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/placerecConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placerec)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/placerecConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/placerecConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/placerecConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placerec)

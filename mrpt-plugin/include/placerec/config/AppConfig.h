@@ -1,0 +1,19 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <mrpt/config/CConfigFile.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace placerec
+{
+/** Opens an application's INI file strictly: the file must exist and hold
+ * only the sections the application knows (`valid_sections`); a misspelt
+ * section is an OptionsError naming the file and listing the valid ones.
+ * Each options struct then loads its own section with `load()`. */
+std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(
+	const std::string& path, const std::vector<std::string>& valid_sections);
+
+}  // namespace placerec

@@ -1,0 +1,53 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <mrpt/math/TPose3D.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace placerec
+{
+/** One lidar sweep in the sensor frame, the single cloud type the pipeline
+ * consumes whatever the source (raw Velodyne packets, rotating scan, generic
+ * point cloud, KITTI .bin, PCD, PLY).
+ *
+ * Frames: `points_sensor` are in the sensor frame (x forward, y left, z up,
+ * metres); `sensor_pose_on_vehicle` maps them into the vehicle frame.
+ *
+ * Organisation: when the source has a ring/azimuth structure the cloud keeps
+ * it. `ring[i]` is the beam (row) of point i and `column[i]` its firing index
+ * (column); `rows` x `columns` is the grid size. Unorganised clouds have
+ * empty `ring`/`column` and rows == columns == 0. */
+struct LidarCloud
+{
+	std::vector<Eigen::Vector3f> points_sensor;
+	/** Reflectance in [0, 1]; empty when the source has none. */
+	std::vector<float> intensity;
+	std::vector<uint16_t> ring;
+	std::vector<uint32_t> column;
+	uint16_t rows = 0;
+	uint32_t columns = 0;
+
+	mrpt::math::TPose3D sensor_pose_on_vehicle;
+	/** Seconds since the UNIX epoch (MRPT timestamps converted). */
+	double timestamp_s = 0;
+	std::string sensor_label;
+	/** Lidar model name (e.g. "VLP16", "HDL64") where known, else empty. */
+	std::string lidar_model;
+
+	size_t size() const { return points_sensor.size(); }
+	bool empty() const { return points_sensor.empty(); }
+	bool isOrganised() const { return rows > 0 && ring.size() == size(); }
+	bool hasIntensity() const { return intensity.size() == size(); }
+
+	/** Points transformed into the vehicle frame. */
+	std::vector<Eigen::Vector3f> pointsInVehicleFrame() const;
+
+	/** Reserves room for n points in every channel the cloud carries. */
+	void reserve(size_t n, bool with_intensity, bool organised);
+};
+
+}  // namespace placerec

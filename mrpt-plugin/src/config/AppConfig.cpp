@@ -1,0 +1,31 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/system/filesystem.h>
+#include <placerec/config/AppConfig.h>
+#include <placerec/config/OptionsBase.h>
+
+#include <algorithm>
+
+namespace placerec
+{
+std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(
+	const std::string& path, const std::vector<std::string>& valid_sections)
+{
+	if (!mrpt::system::fileExists(path))
+		throw OptionsError(path + ": configuration file does not exist");
+	auto cfg = std::make_unique<mrpt::config::CConfigFile>(path);
+	std::vector<std::string> sections;
+	cfg->getAllSections(sections);
+	for (const auto& s : sections)
+	{
+		if (s.empty() ||
+			std::find(valid_sections.begin(), valid_sections.end(), s) != valid_sections.end())
+			continue;
+		std::string valid;
+		for (const auto& v : valid_sections) valid += (valid.empty() ? "" : ", ") + v;
+		throw OptionsError(
+			path + ": unknown section [" + s + "]; valid sections are: " + valid);
+	}
+	return cfg;
+}
+
+}  // namespace placerec

@@ -1,0 +1,36 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/math/slerp.h>
+#include <placerec/core/Trajectory.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace placerec
+{
+void Trajectory::append(double timestamp_s, const mrpt::math::TPose3D& pose)
+{
+	if (!m_poses.empty() && timestamp_s < m_poses.back().timestamp_s)
+		throw std::invalid_argument("trajectory timestamps must not decrease");
+	m_poses.push_back({timestamp_s, pose});
+}
+
+std::optional<mrpt::math::TPose3D> Trajectory::interpolate(
+	double t_s, double max_gap_s) const
+{
+	if (m_poses.empty() || t_s < m_poses.front().timestamp_s ||
+		t_s > m_poses.back().timestamp_s)
+		return std::nullopt;
+	const auto hi = std::lower_bound(
+		m_poses.begin(), m_poses.end(), t_s,
+		[](const StampedPose& p, double t) { return p.timestamp_s < t; });
+	if (hi->timestamp_s == t_s) return hi->pose;
+	const auto lo = hi - 1;
+	const double gap = hi->timestamp_s - lo->timestamp_s;
+	if (gap > max_gap_s) return std::nullopt;
+	const double f = (t_s - lo->timestamp_s) / gap;
+	mrpt::math::TPose3D out;
+	mrpt::math::slerp(lo->pose, hi->pose, f, out);
+	return out;
+}
+
+}  // namespace placerec

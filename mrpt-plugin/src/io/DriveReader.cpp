@@ -1,0 +1,127 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/obs/CObservationStereoImages.h>
+#include <placerec/core/FrameGrouper.h>
+#include <placerec/io/DriveReader.h>
+#include <placerec/io/InputError.h>
+#include <placerec/io/LidarAdaptor.h>
+#include <placerec/io/MotionAdaptor.h>
+#include <placerec/io/RawlogReader.h>
+#include <placerec/io/StereoAdaptor.h>
+
+#include <map>
+
+namespace placerec
+{
+namespace
+{
+bool labelMatches(const std::string& wanted, const std::string& label)
+{
+	return wanted.empty() || wanted == label;
+}
+}  // namespace
+
+DriveReader::DriveReader(std::string rawlog_path, DriveReaderOptions options)
+	: m_path(std::move(rawlog_path)), m_options(std::move(options))
+{
+}
+
+DriveSummary DriveReader::read(
+	const std::function<void(SensorFrame&)>& on_frame,
+	const std::function<void(double)>& on_progress)
+{
+	RawlogReader reader(m_path);
+	FrameGrouper grouper(m_options.grouping.max_time_difference_s);
+	OdometryBuilder odometry;
+	GpsToEnu gps(m_options.gps);
+	DriveSummary summary;
+
+	// Observations waiting for the grouper to settle their frame.
+	std::map<size_t, std::pair<mrpt::obs::CObservation::Ptr, size_t>> pending;
+	size_t next_id = 0;
+
+	auto emit = [&](const std::vector<FrameSlots>& slots) {
+		for (const auto& s : slots)
+		{
+			SensorFrame frame;
+			frame.index = summary.frames;
+			frame.timestamp_s = s.timestamp_s;
+			if (s.lidar)
+			{
+				auto [obs, entry] = pending.at(*s.lidar);
+				pending.erase(*s.lidar);
+				try
+				{
+					frame.lidar = lidarCloudFromObservation(*obs, m_options.lidar);
+				}
+				catch (const InputError&)
+				{
+					throw;
+				}
+				catch (const std::exception& e)
+				{
+					throw InputError(
+						m_path, "entry " + std::to_string(entry) + " ('" +
+									obs->sensorLabel + "'): " + e.what());
+				}
+			}
+			if (s.camera)
+			{
+				auto [obs, entry] = pending.at(*s.camera);
+				pending.erase(*s.camera);
+				const auto& st =
+					dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*obs);
+				frame.stereo = stereoPairFromObservation(
+					st, m_options.stereo, m_path + " (entry " + std::to_string(entry) + ")");
+			}
+			if (frame.lidar && frame.stereo) summary.frames_with_both++;
+			else if (frame.lidar) summary.lidar_only_frames++;
+			else summary.camera_only_frames++;
+			if (summary.frames == 0) summary.first_frame_s = frame.timestamp_s;
+			summary.last_frame_s = frame.timestamp_s;
+			summary.frames++;
+			on_frame(frame);
+		}
+	};
+
+	RawlogItem item;
+	while (reader.next(item))
+	{
+		if (item.action)
+		{
+			if (odometry.add(*item.action)) summary.odometry_records++;
+			else summary.ignored_records++;
+			continue;
+		}
+		const auto& obs = *item.observation;
+		const double t = mrpt::Clock::toDouble(obs.timestamp);
+		if (isLidarObservation(obs) &&
+			labelMatches(m_options.grouping.lidar_sensor_label, obs.sensorLabel))
+		{
+			summary.lidar_observations++;
+			pending[next_id] = {item.observation, item.entry_index};
+			emit(grouper.push(SensorKind::Lidar, t, next_id++));
+		}
+		else if (
+			dynamic_cast<const mrpt::obs::CObservationStereoImages*>(&obs) &&
+			labelMatches(m_options.grouping.camera_sensor_label, obs.sensorLabel))
+		{
+			summary.stereo_observations++;
+			pending[next_id] = {item.observation, item.entry_index};
+			emit(grouper.push(SensorKind::Camera, t, next_id++));
+		}
+		else if (odometry.add(obs))
+			summary.odometry_records++;
+		else if (gps.enu(obs))
+			summary.gps_fixes++;
+		else
+			summary.ignored_records++;
+		if (on_progress) on_progress(reader.progress());
+	}
+	emit(grouper.flush());
+	if (on_progress) on_progress(1.0);
+	m_odometry = odometry.trajectory();
+	m_gps = gps.track();
+	return summary;
+}
+
+}  // namespace placerec

@@ -1,0 +1,138 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/img/CImage.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CRawlog.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/serialization/CArchive.h>
+#include <mrpt/system/filesystem.h>
+#include <placerec/io/InputError.h>
+#include <placerec/io/RawlogReader.h>
+#include <placerec/io/RawlogWriter.h>
+
+#include <deque>
+
+namespace placerec
+{
+namespace
+{
+/** Counts the bytes the archive consumes, which tells a clean end of file
+ * (nothing of the next object read) from a truncated object. */
+class CountingStream : public mrpt::io::CStream
+{
+   public:
+	explicit CountingStream(mrpt::io::CFileGZInputStream& in) : m_in(in) {}
+	size_t Read(void* buf, size_t n) override
+	{
+		const size_t got = m_in.Read(buf, n);
+		m_consumed += got;
+		return got;
+	}
+	size_t Write(const void*, size_t) override { return 0; }
+	uint64_t Seek(int64_t, TSeekOrigin) override { return 0; }
+	uint64_t getTotalBytesCount() const override
+	{
+		return m_in.getTotalBytesCount();
+	}
+	uint64_t getPosition() const override { return m_consumed; }
+	uint64_t consumed() const { return m_consumed; }
+
+   private:
+	mrpt::io::CFileGZInputStream& m_in;
+	uint64_t m_consumed = 0;
+};
+}  // namespace
+
+struct RawlogReader::Impl
+{
+	mrpt::io::CFileGZInputStream file;
+	std::unique_ptr<CountingStream> counting;
+	std::deque<RawlogItem> queued;
+	size_t entry_index = 0;
+	bool at_end = false;
+};
+
+RawlogReader::RawlogReader(const std::string& path)
+	: m_impl(std::make_unique<Impl>()), m_path(path)
+{
+	if (!mrpt::system::fileExists(path))
+		throw InputError(path, "rawlog file does not exist");
+	if (mrpt::system::directoryExists(path))
+		throw InputError(path, "is a directory, not a rawlog file");
+	if (!m_impl->file.open(path))
+		throw InputError(path, "cannot open the rawlog file for reading");
+	if (m_impl->file.getTotalBytesCount() == 0)
+		throw InputError(path, "rawlog file is empty");
+	m_impl->counting = std::make_unique<CountingStream>(m_impl->file);
+	// MRPT's own layout first (`name_Images`), then its other guesses.
+	m_images_dir = imagesDirectoryFor(path);
+	if (!mrpt::system::directoryExists(m_images_dir))
+		m_images_dir = mrpt::obs::CRawlog::detectImagesDirectory(path);
+	mrpt::img::CImage::setImagesPathBase(m_images_dir);
+}
+
+RawlogReader::~RawlogReader() = default;
+
+bool RawlogReader::next(RawlogItem& item)
+{
+	auto& d = *m_impl;
+	while (d.queued.empty())
+	{
+		if (d.at_end) return false;
+		const uint64_t before = d.counting->consumed();
+		mrpt::serialization::CSerializable::Ptr obj;
+		try
+		{
+			auto ar = mrpt::serialization::archiveFrom(*d.counting);
+			obj = ar.ReadObject();
+		}
+		catch (const std::exception& e)
+		{
+			if (d.counting->consumed() == before)
+			{
+				d.at_end = true;
+				if (d.entry_index == 0)
+					throw InputError(m_path, "rawlog holds no objects");
+				return false;
+			}
+			const std::string what = e.what();
+			throw InputError(
+				m_path,
+				std::string(d.entry_index == 0
+								? "not an MRPT rawlog, or corrupt at its start"
+								: "truncated or corrupt rawlog") +
+					" (entry " + std::to_string(d.entry_index) + ", byte " +
+					std::to_string(before) + " of the uncompressed stream): " +
+					what.substr(0, what.find('\n')));
+		}
+		const size_t idx = d.entry_index++;
+		if (auto sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(obj))
+		{
+			for (const auto& o : *sf) d.queued.push_back({o, nullptr, idx});
+		}
+		else if (
+			auto acts =
+				std::dynamic_pointer_cast<mrpt::obs::CActionCollection>(obj))
+		{
+			for (size_t i = 0; i < acts->size(); i++)
+				d.queued.push_back({nullptr, acts->get(i), idx});
+		}
+		else if (auto o = std::dynamic_pointer_cast<mrpt::obs::CObservation>(obj))
+		{
+			d.queued.push_back({o, nullptr, idx});
+		}
+		// Other serializable objects (comments, maps) carry no sensor data.
+	}
+	item = std::move(d.queued.front());
+	d.queued.pop_front();
+	return true;
+}
+
+double RawlogReader::progress() const
+{
+	const double total = double(m_impl->file.getTotalBytesCount());
+	if (total <= 0) return 1.0;
+	return std::min(1.0, double(m_impl->file.getPosition()) / total);
+}
+
+}  // namespace placerec

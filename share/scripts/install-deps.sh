@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs, from Debian bookworm's archive, every package the project needs to
+# build, test and run. Does nothing when all are present, so it is cheap to call
+# before every build.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libmrpt-dev mrpt-apps mrpt-common
+  libopencv-dev libpcl-dev libwxgtk3.2-dev libeigen3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  xvfb xauth
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "[install-deps] installing: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
