@@ -1,1 +1,59 @@
-# placeholder
+# Unit, end-to-end and packaging tests. Tests find their data through
+# compile definitions, never the working directory.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(MRPT_DATASETS_DIR /usr/share/mrpt/datasets)
+if(NOT EXISTS ${MRPT_DATASETS_DIR}/test_velodyne_VLP16.rawlog)
+  message(FATAL_ERROR "Debian package mrpt-common is missing (${MRPT_DATASETS_DIR}); "
+                      "run share/scripts/install-deps.sh")
+endif()
+
+set(PLACEREC_TEST_DEFINITIONS
+  PLACEREC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PLACEREC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PLACEREC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  PLACEREC_PLUGIN_PATH="$<TARGET_FILE:placerec_mrpt_plugin>"
+  MRPT_DATASETS_DIR="${MRPT_DATASETS_DIR}")
+
+add_executable(placerec_unittests
+  unit/AtomicFile_unittest.cpp
+  unit/BeamTable_unittest.cpp
+  unit/CloudFiles_unittest.cpp
+  unit/CommandLine_unittest.cpp
+  unit/FrameGrouper_unittest.cpp
+  unit/KittiFiles_unittest.cpp
+  unit/LidarAdaptor_unittest.cpp
+  unit/MotionAdaptor_unittest.cpp
+  unit/ObservationAppearance_unittest.cpp
+  unit/Options_unittest.cpp
+  unit/RawlogReader_unittest.cpp
+  unit/StereoAdaptor_unittest.cpp
+  unit/TumFile_unittest.cpp
+  e2e/DetectApp_e2e.cpp
+  e2e/RawlogTools_e2e.cpp
+  TestData.cpp
+)
+target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
+target_link_libraries(placerec_unittests PRIVATE
+  placerec placerec_rawlog_tool placerec_detect_app mrpt::vision
+  opencv_imgcodecs opencv_imgproc GTest::gtest GTest::gtest_main)
+add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec_share placerec_mrpt_plugin)
+gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
+
+# The plugin test links MRPT only, not the project's library: the classes it
+# creates must come from the loaded plugin.
+add_executable(placerec_plugin_test unit/Plugin_unittest.cpp)
+target_compile_definitions(placerec_plugin_test PRIVATE ${PLACEREC_TEST_DEFINITIONS})
+target_link_libraries(placerec_plugin_test PRIVATE mrpt::obs GTest::gtest GTest::gtest_main)
+add_dependencies(placerec_plugin_test placerec_mrpt_plugin)
+gtest_discover_tests(placerec_plugin_test DISCOVERY_TIMEOUT 60)
+
+# Another project finds the installed library with find_package(placerec).
+add_test(NAME package.find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DPLACEREC_BUILD_DIR=${CMAKE_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package-consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-test
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package-consumer/run_package_test.cmake)

@@ -9,7 +9,7 @@ namespace placerec
 std::vector<FrameSlots> FrameGrouper::push(SensorKind kind, double t_s, size_t id)
 {
 	std::vector<FrameSlots> out;
-	settleBefore(t_s - m_max_dt_s, out, false);
+	settleBefore(t_s - 2 * m_max_dt_s, out, false);
 	const auto pos = std::upper_bound(
 		m_pending.begin(), m_pending.end(), t_s,
 		[](double t, const Pending& p) { return t < p.t_s; });
@@ -40,6 +40,21 @@ void FrameGrouper::settleBefore(double t_s, std::vector<FrameSlots>& out, bool a
 			if (best == m_pending.end() ||
 				std::abs(it->t_s - first.t_s) < std::abs(best->t_s - first.t_s))
 				best = it;
+		}
+		// Pair only mutual nearest neighbours: if another observation of
+		// `first`'s sensor is closer to that partner, the partner is its.
+		if (best != m_pending.end())
+		{
+			const double gap = std::abs(best->t_s - first.t_s);
+			for (auto it = m_pending.begin(); it != m_pending.end(); ++it)
+			{
+				if (it->t_s - best->t_s > gap) break;
+				if (it->kind == first.kind && std::abs(it->t_s - best->t_s) < gap)
+				{
+					best = m_pending.end();
+					break;
+				}
+			}
 		}
 
 		FrameSlots f;

@@ -9,6 +9,8 @@
 #include <placerec/io/LidarAdaptor.h>
 
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 namespace placerec
@@ -52,9 +54,16 @@ std::optional<BeamTable> lidarBeamTable(const std::string& model)
 	const std::string m = canonicalLidarModel(model);
 	if (auto sim = simulatedBeamTable(m); sim) return sim;
 	if (m != "VLP16" && m != "HDL32" && m != "HDL64") return std::nullopt;
+	// MRPT caches the parsed calibration, but prints a long error each time
+	// one fails to parse (HDL64 in MRPT 2.5.8): remember failures too.
+	static std::mutex mutex;
+	static std::map<std::string, std::optional<BeamTable>> tables;
+	std::lock_guard<std::mutex> lock(mutex);
+	if (auto it = tables.find(m); it != tables.end()) return it->second;
 	const auto& calib = mrpt::obs::VelodyneCalibration::LoadDefaultCalibration(m);
-	if (calib.empty()) return std::nullopt;
-	return beamTableFromCalibration(calib, m);
+	auto& t = tables[m];
+	if (!calib.empty()) t = beamTableFromCalibration(calib, m);
+	return t;
 }
 
 bool isLidarObservation(const mrpt::obs::CObservation& obs)

@@ -25,11 +25,12 @@ struct FrameSlots
 
 /** Pairs a time-ordered stream of lidar and camera observations into frames.
  *
- * Rule: an observation is settled once a later one arrives more than
- * `max_dt_s` after it (nothing closer can still come). The earliest pending
- * observation is then paired with the nearest pending observation of the
- * other sensor within `max_dt_s`, or emitted alone. Frames come out in time
- * order. Observations must arrive in non-decreasing time, except for jitter
+ * Rule: a lidar scan and a stereo pair form one frame when they are within
+ * `max_dt_s` of each other and each is the other's nearest observation of
+ * the other sensor (mutual nearest neighbours); any other observation forms
+ * a frame alone. An observation is settled once a later one arrives more
+ * than 2 x `max_dt_s` after it, when nothing that could change its pairing
+ * can still come. Frames come out in time order. Observations must arrive in non-decreasing time, except for jitter
  * below `max_dt_s` (rawlog-grabber writes sensors from separate threads). */
 class FrameGrouper
 {

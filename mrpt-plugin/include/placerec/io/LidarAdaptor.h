@@ -22,7 +22,8 @@ std::string canonicalLidarModel(const std::string& name);
 
 /** The beam table of a lidar model: MRPT's default Velodyne calibrations
  * (VLP16, HDL32, HDL64) or the project's simulated models
- * (simulatedBeamTable()). nullopt for an unknown model. */
+ * (simulatedBeamTable()). nullopt for an unknown model, and for HDL64 on
+ * MRPT 2.5.8, whose embedded HDL-64 calibration fails to parse. */
 std::optional<BeamTable> lidarBeamTable(const std::string& model);
 
 /** The beam table of a Velodyne calibration, rows in MRPT's laser order. */

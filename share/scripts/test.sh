@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The README's second command: builds as needed, then runs the whole test
+# suite (unit, end-to-end, packaging). Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+bash share/scripts/build.sh
+ctest --test-dir build --output-on-failure -j"$(nproc)"

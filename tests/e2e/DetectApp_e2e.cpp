@@ -1,0 +1,94 @@
+/* Multi-sensor place recognition (placerec). */
+// placerec-detect end to end, on the bundled sample drive.
+#include <gtest/gtest.h>
+#include <placerec/app/CommandLine.h>
+#include <placerec/config/OptionsBase.h>
+#include <placerec/io/InputError.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "DetectApp.h"
+#include "TestData.h"
+
+using namespace placerec;
+using namespace placerec::test;
+namespace fs = std::filesystem;
+
+namespace
+{
+size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+}  // namespace
+
+TEST(DetectApp, RunsOnTheBundledSampleAndWritesTheRunFolder)
+{
+	TempDir dir;
+	std::string out;
+	ASSERT_EQ(runCommand(binPath("placerec-detect") + " --out " + dir.file("run"), out), 0) << out;
+	EXPECT_NE(out.find("frames            4 (lidar+stereo 0, lidar only 4"), std::string::npos) << out;
+	EXPECT_NE(out.find("100%"), std::string::npos) << "progress shows on the terminal: " << out;
+
+	const std::string csv = readFile(dir.file("run/frames.csv"));
+	EXPECT_EQ(lines(csv), 5u) << csv;
+	EXPECT_NE(csv.find("\n0,9.745342,121618,"), std::string::npos) << csv;
+	EXPECT_NE(csv.find("\n3,20.630960,122914,"), std::string::npos) << csv;
+	EXPECT_NE(csv.find(",89.887,-52.680,4.118"), std::string::npos) << "ground truth of frame 199: " << csv;
+	const std::string json = readFile(dir.file("run/run.json"));
+	EXPECT_NE(json.find("\"frames\": 4"), std::string::npos) << json;
+	EXPECT_NE(json.find("\"frames_with_ground_truth\": 4"), std::string::npos) << json;
+	EXPECT_NE(json.find("kitti00_4frames.rawlog"), std::string::npos) << json;
+}
+
+TEST(DetectApp, BadConfigurationIsAnErrorNamingFileSectionAndKey)
+{
+	TempDir dir;
+	writeFile(dir.file("bad.ini"), "[lidar_reading]\nmin_rang_m = 2\n");
+	DetectApp app;
+	std::ostringstream o;
+	try
+	{
+		app.initialize({"--config", dir.file("bad.ini"), "--out", dir.file("run")}, o);
+		FAIL();
+	}
+	catch (const OptionsError& e)
+	{
+		const std::string msg = e.what();
+		EXPECT_NE(msg.find(dir.file("bad.ini")), std::string::npos) << msg;
+		EXPECT_NE(msg.find("min_rang_m"), std::string::npos) << msg;
+		EXPECT_NE(msg.find("min_range_m"), std::string::npos) << "lists valid keys: " << msg;
+	}
+	EXPECT_THROW(app.initialize({"--rawlg", "x"}, o), UsageError);
+}
+
+TEST(DetectApp, AFailedRunLeavesEarlierResultsIntact)
+{
+	TempDir dir;
+	DetectApp good;
+	std::ostringstream o;
+	ASSERT_TRUE(good.initialize({"--out", dir.file("run"), "--quiet"}, o));
+	ASSERT_EQ(good.run(o), 0);
+	const std::string before = readFile(dir.file("run/frames.csv"));
+
+	// A truncated copy of the sample drive fails part way through.
+	const std::string sample = readFile(defaultSampleRawlog());
+	writeFile(dir.file("cut.rawlog"), sample.substr(0, sample.size() * 2 / 3));
+	DetectApp bad;
+	ASSERT_TRUE(bad.initialize({"--rawlog", dir.file("cut.rawlog"), "--out", dir.file("run"), "--quiet"}, o));
+	try
+	{
+		bad.run(o);
+		FAIL() << "truncated rawlog accepted";
+	}
+	catch (const InputError& e)
+	{
+		EXPECT_NE(std::string(e.what()).find(dir.file("cut.rawlog")), std::string::npos) << e.what();
+	}
+	EXPECT_EQ(readFile(dir.file("run/frames.csv")), before);
+	for (const auto& e : fs::directory_iterator(dir.file("run")))
+		EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "temporary left: " << e.path();
+
+	DetectApp missing;
+	ASSERT_TRUE(missing.initialize({"--rawlog", dir.file("none.rawlog"), "--out", dir.file("run"), "--quiet"}, o));
+	EXPECT_THROW(missing.run(o), InputError);
+	EXPECT_EQ(readFile(dir.file("run/frames.csv")), before);
+}

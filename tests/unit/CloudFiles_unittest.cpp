@@ -1,0 +1,113 @@
+/* Multi-sensor place recognition (placerec). */
+#include <gtest/gtest.h>
+#include <placerec/io/CloudFiles.h>
+#include <placerec/io/InputError.h>
+
+#include "TestData.h"
+
+using namespace placerec;
+using namespace placerec::test;
+
+namespace
+{
+const std::vector<Eigen::Vector4f> kPoints = {
+	{1.5f, 2.0f, -0.25f, 0.5f}, {-10.0f, 4.75f, 1.0f, 0.125f}, {30.0f, -0.5f, 2.5f, 1.0f}};
+
+std::string pcdHeader(size_t declared, const char* data)
+{
+	return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\n"
+		   "SIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " +
+		std::to_string(declared) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(declared) +
+		"\nDATA " + data + "\n";
+}
+
+std::string asciiRows(size_t n)
+{
+	std::string s;
+	for (size_t i = 0; i < n; i++)
+		s += std::to_string(kPoints[i][0]) + " " + std::to_string(kPoints[i][1]) + " " +
+			std::to_string(kPoints[i][2]) + " " + std::to_string(kPoints[i][3]) + "\n";
+	return s;
+}
+
+std::string binaryRows(size_t n)
+{
+	return std::string(reinterpret_cast<const char*>(kPoints.data()), n * sizeof(Eigen::Vector4f));
+}
+
+void expectThePoints(const LidarCloud& c, bool with_intensity)
+{
+	ASSERT_EQ(c.size(), kPoints.size());
+	EXPECT_EQ(c.hasIntensity(), with_intensity);
+	for (size_t i = 0; i < c.size(); i++)
+	{
+		EXPECT_FLOAT_EQ(c.points_sensor[i].x(), kPoints[i][0]);
+		EXPECT_FLOAT_EQ(c.points_sensor[i].y(), kPoints[i][1]);
+		EXPECT_FLOAT_EQ(c.points_sensor[i].z(), kPoints[i][2]);
+		if (with_intensity) EXPECT_FLOAT_EQ(c.intensity[i], kPoints[i][3]);
+	}
+}
+
+std::string errorOf(const std::string& path)
+{
+	try
+	{
+		readCloudFile(path);
+	}
+	catch (const InputError& e)
+	{
+		return e.what();
+	}
+	return "(no error)";
+}
+}  // namespace
+
+TEST(CloudFiles, ReadsPcdAsciiAndBinary)
+{
+	TempDir dir;
+	writeFile(dir.file("a.pcd"), pcdHeader(3, "ascii") + asciiRows(3));
+	writeFile(dir.file("b.pcd"), pcdHeader(3, "binary") + binaryRows(3));
+	expectThePoints(readCloudFile(dir.file("a.pcd")), true);
+	expectThePoints(readCloudFile(dir.file("b.pcd")), true);
+}
+
+TEST(CloudFiles, ReadsPlyAndKittiBin)
+{
+	TempDir dir;
+	std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+					  "property float z\nend_header\n";
+	for (const auto& p : kPoints)
+		ply += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+	writeFile(dir.file("c.ply"), ply);
+	expectThePoints(readCloudFile(dir.file("c.ply")), false);
+	writeFile(dir.file("d.bin"), binaryRows(3));
+	writeFile(dir.file("e.BIN"), binaryRows(3));
+	expectThePoints(readCloudFile(dir.file("e.BIN")), true);
+	expectThePoints(readCloudFile(dir.file("d.bin")), true);
+}
+
+TEST(CloudFiles, PcdWithFewerPointsThanItsHeaderClaimsIsAnError)
+{
+	TempDir dir;
+	writeFile(dir.file("short_binary.pcd"), pcdHeader(3, "binary") + binaryRows(2));
+	writeFile(dir.file("short_ascii.pcd"), pcdHeader(3, "ascii") + asciiRows(2));
+	for (const auto* name : {"short_binary.pcd", "short_ascii.pcd"})
+	{
+		const std::string msg = errorOf(dir.file(name));
+		EXPECT_NE(msg.find(dir.file(name)), std::string::npos) << msg;
+		EXPECT_TRUE(msg.find("fewer points") != std::string::npos || msg.find("truncated") != std::string::npos)
+			<< msg;
+	}
+}
+
+TEST(CloudFiles, UnknownMissingAndMalformedFilesAreErrors)
+{
+	TempDir dir;
+	writeFile(dir.file("x.xyz"), "1 2 3\n");
+	EXPECT_NE(errorOf(dir.file("x.xyz")).find("unknown point-cloud file type"), std::string::npos);
+	EXPECT_NE(errorOf(dir.file("none.pcd")).find("does not exist"), std::string::npos);
+	writeFile(dir.file("junk.pcd"), "not a pcd at all\n");
+	EXPECT_NE(errorOf(dir.file("junk.pcd")).find(dir.file("junk.pcd")), std::string::npos);
+	writeFile(dir.file("junk.ply"), "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n");
+	EXPECT_NE(errorOf(dir.file("junk.ply")).find(dir.file("junk.ply")), std::string::npos);
+}

@@ -1,0 +1,234 @@
+/* Multi-sensor place recognition (placerec). */
+#include <gtest/gtest.h>
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/core/format.h>
+#include <placerec/config/AppConfig.h>
+#include <placerec/config/FrameGroupingOptions.h>
+#include <placerec/config/GpsOptions.h>
+#include <placerec/config/LidarReadingOptions.h>
+#include <placerec/config/StereoReadingOptions.h>
+
+#include <map>
+
+#include "TestData.h"
+
+using namespace placerec;
+using placerec::test::TempDir;
+
+namespace
+{
+/** Every field's exact value as text, to compare two structs field by field. */
+class FieldValues : public OptionsVisitor
+{
+   public:
+	std::map<std::string, std::string> values;
+	void real(const char* k, double& v, double, double, const char*) override
+	{
+		values[k] = mrpt::format("%.17g", v);
+	}
+	void integer(const char* k, int& v, int, int, const char*) override { values[k] = std::to_string(v); }
+	void flag(const char* k, bool& v, const char*) override { values[k] = v ? "1" : "0"; }
+	void text(const char* k, std::string& v, const char*) override { values[k] = v; }
+	void choice(const char* k, std::string& v, std::initializer_list<const char*>, const char*) override
+	{
+		values[k] = v;
+	}
+};
+
+/** Moves every field to another valid value, so a round trip that dropped a
+ * field would show. Reals get awkward binary fractions. */
+class Perturb : public OptionsVisitor
+{
+   public:
+	void real(const char*, double& v, double min, double max, const char*) override
+	{
+		v = min + (max - min) * 0.3183098861837907;
+	}
+	void integer(const char*, int& v, int min, int max, const char*) override
+	{
+		v = (v == max) ? min : v + 1;
+	}
+	void flag(const char*, bool& v, const char*) override { v = !v; }
+	void text(const char* k, std::string& v, const char*) override { v = std::string("label_") + k; }
+	void choice(const char*, std::string& v, std::initializer_list<const char*> allowed, const char*) override
+	{
+		// The last allowed value that differs from the current one.
+		for (const char* a : allowed)
+			if (v != a) v = a;
+	}
+};
+
+template <class T>
+std::map<std::string, std::string> valuesOf(T opts)
+{
+	FieldValues fv;
+	opts.visitFields(fv);
+	return fv.values;
+}
+}  // namespace
+
+template <class T>
+class OptionsRoundTrip : public ::testing::Test
+{
+};
+using AllOptions =
+	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions>;
+TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
+
+TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
+{
+	TypeParam original;
+	Perturb perturb;
+	original.visitFields(perturb);
+	ASSERT_NE(valuesOf(original), valuesOf(TypeParam{})) << "perturbation changed nothing";
+
+	mrpt::config::CConfigFileMemory mem;
+	original.save(mem);
+	TypeParam loaded;
+	loaded.load(mem);
+	EXPECT_EQ(valuesOf(loaded), valuesOf(original));
+}
+
+TYPED_TEST(OptionsRoundTrip, RoundTripThroughAnIniFileOnDisk)
+{
+	TypeParam original;
+	Perturb perturb;
+	original.visitFields(perturb);
+	TempDir dir;
+	const std::string path = dir.file("opts.ini");
+	{
+		mrpt::config::CConfigFile f(path);
+		original.save(f);
+	}  // written on destruction
+	mrpt::config::CConfigFile f(path);
+	TypeParam loaded;
+	loaded.load(f);
+	EXPECT_EQ(valuesOf(loaded), valuesOf(original));
+}
+
+TYPED_TEST(OptionsRoundTrip, UnknownKeyNamesFileSectionKeyAndValidKeys)
+{
+	TempDir dir;
+	const std::string path = dir.file("bad.ini");
+	placerec::test::writeFile(
+		path, std::string("[") + TypeParam::kSection + "]\nno_such_key = 3\n");
+	mrpt::config::CConfigFile f(path);
+	TypeParam opts;
+	try
+	{
+		opts.load(f);
+		FAIL() << "unknown key accepted";
+	}
+	catch (const OptionsError& e)
+	{
+		const std::string msg = e.what();
+		EXPECT_NE(msg.find(path), std::string::npos) << msg;
+		EXPECT_NE(msg.find(TypeParam::kSection), std::string::npos) << msg;
+		EXPECT_NE(msg.find("no_such_key"), std::string::npos) << msg;
+		for (const auto& key : opts.validKeys()) EXPECT_NE(msg.find(key), std::string::npos) << msg;
+	}
+}
+
+TEST(Options, OutOfRangeValueIsAnErrorNamingTheKeyAndRange)
+{
+	mrpt::config::CConfigFileMemory mem("[frame_grouping]\nmax_time_difference_s = 11\n");
+	FrameGroupingOptions o;
+	try
+	{
+		o.load(mem);
+		FAIL();
+	}
+	catch (const OptionsError& e)
+	{
+		const std::string msg = e.what();
+		EXPECT_NE(msg.find("[frame_grouping]"), std::string::npos) << msg;
+		EXPECT_NE(msg.find("max_time_difference_s"), std::string::npos) << msg;
+		EXPECT_NE(msg.find("out of range [0, 10]"), std::string::npos) << msg;
+	}
+	EXPECT_DOUBLE_EQ(o.max_time_difference_s, 0.05) << "a failed load must not change the options";
+}
+
+TEST(Options, MalformedValuesAreErrors)
+{
+	auto fails = [](const std::string& ini, auto opts) {
+		mrpt::config::CConfigFileMemory mem(ini);
+		try
+		{
+			opts.load(mem);
+		}
+		catch (const OptionsError&)
+		{
+			return true;
+		}
+		return false;
+	};
+	EXPECT_TRUE(fails("[lidar_reading]\nmin_range_m = 1.0m\n", LidarReadingOptions{}));
+	EXPECT_TRUE(fails("[lidar_reading]\ndefault_lidar_model = VLP32\n", LidarReadingOptions{}));
+	EXPECT_TRUE(fails("[stereo_reading]\nto_grayscale = maybe\n", StereoReadingOptions{}));
+	EXPECT_TRUE(fails("[gps]\nmin_fix_quality = 2.5\n", GpsOptions{}));
+	EXPECT_TRUE(fails("[gps]\nmin_fix_quality = 10\n", GpsOptions{}));
+	EXPECT_FALSE(fails("[gps]\nmin_fix_quality = 4\n", GpsOptions{}));
+}
+
+TEST(Options, AbsentKeysKeepDefaults)
+{
+	mrpt::config::CConfigFileMemory mem("[lidar_reading]\nmax_range_m = 80\n");
+	LidarReadingOptions o;
+	o.load(mem);
+	EXPECT_DOUBLE_EQ(o.max_range_m, 80.0);
+	EXPECT_DOUBLE_EQ(o.min_range_m, 1.0);
+	EXPECT_EQ(o.default_lidar_model, "VLP16");
+}
+
+TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
+{
+	const std::string path = std::string(PLACEREC_SOURCE_DIR) + "/config-ini/placerec.ini";
+	const auto cfg = openAppConfig(path, {"frame_grouping", "lidar_reading", "stereo_reading", "gps"});
+	FrameGroupingOptions g;
+	LidarReadingOptions l;
+	StereoReadingOptions s;
+	GpsOptions p;
+	g.load(*cfg);
+	l.load(*cfg);
+	s.load(*cfg);
+	p.load(*cfg);
+	EXPECT_EQ(valuesOf(g), valuesOf(FrameGroupingOptions{}));
+	EXPECT_EQ(valuesOf(l), valuesOf(LidarReadingOptions{}));
+	EXPECT_EQ(valuesOf(s), valuesOf(StereoReadingOptions{}));
+	EXPECT_EQ(valuesOf(p), valuesOf(GpsOptions{}));
+	// Every key of every struct appears in the shipped file.
+	for (const auto& [section, keys] :
+		 std::vector<std::pair<std::string, std::vector<std::string>>>{
+			 {"frame_grouping", g.validKeys()},
+			 {"lidar_reading", l.validKeys()},
+			 {"stereo_reading", s.validKeys()},
+			 {"gps", p.validKeys()}})
+	{
+		std::vector<std::string> present;
+		cfg->getAllKeys(section, present);
+		for (const auto& k : keys)
+			EXPECT_NE(std::find(present.begin(), present.end(), k), present.end())
+				<< section << "." << k << " missing from " << path;
+	}
+}
+
+TEST(Options, UnknownSectionIsAnErrorListingValidSections)
+{
+	TempDir dir;
+	const std::string path = dir.file("app.ini");
+	placerec::test::writeFile(path, "[frame_grouping]\n[lidar_readin]\nmin_range_m = 2\n");
+	try
+	{
+		openAppConfig(path, {"frame_grouping", "lidar_reading"});
+		FAIL();
+	}
+	catch (const OptionsError& e)
+	{
+		const std::string msg = e.what();
+		EXPECT_NE(msg.find(path), std::string::npos);
+		EXPECT_NE(msg.find("[lidar_readin]"), std::string::npos);
+		EXPECT_NE(msg.find("lidar_reading"), std::string::npos);
+	}
+	EXPECT_THROW(openAppConfig(dir.file("missing.ini"), {}), OptionsError);
+}

@@ -1,0 +1,168 @@
+/* Multi-sensor place recognition (placerec). */
+#include <gtest/gtest.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CObservationVelodyneScan.h>
+#include <placerec/io/InputError.h>
+#include <placerec/io/LidarAdaptor.h>
+#include <placerec/io/RawlogReader.h>
+#include <placerec/io/RawlogWriter.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "TestData.h"
+
+using namespace placerec;
+using namespace placerec::test;
+
+namespace
+{
+std::vector<RawlogItem> readAll(const std::string& path)
+{
+	RawlogReader r(path);
+	std::vector<RawlogItem> items;
+	RawlogItem it;
+	while (r.next(it)) items.push_back(it);
+	EXPECT_DOUBLE_EQ(r.progress(), 1.0);
+	return items;
+}
+
+/** The sensory-frame rawlog of mrpt-common: 2D scans and odometry actions. */
+const char* kSensoryFrameRawlog = "2006-01ENE-21-SENA_Telecom Faculty_one_loop_only.rawlog";
+
+std::string messageOf(const std::function<void()>& f)
+{
+	try
+	{
+		f();
+	}
+	catch (const InputError& e)
+	{
+		return e.what();
+	}
+	return "(no InputError)";
+}
+
+/** Writes the uncompressed bytes of a (possibly gz) rawlog to `out`. */
+void decompress(const std::string& in, const std::string& out)
+{
+	mrpt::io::CFileGZInputStream f(in);
+	std::ofstream o(out, std::ios::binary);
+	char buf[65536];
+	size_t n;
+	while ((n = f.Read(buf, sizeof(buf))) > 0) o.write(buf, n);
+}
+}  // namespace
+
+TEST(RawlogReader, ReadsTheObservationsOnlyFormat)
+{
+	const auto items = readAll(mrptDataset("test_velodyne_VLP16.rawlog"));
+	ASSERT_EQ(items.size(), 1u);
+	EXPECT_TRUE(std::dynamic_pointer_cast<mrpt::obs::CObservationVelodyneScan>(items[0].observation));
+}
+
+TEST(RawlogReader, UnrollsSensoryFramesAndActionCollections)
+{
+	const auto items = readAll(mrptDataset(kSensoryFrameRawlog));
+	size_t actions = 0, observations = 0;
+	for (const auto& it : items)
+	{
+		actions += it.action != nullptr;
+		observations += it.observation != nullptr;
+	}
+	// `placerec-rawlog info` and rawlog-edit --info agree: 224 odometry
+	// actions and 225 laser scans in 449 entries.
+	EXPECT_EQ(actions, 224u);
+	EXPECT_EQ(observations, 225u);
+	EXPECT_EQ(items.back().entry_index, 448u);
+}
+
+TEST(RawlogReader, PlainAndGzCompressedRawlogsReadAlike)
+{
+	TempDir dir;
+	const std::string plain = dir.file("plain.rawlog");
+	decompress(mrptDataset("test_velodyne_VLP16.rawlog"), plain);
+	const std::string gz = dir.file("gz.rawlog");
+	{
+		RawlogWriter w(gz);
+		for (const auto& it : readAll(plain)) w.write(*it.observation);
+		w.close();
+	}
+	ASSERT_NE(readFile(plain).substr(0, 2), readFile(gz).substr(0, 2)) << "one should be gzip";
+	const auto a = readAll(plain), b = readAll(gz);
+	ASSERT_EQ(a.size(), b.size());
+	const auto ca = lidarCloudFromObservation(*a[0].observation, LidarReadingOptions{});
+	const auto cb = lidarCloudFromObservation(*b[0].observation, LidarReadingOptions{});
+	EXPECT_EQ(ca->points_sensor, cb->points_sensor);
+}
+
+TEST(RawlogReader, MissingFileIsAnErrorNamingIt)
+{
+	const std::string msg = messageOf([] { RawlogReader r("/nonexistent/drive.rawlog"); });
+	EXPECT_NE(msg.find("/nonexistent/drive.rawlog"), std::string::npos) << msg;
+	EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+}
+
+TEST(RawlogReader, TruncatedRawlogIsAnErrorAfterTheCompleteEntries)
+{
+	TempDir dir;
+	const std::string full = dir.file("full.rawlog");
+	decompress(mrptDataset(kSensoryFrameRawlog), full);
+	const std::string bytes = readFile(full);
+	const std::string cut = dir.file("cut.rawlog");
+	writeFile(cut, bytes.substr(0, bytes.size() / 2));
+
+	RawlogReader r(cut);
+	RawlogItem it;
+	size_t read = 0;
+	const std::string msg = messageOf([&] {
+		while (r.next(it)) read++;
+	});
+	EXPECT_GT(read, 100u) << "entries before the cut are delivered";
+	EXPECT_NE(msg.find(cut), std::string::npos) << msg;
+	EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+	EXPECT_NE(msg.find("entry"), std::string::npos) << msg;
+}
+
+TEST(RawlogReader, FilesThatAreNotRawlogsAreErrors)
+{
+	TempDir dir;
+	writeFile(dir.file("text.rawlog"), "this is a text file, not a rawlog\n");
+	writeFile(dir.file("empty.rawlog"), "");
+	auto drain = [](const std::string& p) {
+		RawlogReader r(p);
+		RawlogItem it;
+		while (r.next(it)) {}
+	};
+	EXPECT_NE(messageOf([&] { drain(dir.file("text.rawlog")); }).find("not an MRPT rawlog"), std::string::npos);
+	EXPECT_NE(messageOf([&] { drain(dir.file("empty.rawlog")); }).find("empty"), std::string::npos);
+	EXPECT_NE(messageOf([&] { drain(dir.path()); }).find("directory"), std::string::npos);
+}
+
+TEST(RawlogReader, ReadingNeverModifiesTheInput)
+{
+	TempDir dir;
+	const std::string copy = dir.file("drive.rawlog");
+	std::filesystem::copy_file(mrptDataset("rot_scan_velodyne.rawlog"), copy);
+	const std::string before = readFile(copy);
+	const auto t_before = std::filesystem::last_write_time(copy);
+	readAll(copy);
+	EXPECT_EQ(readFile(copy), before);
+	EXPECT_EQ(std::filesystem::last_write_time(copy), t_before);
+}
+
+TEST(RawlogWriter, AnUnclosedWriterLeavesNoRawlogBehind)
+{
+	TempDir dir;
+	const std::string path = dir.file("partial.rawlog");
+	{
+		RawlogWriter w(path);
+		const auto items = readAll(mrptDataset("test_velodyne_VLP16.rawlog"));
+		w.write(*items[0].observation);
+		// destroyed without close(): an interrupted import
+	}
+	EXPECT_FALSE(std::filesystem::exists(path));
+	EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+	EXPECT_EQ(imagesDirectoryFor("/a/b/drive.rawlog"), "/a/b/drive_Images");
+	EXPECT_EQ(rawlogStem("/a/b/drive.rawlog"), "/a/b/drive");
+}
