@@ -25,6 +25,22 @@ struct SensorStats
 	std::string use;
 };
 
+/** Model and point count of a lidar stream's first scan, as the pipeline
+ * decodes it, or why it cannot. */
+std::string lidarDetail(const mrpt::obs::CObservation& obs)
+{
+	try
+	{
+		const auto cloud = lidarCloudFromObservation(obs, LidarReadingOptions{});
+		return " (" + (cloud->lidar_model.empty() ? std::string("unknown model") : cloud->lidar_model) + ", " +
+			std::to_string(cloud->size()) + " points in the first scan)";
+	}
+	catch (const std::exception& e)
+	{
+		return std::string(" (cannot decode: ") + e.what() + ")";
+	}
+}
+
 std::string pipelineUse(const mrpt::obs::CObservation* obs, const mrpt::obs::CAction* act)
 {
 	if (act) return "odometry (increments)";
@@ -62,6 +78,7 @@ int info(const std::vector<std::string>& args, std::ostream& out)
 			order.push_back(key);
 			s.first_s = t;
 			s.use = pipelineUse(item.observation.get(), item.action.get());
+			if (item.observation && isLidarObservation(*item.observation)) s.use += lidarDetail(*item.observation);
 		}
 		s.count++;
 		s.last_s = t;

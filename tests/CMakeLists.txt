@@ -14,13 +14,15 @@ set(PLACEREC_TEST_DEFINITIONS
   PLACEREC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PLACEREC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   PLACEREC_PLUGIN_PATH="$<TARGET_FILE:placerec_mrpt_plugin>"
-  MRPT_DATASETS_DIR="${MRPT_DATASETS_DIR}")
+  MRPT_DATASETS_DIR="${MRPT_DATASETS_DIR}"
+  PLACEREC_SAMPLE_RAWLOG="${CMAKE_BINARY_DIR}/share/placerec/sample/kitti00_4frames.rawlog")
 
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
   unit/BeamTable_unittest.cpp
   unit/CloudFiles_unittest.cpp
   unit/CommandLine_unittest.cpp
+  unit/DriveReader_unittest.cpp
   unit/FrameGrouper_unittest.cpp
   unit/KittiFiles_unittest.cpp
   unit/LidarAdaptor_unittest.cpp
@@ -57,3 +59,13 @@ add_test(NAME package.find_package_consumer
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package-consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package-consumer/run_package_test.cmake)
+
+# Benchmarks (Google Benchmark): build/bin/placerec_bench_readers.
+if(PLACEREC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(placerec_bench_readers bench/ReadersBench.cpp TestData.cpp)
+  target_include_directories(placerec_bench_readers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(placerec_bench_readers PRIVATE ${PLACEREC_TEST_DEFINITIONS})
+  target_link_libraries(placerec_bench_readers PRIVATE placerec benchmark::benchmark)
+  add_dependencies(placerec_bench_readers placerec_share)
+endif()

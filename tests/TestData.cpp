@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "TestData.h"
 
+#include <placerec/io/InputError.h>
+
 #include <sys/wait.h>
 
 #include <array>
@@ -50,6 +52,19 @@ void writeFile(const std::string& path, const std::string& content)
 {
 	std::ofstream f(path, std::ios::binary);
 	f << content;
+}
+
+std::string inputErrorMessage(const std::function<void()>& f)
+{
+	try
+	{
+		f();
+	}
+	catch (const InputError& e)
+	{
+		return e.what();
+	}
+	return "(no InputError)";
 }
 
 int runCommand(const std::string& command, std::string& output)

@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace placerec::test
@@ -29,6 +30,9 @@ class TempDir
 
 std::string readFile(const std::string& path);
 void writeFile(const std::string& path, const std::string& content);
+
+/** The message of the InputError `f` throws, or "(no InputError)". */
+std::string inputErrorMessage(const std::function<void()>& f);
 
 /** Runs a shell command; returns its exit status and its stdout+stderr. */
 int runCommand(const std::string& command, std::string& output);

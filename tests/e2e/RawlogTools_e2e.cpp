@@ -243,7 +243,7 @@ TEST(RawlogInfo, ReportsSensorsCountsAndPipelineUse)
 
 	ASSERT_EQ(rawlogTool("info " + mrptDataset("test_velodyne_VLP16.rawlog"), out), 0) << out;
 	EXPECT_NE(out.find("CObservationVelodyneScan"), std::string::npos);
-	EXPECT_NE(out.find("lidar stream"), std::string::npos);
+	EXPECT_NE(out.find("lidar stream (VLP16, 11305 points in the first scan)"), std::string::npos) << out;
 
 	EXPECT_EQ(rawlogTool("info /nonexistent.rawlog", out), 1);
 	EXPECT_NE(out.find("/nonexistent.rawlog: rawlog file does not exist"), std::string::npos) << out;

@@ -96,3 +96,15 @@ TEST(GpsToEnu, RejectsPoorFixesAndHonoursAFixedOrigin)
 	ASSERT_TRUE(p);
 	EXPECT_NEAR(p->y, 111.23, 0.05);
 }
+
+TEST(GpsToEnu, UsesOneReceiverOnly)
+{
+	GpsToEnu enu{GpsOptions{}};
+	auto a = gpsFix(50.2, -110.7, 750, 2, 0);
+	a.sensorLabel = "GPS_FRONT";
+	auto b = gpsFix(50.3, -110.7, 750, 2, 1);
+	b.sensorLabel = "GPS_REAR";
+	EXPECT_TRUE(enu.enu(a));
+	EXPECT_FALSE(enu.enu(b)) << "a second receiver's fixes would mix into the track";
+	EXPECT_EQ(enu.track().size(), 1u);
+}

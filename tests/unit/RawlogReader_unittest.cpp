@@ -30,19 +30,6 @@ std::vector<RawlogItem> readAll(const std::string& path)
 /** The sensory-frame rawlog of mrpt-common: 2D scans and odometry actions. */
 const char* kSensoryFrameRawlog = "2006-01ENE-21-SENA_Telecom Faculty_one_loop_only.rawlog";
 
-std::string messageOf(const std::function<void()>& f)
-{
-	try
-	{
-		f();
-	}
-	catch (const InputError& e)
-	{
-		return e.what();
-	}
-	return "(no InputError)";
-}
-
 /** Writes the uncompressed bytes of a (possibly gz) rawlog to `out`. */
 void decompress(const std::string& in, const std::string& out)
 {
@@ -98,7 +85,7 @@ TEST(RawlogReader, PlainAndGzCompressedRawlogsReadAlike)
 
 TEST(RawlogReader, MissingFileIsAnErrorNamingIt)
 {
-	const std::string msg = messageOf([] { RawlogReader r("/nonexistent/drive.rawlog"); });
+	const std::string msg = inputErrorMessage([] { RawlogReader r("/nonexistent/drive.rawlog"); });
 	EXPECT_NE(msg.find("/nonexistent/drive.rawlog"), std::string::npos) << msg;
 	EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
 }
@@ -115,7 +102,7 @@ TEST(RawlogReader, TruncatedRawlogIsAnErrorAfterTheCompleteEntries)
 	RawlogReader r(cut);
 	RawlogItem it;
 	size_t read = 0;
-	const std::string msg = messageOf([&] {
+	const std::string msg = inputErrorMessage([&] {
 		while (r.next(it)) read++;
 	});
 	EXPECT_GT(read, 100u) << "entries before the cut are delivered";
@@ -134,9 +121,9 @@ TEST(RawlogReader, FilesThatAreNotRawlogsAreErrors)
 		RawlogItem it;
 		while (r.next(it)) {}
 	};
-	EXPECT_NE(messageOf([&] { drain(dir.file("text.rawlog")); }).find("not an MRPT rawlog"), std::string::npos);
-	EXPECT_NE(messageOf([&] { drain(dir.file("empty.rawlog")); }).find("empty"), std::string::npos);
-	EXPECT_NE(messageOf([&] { drain(dir.path()); }).find("directory"), std::string::npos);
+	EXPECT_NE(inputErrorMessage([&] { drain(dir.file("text.rawlog")); }).find("not an MRPT rawlog"), std::string::npos);
+	EXPECT_NE(inputErrorMessage([&] { drain(dir.file("empty.rawlog")); }).find("empty"), std::string::npos);
+	EXPECT_NE(inputErrorMessage([&] { drain(dir.path()); }).find("directory"), std::string::npos);
 }
 
 TEST(RawlogReader, ReadingNeverModifiesTheInput)

@@ -35,19 +35,6 @@ mrpt::obs::CObservationStereoImages::Ptr realPair()
 	obs->rightCameraPose = mrpt::poses::CPose3DQuat(mrpt::poses::CPose3D(0.24, 0, 0, 0, 0, 0));
 	return obs;
 }
-
-std::string messageOf(const std::function<void()>& f)
-{
-	try
-	{
-		f();
-	}
-	catch (const InputError& e)
-	{
-		return e.what();
-	}
-	return "(no InputError)";
-}
 }  // namespace
 
 TEST(StereoAdaptor, RectifiedPairPassesThroughWithItsCalibration)
@@ -87,7 +74,7 @@ TEST(StereoAdaptor, UnrectifiedPairIsRectifiedFromItsCalibration)
 
 	StereoReadingOptions no_rectify;
 	no_rectify.rectify_unrectified = false;
-	EXPECT_NE(messageOf([&] { stereoPairFromObservation(*obs, no_rectify, "drive.rawlog"); }).find("not rectified"),
+	EXPECT_NE(inputErrorMessage([&] { stereoPairFromObservation(*obs, no_rectify, "drive.rawlog"); }).find("not rectified"),
 			  std::string::npos);
 }
 
@@ -115,25 +102,25 @@ TEST(StereoAdaptor, MissingUndecodableAndMismatchedImagesAreErrorsNamingTheFile)
 
 	auto missing = realPair();
 	missing->imageLeft.setExternalStorage("nowhere.png");
-	std::string msg = messageOf([&] { stereoPairFromObservation(*missing, {}, "drive.rawlog"); });
+	std::string msg = inputErrorMessage([&] { stereoPairFromObservation(*missing, {}, "drive.rawlog"); });
 	EXPECT_NE(msg.find(dir.file("nowhere.png")), std::string::npos) << msg;
 	EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
 
 	auto garbage = realPair();
 	garbage->imageRight.setExternalStorage("garbage.png");
-	msg = messageOf([&] { stereoPairFromObservation(*garbage, {}, "drive.rawlog"); });
+	msg = inputErrorMessage([&] { stereoPairFromObservation(*garbage, {}, "drive.rawlog"); });
 	EXPECT_NE(msg.find(dir.file("garbage.png")), std::string::npos) << msg;
 	EXPECT_NE(msg.find("does not decode"), std::string::npos) << msg;
 
 	auto unequal = realPair();
 	unequal->imageLeft.setExternalStorage("L.jpg");
 	unequal->imageRight.setExternalStorage("small.png");
-	msg = messageOf([&] { stereoPairFromObservation(*unequal, {}, "drive.rawlog"); });
+	msg = inputErrorMessage([&] { stereoPairFromObservation(*unequal, {}, "drive.rawlog"); });
 	EXPECT_NE(msg.find("drive.rawlog"), std::string::npos) << msg;
 	EXPECT_NE(msg.find("unequal size"), std::string::npos) << msg;
 
 	auto mono = realPair();
 	mono->hasImageRight = false;
-	EXPECT_NE(messageOf([&] { stereoPairFromObservation(*mono, {}, "drive.rawlog"); }).find("no right image"),
+	EXPECT_NE(inputErrorMessage([&] { stereoPairFromObservation(*mono, {}, "drive.rawlog"); }).find("no right image"),
 			  std::string::npos);
 }

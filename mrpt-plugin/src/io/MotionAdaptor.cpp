@@ -57,6 +57,8 @@ std::optional<mrpt::math::TPoint3D> GpsToEnu::enu(const mrpt::obs::CObservation&
 	const auto* g = dynamic_cast<const mrpt::obs::CObservationGPS*>(&obs);
 	if (!g || !g->hasMsgClass<mrpt::obs::gnss::Message_NMEA_GGA>())
 		return std::nullopt;
+	if (m_options.sensor_label.empty()) m_options.sensor_label = g->sensorLabel;
+	if (g->sensorLabel != m_options.sensor_label) return std::nullopt;
 	const auto& gga = g->getMsgByClass<mrpt::obs::gnss::Message_NMEA_GGA>().fields;
 	if (gga.fix_quality < m_options.min_fix_quality || gga.fix_quality == 0)
 		return std::nullopt;

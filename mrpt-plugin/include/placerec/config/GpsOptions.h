@@ -18,6 +18,9 @@ struct GpsOptions : public OptionsBase<GpsOptions>
 	double origin_height_m = 0;
 	/** GGA fix quality below this is ignored (1: GPS, 2: DGPS, 4: RTK). */
 	int min_fix_quality = 1;
+	/** The receiver to use; empty: the first GPS label met in the drive
+	 * (vehicles often carry several receivers, whose tracks must not mix). */
+	std::string sensor_label;
 
 	template <class V>
 	void visitFields(V& v)
@@ -36,6 +39,9 @@ struct GpsOptions : public OptionsBase<GpsOptions>
 		v.integer(
 			"min_fix_quality", min_fix_quality, 0, 9,
 			"ignore GGA fixes of lower quality");
+		v.text(
+			"sensor_label", sensor_label,
+			"GPS receiver's sensorLabel (empty: the first one met)");
 	}
 };
 

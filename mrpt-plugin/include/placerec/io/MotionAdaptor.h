@@ -40,8 +40,9 @@ class GpsToEnu
    public:
 	explicit GpsToEnu(const GpsOptions& options);
 
-	/** The ENU position of a CObservationGPS carrying a GGA fix of sufficient
-	 * quality; nullopt for other observations and rejected fixes. */
+	/** The ENU position of a CObservationGPS of the selected receiver
+	 * carrying a GGA fix of sufficient quality; nullopt for other
+	 * observations, other receivers and rejected fixes. */
 	std::optional<mrpt::math::TPoint3D> enu(const mrpt::obs::CObservation& obs);
 
 	/** The track of accepted fixes so far (orientation left at zero). */
