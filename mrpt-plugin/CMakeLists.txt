@@ -10,6 +10,13 @@ set(PLACEREC_SOURCES
   src/core/Trajectory.cpp
   src/config/AppConfig.cpp
   src/config/OptionsBase.cpp
+  src/fabmap/AppearanceVector.cpp
+  src/fabmap/ChowLiuTree.cpp
+  src/fabmap/DenseFabMap1.cpp
+  src/fabmap/FabMap.cpp
+  src/fabmap/FabMapModel.cpp
+  src/fabmap/FabMapTerms.cpp
+  src/fabmap/InvertedIndexFabMap2.cpp
   src/io/AtomicFile.cpp
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp

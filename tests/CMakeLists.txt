@@ -20,9 +20,12 @@ set(PLACEREC_TEST_DEFINITIONS
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
   unit/BeamTable_unittest.cpp
+  unit/ChowLiuTree_unittest.cpp
   unit/CloudFiles_unittest.cpp
   unit/CommandLine_unittest.cpp
   unit/DriveReader_unittest.cpp
+  unit/FabMap_unittest.cpp
+  unit/FabMapModel_unittest.cpp
   unit/FrameGrouper_unittest.cpp
   unit/KittiFiles_unittest.cpp
   unit/LidarAdaptor_unittest.cpp
@@ -68,4 +71,7 @@ if(PLACEREC_BUILD_BENCHMARKS)
   target_compile_definitions(placerec_bench_readers PRIVATE ${PLACEREC_TEST_DEFINITIONS})
   target_link_libraries(placerec_bench_readers PRIVATE placerec benchmark::benchmark)
   add_dependencies(placerec_bench_readers placerec_share)
+  add_executable(placerec_bench_fabmap bench/FabMapBench.cpp)
+  target_include_directories(placerec_bench_fabmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(placerec_bench_fabmap PRIVATE placerec benchmark::benchmark)
 endif()

@@ -8,6 +8,7 @@
 #include <placerec/config/GpsOptions.h>
 #include <placerec/config/LidarReadingOptions.h>
 #include <placerec/config/StereoReadingOptions.h>
+#include <placerec/fabmap/FabMapOptions.h>
 
 #include <map>
 
@@ -73,7 +74,7 @@ class OptionsRoundTrip : public ::testing::Test
 {
 };
 using AllOptions =
-	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions>;
+	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)

@@ -1,0 +1,169 @@
+/* Multi-sensor place recognition (placerec). */
+#include <placerec/fabmap/FabMap.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace placerec
+{
+namespace
+{
+/** log sum exp(v). Terms more than 60 nats below the largest are skipped:
+ * each is below e^-60 (1e-26) of it, so even a million of them change the
+ * result by less than 1e-20, while most places of a large map fall there
+ * and skipping their exp() is what keeps a query fast. */
+double logSumExp(const std::vector<double>& v)
+{
+	if (v.empty()) return -std::numeric_limits<double>::infinity();
+	const double mx = *std::max_element(v.begin(), v.end());
+	if (!std::isfinite(mx)) return mx;
+	const double cutoff = mx - 60.0;
+	double s = 0;
+	for (double x : v)
+		if (x > cutoff) s += std::exp(x - mx);
+	return mx + std::log(s);
+}
+
+std::unique_ptr<PlaceLikelihoods> makePlaces(FabMapVariant variant, std::shared_ptr<const FabMapTerms> terms)
+{
+	return variant == FabMapVariant::Dense1 ? makeDenseFabMap1(std::move(terms))
+											: makeInvertedIndexFabMap2(std::move(terms));
+}
+}  // namespace
+
+FabMap::FabMap(std::shared_ptr<const FabMapModel> model, const FabMapOptions& options, FabMapVariant variant)
+	: m_model(std::move(model)), m_options(options)
+{
+	if (!m_model) throw std::invalid_argument("FabMap needs a model");
+	m_terms = std::make_shared<FabMapTerms>(
+		m_model->tree, options.detector_true_positive, options.detector_false_positive);
+	m_places = makePlaces(variant, m_terms);
+	if (options.new_place_model == "sampling")
+	{
+		if (m_model->new_place_samples.empty())
+			throw std::invalid_argument("new_place_model = sampling, but the model holds no new-place samples");
+		m_samples = makePlaces(variant, m_terms);
+		for (const auto& s : m_model->new_place_samples) m_samples->addPlace(s);
+	}
+}
+
+FabMapQuery FabMap::query(const WordIds& z) const
+{
+	const FabMapTerms::Query q = m_terms->prepare(z);
+	FabMapQuery out;
+	const uint32_t N = places();
+	out.places_in_map = N;
+
+	if (m_samples)
+	{
+		std::vector<double> ll;
+		m_samples->logLikelihoods(q, ll);
+		out.new_place_log_likelihood = logSumExp(ll) - std::log(double(ll.size()));
+	}
+	else
+		out.new_place_log_likelihood = m_terms->meanFieldLogLikelihood(q);
+
+	std::vector<double> ll;
+	m_places->logLikelihoods(q, ll);
+
+	// Candidates: all places but the most recent ones.
+	const uint32_t excluded = std::min<uint32_t>(N, uint32_t(m_options.exclude_recent_places));
+	const uint32_t eligible = N - excluded;
+	if (eligible == 0) return out;	// only a new place is possible
+
+	// Prior over eligible places: uniform, or partly the previous posterior
+	// spread over its neighbours.
+	const int spread = m_options.motion_spread_places;
+	const bool motion = spread > 0 && !m_previous_posterior.empty();
+	std::vector<double> prior;
+	if (motion)
+	{
+		prior.assign(eligible, 1.0 / eligible);
+		std::vector<double> prefix(N + 1, 0.0);
+		for (uint32_t i = 0; i < N; i++)
+			prefix[i + 1] = prefix[i] + (i < m_previous_posterior.size() ? m_previous_posterior[i] : 0.0);
+		std::vector<double> moved(eligible);
+		double total = 0;
+		for (uint32_t j = 0; j < eligible; j++)
+		{
+			const int64_t lo = std::max<int64_t>(0, int64_t(j) - spread);
+			const int64_t hi = std::min<int64_t>(N, int64_t(j) + spread + 1);
+			moved[j] = (prefix[hi] - prefix[lo]) / (2 * spread + 1);
+			total += moved[j];
+		}
+		if (total > 0)
+			for (uint32_t j = 0; j < eligible; j++)
+				prior[j] = (1 - m_options.motion_weight) / eligible + m_options.motion_weight * moved[j] / total;
+	}
+
+	// Posterior, normalised over eligible places and the new place.
+	std::vector<double> log_post(eligible + 1);
+	const double log_existing = std::log1p(-m_options.new_place_prior);
+	if (motion)
+		for (uint32_t j = 0; j < eligible; j++) log_post[j] = ll[j] + log_existing + std::log(prior[j]);
+	else
+	{
+		const double log_uniform = log_existing - std::log(double(eligible));
+		for (uint32_t j = 0; j < eligible; j++) log_post[j] = ll[j] + log_uniform;
+	}
+	log_post[eligible] = out.new_place_log_likelihood + std::log(m_options.new_place_prior);
+	const double norm = logSumExp(log_post);
+	out.new_place_probability = std::exp(log_post[eligible] - norm);
+
+	std::vector<uint32_t> order(eligible);
+	std::iota(order.begin(), order.end(), 0);
+	const size_t k = std::min<size_t>(eligible, size_t(m_options.top_candidates));
+	std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](uint32_t a, uint32_t b) {
+		return log_post[a] > log_post[b];
+	});
+	for (size_t i = 0; i < k; i++)
+		out.candidates.push_back({order[i], std::exp(log_post[order[i]] - norm), ll[order[i]]});
+	return out;
+}
+
+FabMapStep FabMap::process(const WordIds& z, double distance_m)
+{
+	FabMapStep step;
+	step.query = query(z);
+	const auto loop = step.query.tentativeLoop(m_options.merge_threshold);
+	const bool repeat = places() > 0 &&
+		(jaccardSimilarity(z, m_last_place_words) > m_options.keyframe_max_similarity ||
+		 distance_m < m_options.keyframe_min_distance_m);
+
+	if (m_options.merge_revisits && loop)
+	{
+		mergeIntoPlace(loop->place, z);
+		step.update = PlaceUpdate::MergedIntoPlace;
+		step.place = loop->place;
+	}
+	else if (repeat)
+	{
+		step.update = PlaceUpdate::SkippedAsRepeat;
+		step.place = places() - 1;
+	}
+	else
+	{
+		step.place = addPlace(z);
+		step.update = PlaceUpdate::AddedNewPlace;
+	}
+
+	// The posterior this frame leaves behind: the candidates' mass where it
+	// was, the new-place mass on the place the frame now belongs to.
+	m_previous_posterior.assign(places(), 0.0);
+	for (const auto& c : step.query.candidates) m_previous_posterior[c.place] += c.probability;
+	m_previous_posterior[step.place] += step.query.new_place_probability;
+	return step;
+}
+
+uint32_t FabMap::addPlace(const WordIds& z)
+{
+	const uint32_t j = m_places->addPlace(z);
+	m_last_place_words = z;
+	return j;
+}
+
+void FabMap::mergeIntoPlace(uint32_t place, const WordIds& z) { m_places->mergeIntoPlace(place, z); }
+
+}  // namespace placerec

@@ -1,0 +1,84 @@
+/* Multi-sensor place recognition (placerec). */
+// FAB-MAP at scale, one core: Chow-Liu training for a 10,000-word
+// vocabulary, and FAB-MAP 2.0 queries against maps of 1,000 to 100,000
+// places, with index memory per place. Synthetic appearance vectors with
+// Zipf-distributed words, ~300 words a frame (SyntheticAppearance.h).
+#include <benchmark/benchmark.h>
+#include <placerec/fabmap/FabMap.h>
+
+#include <map>
+
+#include "SyntheticAppearance.h"
+
+using namespace placerec;
+
+namespace
+{
+constexpr uint32_t kWords = 10000;
+constexpr uint32_t kElementsPerPlace = 350;	 // ~300 words detected a frame
+
+std::vector<WordIds> trainingFrames(size_t n)
+{
+	test::SyntheticScenes scenes(kWords, kElementsPerPlace, 42);
+	scenes.useZipfWords();
+	std::vector<WordIds> frames;
+	for (size_t i = 0; i < n; i++) frames.push_back(scenes.observe(scenes.makePlace()));
+	return frames;
+}
+
+const std::shared_ptr<const FabMapModel>& model()
+{
+	static const auto m = std::make_shared<const FabMapModel>(learnFabMapModel(trainingFrames(3000), kWords, 1.0, 1000));
+	return m;
+}
+
+struct Map
+{
+	std::unique_ptr<FabMap> fabmap;
+	std::vector<WordIds> places;
+	test::SyntheticScenes scenes{kWords, kElementsPerPlace, 7};
+};
+
+Map& mapOf(uint32_t places)
+{
+	static std::map<uint32_t, std::unique_ptr<Map>> maps;
+	auto& m = maps[places];
+	if (!m)
+	{
+		m = std::make_unique<Map>();
+		m->scenes.useZipfWords();
+		m->fabmap = std::make_unique<FabMap>(model(), FabMapOptions{}, FabMapVariant::InvertedIndex2);
+		for (uint32_t p = 0; p < places; p++)
+		{
+			m->places.push_back(m->scenes.makePlace());
+			m->fabmap->addPlace(m->scenes.observe(m->places.back()));
+		}
+	}
+	return *m;
+}
+}  // namespace
+
+static void BM_ChowLiuTraining_10kWords_3kFrames(benchmark::State& state)
+{
+	const auto frames = trainingFrames(3000);
+	size_t words = 0;
+	for (const auto& f : frames) words += f.size();
+	for (auto _ : state) benchmark::DoNotOptimize(learnChowLiuTree(frames, kWords, 1.0));
+	state.counters["words_per_frame"] = double(words) / frames.size();
+}
+BENCHMARK(BM_ChowLiuTraining_10kWords_3kFrames)->Unit(benchmark::kSecond)->Iterations(1);
+
+static void BM_FabMap2Query(benchmark::State& state)
+{
+	Map& m = mapOf(uint32_t(state.range(0)));
+	// Revisits of random places of the map, prepared outside the timing.
+	std::vector<WordIds> queries;
+	for (int i = 0; i < 64; i++) queries.push_back(m.scenes.observe(m.places[(i * 7919) % m.places.size()]));
+	size_t i = 0;
+	for (auto _ : state) benchmark::DoNotOptimize(m.fabmap->query(queries[i++ % queries.size()]));
+	state.counters["places"] = double(m.fabmap->places());
+	state.counters["index_bytes_per_place"] = double(m.fabmap->indexMemoryBytes()) / m.fabmap->places();
+}
+BENCHMARK(BM_FabMap2Query)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,281 @@
+/* Multi-sensor place recognition (placerec). */
+#include <gtest/gtest.h>
+#include <placerec/fabmap/FabMap.h>
+
+#include "SyntheticAppearance.h"
+
+using namespace placerec;
+using placerec::test::SyntheticScenes;
+
+namespace
+{
+// About realistic sparsity: 40 of 2,000 words per place (2%).
+constexpr uint32_t kV = 2000;
+
+/** A model trained on observations of places the test routes never visit;
+ * by default every training frame is a new-place sample (FAB-MAP's
+ * sampling estimate of p(Z | new place) needs many). */
+std::shared_ptr<FabMapModel> trainedModel(SyntheticScenes& scenes, size_t samples = 600)
+{
+	std::vector<WordIds> training;
+	for (int p = 0; p < 300; p++)
+	{
+		const WordIds place = scenes.makePlace();
+		for (int k = 0; k < 2; k++) training.push_back(scenes.observe(place));
+	}
+	return std::make_shared<FabMapModel>(learnFabMapModel(training, kV, 1.0, samples));
+}
+
+FabMapOptions optionsForTests()
+{
+	FabMapOptions o;
+	o.exclude_recent_places = 0;
+	return o;
+}
+}  // namespace
+
+// FAB-MAP 2.0 must give FAB-MAP 1.0's numbers: the oracle check.
+TEST(FabMap, InvertedIndexEqualsDenseLikelihoodsIncludingMergedPlaces)
+{
+	SyntheticScenes scenes(kV, 30, 1);
+	const auto model = trainedModel(scenes);
+	const auto terms = std::make_shared<FabMapTerms>(model->tree, 0.39, 0.005);
+	auto dense = makeDenseFabMap1(terms);
+	auto index = makeInvertedIndexFabMap2(terms);
+	std::vector<WordIds> places;
+	for (int p = 0; p < 25; p++)
+	{
+		places.push_back(scenes.makePlace());
+		const WordIds z = scenes.observe(places.back());
+		EXPECT_EQ(dense->addPlace(z), index->addPlace(z));
+	}
+	for (uint32_t p : {3u, 3u, 7u, 20u})  // revisits merged, one place twice
+	{
+		const WordIds z = scenes.observe(places[p]);
+		dense->mergeIntoPlace(p, z);
+		index->mergeIntoPlace(p, z);
+	}
+	for (int k = 0; k < 20; k++)
+	{
+		const WordIds z = k % 2 ? scenes.observe(places[k]) : scenes.observe(scenes.makePlace());
+		const auto q = terms->prepare(z);
+		std::vector<double> a, b;
+		dense->logLikelihoods(q, a);
+		index->logLikelihoods(q, b);
+		ASSERT_EQ(a.size(), b.size());
+		for (size_t j = 0; j < a.size(); j++) EXPECT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+	}
+	EXPECT_LT(index->memoryBytes(), dense->memoryBytes());
+}
+
+TEST(FabMap, BothVariantsGiveTheSamePosterior)
+{
+	SyntheticScenes scenes(kV, 30, 2);
+	const auto model = trainedModel(scenes);
+	for (const char* npm : {"sampling", "mean_field"})
+	{
+		FabMapOptions o = optionsForTests();
+		o.new_place_model = npm;
+		FabMap one(model, o, FabMapVariant::Dense1), two(model, o, FabMapVariant::InvertedIndex2);
+		std::vector<WordIds> places;
+		for (int p = 0; p < 15; p++)
+		{
+			places.push_back(scenes.makePlace());
+			const WordIds z = scenes.observe(places.back());
+			one.addPlace(z);
+			two.addPlace(z);
+		}
+		for (int k = 0; k < 10; k++)
+		{
+			const WordIds z = scenes.observe(places[k]);
+			const FabMapQuery a = one.query(z), b = two.query(z);
+			EXPECT_NEAR(a.new_place_log_likelihood, b.new_place_log_likelihood, 1e-6) << npm;
+			EXPECT_NEAR(a.new_place_probability, b.new_place_probability, 1e-9) << npm;
+			ASSERT_EQ(a.candidates.size(), b.candidates.size());
+			for (size_t i = 0; i < a.candidates.size(); i++)
+			{
+				EXPECT_EQ(a.candidates[i].place, b.candidates[i].place);
+				EXPECT_NEAR(a.candidates[i].probability, b.candidates[i].probability, 1e-9);
+			}
+		}
+	}
+}
+
+TEST(FabMap, RevisitsAreConfidentAtTheRightPlaceAndNewPlacesAreNew)
+{
+	SyntheticScenes scenes(kV, 40, 3);
+	const auto model = trainedModel(scenes);
+	FabMap fm(model, FabMapOptions{}, FabMapVariant::InvertedIndex2);
+	std::vector<WordIds> route;
+	for (int p = 0; p < 40; p++) route.push_back(scenes.makePlace());
+
+	// First traversal: every frame is a new place. Chance overlaps of rare
+	// words make single frames vary; the bulk must be clearly new.
+	std::vector<double> p_new;
+	for (const auto& place : route)
+	{
+		const FabMapStep s = fm.process(scenes.observe(place));
+		EXPECT_EQ(s.update, PlaceUpdate::AddedNewPlace);
+		EXPECT_FALSE(s.query.tentativeLoop(0.99)) << "no false loop in a first traversal";
+		p_new.push_back(s.query.new_place_probability);
+	}
+	std::sort(p_new.begin(), p_new.end());
+	EXPECT_GT(p_new[p_new.size() / 2], 0.9) << "median new-place probability";
+	EXPECT_GT(p_new[p_new.size() / 10], 0.5) << "10th percentile";
+	// Second traversal of the first 30 places: loops at the right place.
+	for (uint32_t p = 0; p < 30; p++)
+	{
+		const FabMapQuery q = fm.query(scenes.observe(route[p]));
+		const auto loop = q.tentativeLoop(0.99);
+		ASSERT_TRUE(loop) << "place " << p << ": best " << q.candidates.front().probability;
+		EXPECT_EQ(loop->place, p);
+		EXPECT_LT(q.new_place_probability, 0.01);
+	}
+	// Places never seen are clearly new. FAB-MAP alone can still be fooled
+	// by chance overlaps of rare words (the paper's reason for pose
+	// verification): allow one tentative loop in twenty.
+	std::vector<double> fresh;
+	int false_loops = 0;
+	for (int k = 0; k < 20; k++)
+	{
+		const FabMapQuery q = fm.query(scenes.observe(scenes.makePlace()));
+		false_loops += q.tentativeLoop(0.99).has_value();
+		fresh.push_back(q.new_place_probability);
+	}
+	std::sort(fresh.begin(), fresh.end());
+	EXPECT_LE(false_loops, 1);
+	EXPECT_GT(fresh[fresh.size() / 2], 0.9) << "median new-place probability of unseen places";
+}
+
+TEST(FabMap, RecentPlacesAreNotCandidates)
+{
+	SyntheticScenes scenes(kV, 40, 4);
+	const auto model = trainedModel(scenes);
+	FabMapOptions o;
+	o.exclude_recent_places = 3;
+	FabMap fm(model, o, FabMapVariant::InvertedIndex2);
+	std::vector<WordIds> route;
+	for (int p = 0; p < 10; p++)
+	{
+		route.push_back(scenes.makePlace());
+		fm.addPlace(scenes.observe(route.back()));
+	}
+	for (const auto& c : fm.query(scenes.observe(route[8])).candidates) EXPECT_LT(c.place, 7u);
+	EXPECT_TRUE(fm.query(scenes.observe(route[5])).tentativeLoop(0.99));
+}
+
+namespace
+{
+/** The best revisit probability of each place after a first traversal in
+ * which every place was seen in three consecutive, nearly identical frames
+ * (the vehicle waiting at a junction). */
+std::vector<double> revisitProbabilities(const FabMapOptions& o, uint64_t seed, std::vector<PlaceUpdate>* updates = nullptr)
+{
+	SyntheticScenes scenes(kV, 40, seed);
+	const auto model = trainedModel(scenes);
+	FabMap fm(model, o, FabMapVariant::InvertedIndex2);
+	std::vector<WordIds> route;
+	for (int p = 0; p < 20; p++) route.push_back(scenes.makePlace());
+	for (const auto& place : route)
+		for (int k = 0; k < 3; k++)
+		{
+			const auto step = fm.process(scenes.observe(place, 0.97, 0.0005));
+			if (updates) updates->push_back(step.update);
+		}
+	// Drive elsewhere, so the route's places are no longer recent.
+	for (int p = 0; p < 10; p++) fm.process(scenes.observe(scenes.makePlace()));
+	std::vector<double> best;
+	for (const auto& place : route)
+	{
+		const auto q = fm.query(scenes.observe(place));
+		best.push_back(q.candidates.empty() ? 0.0 : q.candidates.front().probability);
+	}
+	return best;
+}
+}  // namespace
+
+TEST(FabMap, RepeatedFramesSplitTheProbabilityWithoutKeyframesOrMerging)
+{
+	FabMapOptions plain;
+	plain.exclude_recent_places = 5;
+	const auto best = revisitProbabilities(plain, 5);
+	size_t confident = 0;
+	for (double p : best) confident += p >= 0.99;
+	EXPECT_LT(confident, best.size() / 2) << "three copies of each place share its probability";
+}
+
+TEST(FabMap, KeyframesKeepRevisitsConfident)
+{
+	FabMapOptions o;
+	o.exclude_recent_places = 5;
+	o.keyframe_max_similarity = 0.4;  // same-place frames overlap more than this
+	std::vector<PlaceUpdate> updates;
+	const auto best = revisitProbabilities(o, 5, &updates);
+	for (size_t p = 0; p < best.size(); p++) EXPECT_GE(best[p], 0.99) << "place " << p;
+	EXPECT_EQ(std::count(updates.begin(), updates.end(), PlaceUpdate::AddedNewPlace), 20);
+}
+
+TEST(FabMap, MergingKeepsRevisitsConfident)
+{
+	FabMapOptions o;
+	o.exclude_recent_places = 0;
+	o.merge_revisits = true;
+	std::vector<PlaceUpdate> updates;
+	const auto best = revisitProbabilities(o, 5, &updates);
+	for (size_t p = 0; p < best.size(); p++) EXPECT_GE(best[p], 0.99) << "place " << p;
+	EXPECT_EQ(std::count(updates.begin(), updates.end(), PlaceUpdate::MergedIntoPlace), 40);
+}
+
+TEST(FabMap, KeyframeDistanceRule)
+{
+	SyntheticScenes scenes(kV, 40, 6);
+	FabMapOptions o;
+	o.keyframe_min_distance_m = 2.0;
+	FabMap fm(trainedModel(scenes), o, FabMapVariant::InvertedIndex2);
+	EXPECT_EQ(fm.process(scenes.observe(scenes.makePlace()), 100.0).update, PlaceUpdate::AddedNewPlace);
+	EXPECT_EQ(fm.process(scenes.observe(scenes.makePlace()), 0.5).update, PlaceUpdate::SkippedAsRepeat);
+	EXPECT_EQ(fm.process(scenes.observe(scenes.makePlace()), 3.0).update, PlaceUpdate::AddedNewPlace);
+	EXPECT_EQ(fm.places(), 2u);
+}
+
+TEST(FabMap, MotionPriorFavoursTheNeighboursOfThePreviousMatch)
+{
+	SyntheticScenes scenes(kV, 40, 7);
+	const auto model = trainedModel(scenes);
+	// Places 3 and 20 look identical; the vehicle was just at place 19.
+	std::vector<WordIds> route;
+	for (int p = 0; p < 30; p++) route.push_back(scenes.makePlace());
+	route[20] = route[3];
+	auto run = [&](int spread) {
+		FabMapOptions o = optionsForTests();
+		o.motion_spread_places = spread;
+		FabMap fm(model, o, FabMapVariant::InvertedIndex2);
+		for (const auto& place : route) fm.addPlace(scenes.observe(place, 1.0, 0.0));
+		fm.process(scenes.observe(route[19], 1.0, 0.0));
+		const auto q = fm.query(scenes.observe(route[3], 1.0, 0.0));
+		double p3 = 0, p20 = 0;
+		for (const auto& c : q.candidates)
+		{
+			if (c.place == 3) p3 = c.probability;
+			if (c.place == 20) p20 = c.probability;
+		}
+		return std::make_pair(p3, p20);
+	};
+	const auto [u3, u20] = run(0);
+	EXPECT_NEAR(u3, u20, 1e-9) << "uniform prior: the two look-alikes tie";
+	const auto [m3, m20] = run(1);
+	EXPECT_GT(m20, 5 * m3) << "place 20 neighbours place 19";
+}
+
+TEST(FabMap, BadInputIsAnError)
+{
+	SyntheticScenes scenes(kV, 40, 8);
+	FabMap fm(trainedModel(scenes), FabMapOptions{}, FabMapVariant::InvertedIndex2);
+	EXPECT_THROW(fm.query({1, 2, kV}), std::invalid_argument);
+	EXPECT_THROW(fm.addPlace({5, 3}), std::invalid_argument);
+	EXPECT_THROW(fm.mergeIntoPlace(3, {1}), std::out_of_range);
+	const auto empty = fm.query({});
+	EXPECT_DOUBLE_EQ(empty.new_place_probability, 1.0) << "empty map: only a new place";
+	auto no_samples = trainedModel(scenes, 0);
+	EXPECT_THROW(FabMap(no_samples, FabMapOptions{}, FabMapVariant::InvertedIndex2), std::invalid_argument);
+}
