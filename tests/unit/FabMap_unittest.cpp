@@ -65,7 +65,16 @@ TEST(FabMap, InvertedIndexEqualsDenseLikelihoodsIncludingMergedPlaces)
 		ASSERT_EQ(a.size(), b.size());
 		for (size_t j = 0; j < a.size(); j++) EXPECT_NEAR(a[j], b[j], 1e-6) << "place " << j;
 	}
-	EXPECT_LT(index->memoryBytes(), dense->memoryBytes());
+	// Dense memory grows by a vocabulary's worth per place, the index by
+	// the place's words.
+	const size_t dense_before = dense->memoryBytes(), index_before = index->memoryBytes();
+	for (int p = 0; p < 25; p++)
+	{
+		const WordIds z = scenes.observe(scenes.makePlace());
+		dense->addPlace(z);
+		index->addPlace(z);
+	}
+	EXPECT_LT((index->memoryBytes() - index_before) * 10, dense->memoryBytes() - dense_before);
 }
 
 TEST(FabMap, BothVariantsGiveTheSamePosterior)
@@ -278,4 +287,53 @@ TEST(FabMap, BadInputIsAnError)
 	EXPECT_DOUBLE_EQ(empty.new_place_probability, 1.0) << "empty map: only a new place";
 	auto no_samples = trainedModel(scenes, 0);
 	EXPECT_THROW(FabMap(no_samples, FabMapOptions{}, FabMapVariant::InvertedIndex2), std::invalid_argument);
+}
+
+// Zipf words make the common ones appear at most places, where the index
+// keeps them as complements; merges before and after must still agree with
+// the dense oracle.
+TEST(FabMap, InvertedIndexEqualsDenseWithCommonWordsAndMerges)
+{
+	const uint32_t V = 500;
+	SyntheticScenes scenes(V, 40, 12);
+	scenes.useZipfWords();
+	std::vector<WordIds> training;
+	for (int i = 0; i < 300; i++) training.push_back(scenes.observe(scenes.makePlace()));
+	const auto terms = std::make_shared<FabMapTerms>(learnChowLiuTree(training, V), 0.39, 0.005);
+	auto dense = makeDenseFabMap1(terms);
+	auto index = makeInvertedIndexFabMap2(terms);
+	std::vector<WordIds> places;
+	auto compare = [&](int queries) {
+		for (int k = 0; k < queries; k++)
+		{
+			const WordIds z = scenes.observe(k % 2 ? places[k % places.size()] : scenes.makePlace());
+			const auto q = terms->prepare(z);
+			std::vector<double> a, b;
+			dense->logLikelihoods(q, a);
+			index->logLikelihoods(q, b);
+			ASSERT_EQ(a.size(), b.size());
+			for (size_t j = 0; j < a.size(); j++) ASSERT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+		}
+	};
+	for (int round = 0; round < 4; round++)
+	{
+		for (int p = 0; p < 50; p++)
+		{
+			places.push_back(scenes.makePlace());
+			const WordIds z = scenes.observe(places.back());
+			ASSERT_EQ(dense->addPlace(z), index->addPlace(z));
+		}
+		for (int m = 0; m < 6; m++)
+		{
+			const uint32_t p = uint32_t((m * 37 + round * 11) % places.size());
+			const WordIds z = scenes.observe(places[p]);
+			dense->mergeIntoPlace(p, z);
+			index->mergeIntoPlace(p, z);
+		}
+		compare(6);
+	}
+	// The most common word is seen at most places: the complement case ran.
+	size_t with_top = 0;
+	for (const auto& p : places) with_top += std::binary_search(p.begin(), p.end(), 0u);
+	EXPECT_GT(with_top, places.size() * 6 / 10);
 }

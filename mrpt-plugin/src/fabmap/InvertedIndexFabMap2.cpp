@@ -11,6 +11,13 @@
 // by the query's for the active words (present, or child of one present).
 // Every other word contributes exactly its all-absent difference, which S_j
 // already holds: the sum is exact, no word is dropped.
+//
+// Words seen at most places (the common end of a Zipf vocabulary) would make
+// the longest posting lists. Such a word is kept as its complement: the
+// places that have NOT seen it, plus the merged places that have (whose
+// values differ). A query then adds the word's correction to every place
+// at once and takes it back from the complement, so the work per word is
+// min(places with, places without).
 #include <placerec/fabmap/PlaceLikelihoods.h>
 
 #include <algorithm>
@@ -33,6 +40,11 @@ inline uint32_t makePosting(uint32_t place, uint32_t m, bool merged)
 	return (place << 8) | (merged ? kMergedFlag : 0) | std::min<uint32_t>(m, 0x7F);
 }
 
+/** A word switches to its complement above this share of the places, and
+ * back below the mirror share; not before the map has this many places. */
+constexpr double kComplementAbove = 0.6;
+constexpr uint32_t kMinPlacesForComplement = 64;
+
 /** Appends with 1.5x growth: postings are the index's memory, and doubling
  * would leave a quarter of it empty on average. */
 void append(std::vector<uint32_t>& v, uint32_t e)
@@ -45,7 +57,10 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 {
    public:
 	explicit InvertedIndexFabMap2(std::shared_ptr<const FabMapTerms> terms)
-		: m_terms(std::move(terms)), m_postings(m_terms->vocabularySize())
+		: m_terms(std::move(terms)),
+		  m_postings(m_terms->vocabularySize()),
+		  m_exceptions(m_terms->vocabularySize()),
+		  m_complement(m_terms->vocabularySize(), 0)
 	{
 		const auto& t = *m_terms;
 		const uint32_t V = t.vocabularySize();
@@ -72,11 +87,23 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		double s = 0;
 		for (uint32_t w : z)
 		{
-			append(m_postings[w], makePosting(j, 1, false));
+			if (!m_complement[w]) append(m_postings[w], makePosting(j, 1, false));
 			s += m_d00_single[w];
+		}
+		// Complement words the place lacks list it.
+		std::vector<uint32_t> back_to_normal;
+		for (uint32_t q : m_complement_words)
+		{
+			if (std::binary_search(z.begin(), z.end(), q)) continue;
+			append(m_postings[q], makePosting(j, 0, false));
+			if (m_postings[q].size() > kComplementAbove * (j + 1)) back_to_normal.push_back(q);
 		}
 		m_observations.push_back(1);
 		m_s.push_back(s);
+		for (uint32_t q : back_to_normal) toNormal(q);
+		if (places() >= kMinPlacesForComplement)
+			for (uint32_t w : z)
+				if (!m_complement[w] && m_postings[w].size() > kComplementAbove * places()) toComplement(w);
 		return j;
 	}
 
@@ -87,6 +114,21 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		if (m_observations[j] < 0xFFFF) m_observations[j]++;
 		for (uint32_t w : z)
 		{
+			if (m_complement[w])
+			{
+				// Seen now: off the complement, onto the merged exceptions.
+				auto& lacking = m_postings[w];
+				auto it = find(lacking, j);
+				const bool lacked = it != lacking.end() && postingPlace(*it) == j;
+				if (lacked) lacking.erase(it);
+				auto& exc = m_exceptions[w];
+				auto e = find(exc, j);
+				if (e != exc.end() && postingPlace(*e) == j)
+					*e = makePosting(j, postingCount(*e) + 1, true);
+				else
+					exc.insert(e, makePosting(j, lacked ? 1 : 2, true));
+				continue;
+			}
 			auto& post = m_postings[w];
 			auto it = find(post, j);
 			if (it != post.end() && postingPlace(*it) == j)
@@ -101,11 +143,27 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		double s = 0;
 		for (uint32_t w = 0; w < t.vocabularySize(); w++)
 		{
-			auto& post = m_postings[w];
-			auto it = find(post, j);
-			if (it == post.end() || postingPlace(*it) != j) continue;
-			*it |= kMergedFlag;
-			s += t.term(w, 0, 0, t.placeValue(w, postingCount(*it), m_observations[j])) - m_t0[w][0];
+			uint32_t m;
+			if (m_complement[w])
+			{
+				auto& lacking = m_postings[w];
+				auto it = find(lacking, j);
+				if (it != lacking.end() && postingPlace(*it) == j) continue;
+				// A merged place keeps every word it has among the exceptions.
+				auto& exc = m_exceptions[w];
+				auto e = find(exc, j);
+				if (e == exc.end() || postingPlace(*e) != j) e = exc.insert(e, makePosting(j, 1, true));
+				m = postingCount(*e);
+			}
+			else
+			{
+				auto& post = m_postings[w];
+				auto it = find(post, j);
+				if (it == post.end() || postingPlace(*it) != j) continue;
+				*it |= kMergedFlag;
+				m = postingCount(*it);
+			}
+			s += t.term(w, 0, 0, t.placeValue(w, m, m_observations[j])) - m_t0[w][0];
 		}
 		m_s[j] = s;
 	}
@@ -118,6 +176,8 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		{
 			const int ab = query.dense[q] * 2 + t.parentValue(q, query.dense);
 			base += m_t0[q][ab] - m_t0[q][0];
+			// A complement word's correction goes to every place at once.
+			if (m_complement[q]) base += m_corr1[q][ab];
 		}
 		const uint32_t N = places();
 		out.resize(N);
@@ -127,6 +187,17 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 			const int a = query.dense[q], b = t.parentValue(q, query.dense), ab = a * 2 + b;
 			const double single = m_corr1[q][ab];
 			if (ab == 0) continue;	// the correction is zero by construction
+			if (m_complement[q])
+			{
+				for (uint32_t e : m_postings[q]) out[postingPlace(e)] -= single;
+				for (uint32_t e : m_exceptions[q])
+				{
+					const uint32_t j = postingPlace(e);
+					const double e1 = t.placeValue(q, postingCount(e), m_observations[j]);
+					out[j] += (t.term(q, a, b, e1) - m_t0[q][ab]) - (t.term(q, 0, 0, e1) - m_t0[q][0]) - single;
+				}
+				continue;
+			}
 			for (uint32_t e : m_postings[q])
 			{
 				const uint32_t j = postingPlace(e);
@@ -147,7 +218,9 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 	{
 		size_t bytes = 0;
 		for (const auto& p : m_postings) bytes += p.capacity() * sizeof(uint32_t);
-		bytes += m_postings.capacity() * sizeof(m_postings[0]);
+		for (const auto& p : m_exceptions) bytes += p.capacity() * sizeof(uint32_t);
+		bytes += (m_postings.capacity() + m_exceptions.capacity()) * sizeof(m_postings[0]);
+		bytes += m_complement.capacity() + m_complement_words.capacity() * sizeof(uint32_t);
 		bytes += m_observations.capacity() * sizeof(uint16_t) + m_s.capacity() * sizeof(double);
 		return bytes;
 	}
@@ -159,8 +232,63 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		return std::lower_bound(post.begin(), post.end(), j << 8);
 	}
 
+	/** Postings of word q -> the places lacking it + merged exceptions. */
+	void toComplement(uint32_t q)
+	{
+		std::vector<uint32_t> lacking, exceptions;
+		size_t k = 0;
+		const auto& post = m_postings[q];
+		for (uint32_t j = 0; j < places(); j++)
+		{
+			if (k < post.size() && postingPlace(post[k]) == j)
+			{
+				if (post[k] & kMergedFlag) exceptions.push_back(post[k]);
+				k++;
+			}
+			else
+				lacking.push_back(makePosting(j, 0, false));
+		}
+		m_postings[q] = std::move(lacking);
+		m_exceptions[q] = std::move(exceptions);
+		m_complement[q] = 1;
+		m_complement_words.insert(
+			std::lower_bound(m_complement_words.begin(), m_complement_words.end(), q), q);
+	}
+
+	/** The inverse of toComplement(). */
+	void toNormal(uint32_t q)
+	{
+		std::vector<uint32_t> post;
+		const auto& lacking = m_postings[q];
+		const auto& exc = m_exceptions[q];
+		size_t k = 0, x = 0;
+		for (uint32_t j = 0; j < places(); j++)
+		{
+			if (k < lacking.size() && postingPlace(lacking[k]) == j)
+			{
+				k++;
+				continue;
+			}
+			if (x < exc.size() && postingPlace(exc[x]) == j)
+				post.push_back(exc[x++]);
+			else
+				post.push_back(makePosting(j, 1, false));
+		}
+		m_postings[q] = std::move(post);
+		m_exceptions[q].clear();
+		m_exceptions[q].shrink_to_fit();
+		m_complement[q] = 0;
+		m_complement_words.erase(std::find(m_complement_words.begin(), m_complement_words.end(), q));
+	}
+
 	std::shared_ptr<const FabMapTerms> m_terms;
-	std::vector<std::vector<uint32_t>> m_postings;	///< per word, sorted by place
+	/** Per word, sorted by place: the places that saw it or, for a
+	 * complement word, the places that did not. */
+	std::vector<std::vector<uint32_t>> m_postings;
+	/** Per complement word: merged places that saw it. */
+	std::vector<std::vector<uint32_t>> m_exceptions;
+	std::vector<uint8_t> m_complement;
+	std::vector<uint32_t> m_complement_words;  ///< sorted
 	std::vector<uint16_t> m_observations;  ///< per place
 	std::vector<double> m_s;  ///< per place: S_j
 	std::vector<std::array<double, 4>> m_t0, m_corr1;
