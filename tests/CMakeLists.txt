@@ -37,14 +37,15 @@ add_executable(placerec_unittests
   unit/TumFile_unittest.cpp
   e2e/DetectApp_e2e.cpp
   e2e/RawlogTools_e2e.cpp
+  e2e/TrainApp_e2e.cpp
   TestData.cpp
 )
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_rawlog_tool placerec_detect_app mrpt::vision
+  placerec placerec_rawlog_tool placerec_detect_app placerec_train_app mrpt::vision
   opencv_imgcodecs opencv_imgproc GTest::gtest GTest::gtest_main)
-add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec_share placerec_mrpt_plugin)
+add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
 
 # The plugin test links MRPT only, not the project's library: the classes it

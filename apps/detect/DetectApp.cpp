@@ -21,7 +21,6 @@ namespace placerec
 {
 namespace fs = std::filesystem;
 
-std::string defaultConfigPath() { return shareDirectory() + "/config-ini/placerec.ini"; }
 std::string defaultSampleRawlog() { return shareDirectory() + "/sample/kitti00_4frames.rawlog"; }
 
 namespace
@@ -61,9 +60,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 		if (mrpt::system::fileExists(beside)) m_ground_truth = beside;
 	}
 
-	const auto cfg = openAppConfig(
-		m_config, {FrameGroupingOptions::kSection, LidarReadingOptions::kSection,
-				   StereoReadingOptions::kSection, GpsOptions::kSection});
+	const auto cfg = openAppConfig(m_config);
 	m_options.grouping.load(*cfg);
 	m_options.lidar.load(*cfg);
 	m_options.stereo.load(*cfg);

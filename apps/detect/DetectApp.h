@@ -39,8 +39,7 @@ class DetectApp
 	DriveReaderOptions m_options;
 };
 
-/** The default configuration and sample drive in shareDirectory(). */
-std::string defaultConfigPath();
+/** The sample drive in shareDirectory(). */
 std::string defaultSampleRawlog();
 
 }  // namespace placerec

@@ -1,26 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
-#include <placerec/app/CommandLine.h>
-
-#include <iostream>
+#include <placerec/app/AppMain.h>
 
 #include "DetectApp.h"
 
-int main(int argc, char** argv)
-{
-	placerec::DetectApp app;
-	try
-	{
-		if (!app.initialize({argv + 1, argv + argc}, std::cout)) return 0;
-		return app.run(std::cout);
-	}
-	catch (const placerec::UsageError& e)
-	{
-		std::cerr << "placerec-detect: " << e.what() << "\n(see placerec-detect --help)\n";
-		return 2;
-	}
-	catch (const std::exception& e)
-	{
-		std::cerr << "placerec-detect: error: " << e.what() << "\n";
-		return 1;
-	}
-}
+int main(int argc, char** argv) { return placerec::appMain<placerec::DetectApp>("placerec-detect", argc, argv); }

@@ -9,6 +9,7 @@
 #include <placerec/config/LidarReadingOptions.h>
 #include <placerec/config/StereoReadingOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
+#include <placerec/fabmap/FabMapTrainingOptions.h>
 
 #include <map>
 
@@ -74,7 +75,8 @@ class OptionsRoundTrip : public ::testing::Test
 {
 };
 using AllOptions =
-	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions>;
+	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions,
+					 FabMapTrainingOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
@@ -185,26 +187,38 @@ TEST(Options, AbsentKeysKeepDefaults)
 TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 {
 	const std::string path = std::string(PLACEREC_SOURCE_DIR) + "/config-ini/placerec.ini";
-	const auto cfg = openAppConfig(path, {"frame_grouping", "lidar_reading", "stereo_reading", "gps"});
+	const auto cfg = openAppConfig(path);
 	FrameGroupingOptions g;
 	LidarReadingOptions l;
 	StereoReadingOptions s;
 	GpsOptions p;
+	FabMapOptions f;
+	FabMapTrainingOptions t;
 	g.load(*cfg);
 	l.load(*cfg);
 	s.load(*cfg);
 	p.load(*cfg);
+	f.load(*cfg);
+	t.load(*cfg);
 	EXPECT_EQ(valuesOf(g), valuesOf(FrameGroupingOptions{}));
 	EXPECT_EQ(valuesOf(l), valuesOf(LidarReadingOptions{}));
 	EXPECT_EQ(valuesOf(s), valuesOf(StereoReadingOptions{}));
 	EXPECT_EQ(valuesOf(p), valuesOf(GpsOptions{}));
-	// Every key of every struct appears in the shipped file.
+	EXPECT_EQ(valuesOf(f), valuesOf(FabMapOptions{}));
+	EXPECT_EQ(valuesOf(t), valuesOf(FabMapTrainingOptions{}));
+	// Every section and every key of every struct appears in the shipped file.
+	std::vector<std::string> sections;
+	cfg->getAllSections(sections);
+	for (const auto& sec : projectConfigSections())
+		EXPECT_NE(std::find(sections.begin(), sections.end(), sec), sections.end()) << sec;
 	for (const auto& [section, keys] :
 		 std::vector<std::pair<std::string, std::vector<std::string>>>{
 			 {"frame_grouping", g.validKeys()},
 			 {"lidar_reading", l.validKeys()},
 			 {"stereo_reading", s.validKeys()},
-			 {"gps", p.validKeys()}})
+			 {"gps", p.validKeys()},
+			 {"fabmap", f.validKeys()},
+			 {"fabmap_training", t.validKeys()}})
 	{
 		std::vector<std::string> present;
 		cfg->getAllKeys(section, present);

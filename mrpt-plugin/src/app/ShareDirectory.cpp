@@ -16,6 +16,8 @@ std::string shareDirectory()
 	return (exe.parent_path().parent_path() / "share" / "placerec").string();
 }
 
+std::string defaultConfigPath() { return shareDirectory() + "/config-ini/placerec.ini"; }
+
 std::string jsonEscape(const std::string& s)
 {
 	std::string out;

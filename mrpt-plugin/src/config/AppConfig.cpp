@@ -1,12 +1,26 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/system/filesystem.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/config/FrameGroupingOptions.h>
+#include <placerec/config/GpsOptions.h>
+#include <placerec/config/LidarReadingOptions.h>
 #include <placerec/config/OptionsBase.h>
+#include <placerec/config/StereoReadingOptions.h>
+#include <placerec/fabmap/FabMapOptions.h>
+#include <placerec/fabmap/FabMapTrainingOptions.h>
 
 #include <algorithm>
 
 namespace placerec
 {
+const std::vector<std::string>& projectConfigSections()
+{
+	static const std::vector<std::string> sections = {
+		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
+		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection};
+	return sections;
+}
+
 std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(
 	const std::string& path, const std::vector<std::string>& valid_sections)
 {

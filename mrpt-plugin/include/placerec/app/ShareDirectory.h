@@ -11,6 +11,9 @@ namespace placerec
  * out alike. Overridden by the PLACEREC_SHARE_DIR environment variable. */
 std::string shareDirectory();
 
+/** The shipped configuration, share/placerec/config-ini/placerec.ini. */
+std::string defaultConfigPath();
+
 /** Escapes a string for a JSON string literal (without the quotes). */
 std::string jsonEscape(const std::string& s);
 
