@@ -1,18 +1,15 @@
-# Thin executables around app classes that tests drive directly.
-add_library(placerec_detect_app STATIC detect/DetectApp.cpp)
-target_include_directories(placerec_detect_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/detect)
-target_link_libraries(placerec_detect_app PUBLIC placerec)
-target_compile_options(placerec_detect_app PRIVATE -Wall -Wextra)
+# Thin executables around app classes that tests drive directly: each app
+# NAME lives in NAME/ as NAMEApp.{h,cpp} (a static library the tests link)
+# and main.cpp, and installs as placerec-NAME.
+function(placerec_add_app name class)
+  add_library(placerec_${name}_app STATIC ${name}/${class}.cpp ${ARGN})
+  target_include_directories(placerec_${name}_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_link_libraries(placerec_${name}_app PUBLIC placerec)
+  target_compile_options(placerec_${name}_app PRIVATE -Wall -Wextra)
+  add_executable(placerec-${name} ${name}/main.cpp)
+  target_link_libraries(placerec-${name} PRIVATE placerec_${name}_app)
+  install(TARGETS placerec-${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
 
-add_executable(placerec-detect detect/main.cpp)
-target_link_libraries(placerec-detect PRIVATE placerec_detect_app)
-install(TARGETS placerec-detect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-add_library(placerec_train_app STATIC train/TrainApp.cpp)
-target_include_directories(placerec_train_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/train)
-target_link_libraries(placerec_train_app PUBLIC placerec)
-target_compile_options(placerec_train_app PRIVATE -Wall -Wextra)
-
-add_executable(placerec-train train/main.cpp)
-target_link_libraries(placerec-train PRIVATE placerec_train_app)
-install(TARGETS placerec-train RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+placerec_add_app(detect DetectApp detect/FabMapStage.cpp)
+placerec_add_app(train TrainApp)

@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "DetectApp.h"
 
+#include "FabMapStage.h"
+
 #include <mrpt/core/format.h>
 #include <mrpt/system/filesystem.h>
 #include <placerec/app/CommandLine.h>
@@ -27,11 +29,14 @@ namespace
 {
 const char* kUsage =
 	"usage: placerec-detect [--rawlog FILE] [--config FILE.ini] [--out DIR]\n"
-	"                       [--ground-truth GT.txt] [--quiet]\n"
+	"                       [--ground-truth GT.txt] [--fabmap-video M.fabmap] [--fabmap-lidar M.fabmap]\n"
+	"                       [--quiet]\n"
 	"  --rawlog        drive to process (default: the bundled sample drive)\n"
 	"  --config        INI configuration (default: share/placerec/config-ini/placerec.ini)\n"
 	"  --out           run folder to write (default: placerec-run)\n"
-	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt if present)\n";
+	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt if present)\n"
+	"  --fabmap-video, --fabmap-lidar  FAB-MAP model of a stream (placerec-train fabmap): runs\n"
+	"                  FAB-MAP over the rawlog's appearance records, writes candidates.csv\n";
 
 std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.3f")
 {
@@ -41,7 +46,8 @@ std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.
 
 bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& out)
 {
-	const CommandLine cl(args, {"rawlog", "config", "out", "ground-truth"}, {"help", "quiet"});
+	const CommandLine cl(
+		args, {"rawlog", "config", "out", "ground-truth", "fabmap-video", "fabmap-lidar"}, {"help", "quiet"});
 	if (cl.has("help"))
 	{
 		out << kUsage;
@@ -54,6 +60,8 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_out_dir = cl.get("out", "placerec-run");
 	m_quiet = cl.has("quiet");
 	m_ground_truth = cl.get("ground-truth");
+	m_fabmap_video = cl.get("fabmap-video");
+	m_fabmap_lidar = cl.get("fabmap-lidar");
 	if (m_ground_truth.empty())
 	{
 		const std::string beside = rawlogStem(m_rawlog) + "_ground_truth.txt";
@@ -65,6 +73,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_options.lidar.load(*cfg);
 	m_options.stereo.load(*cfg);
 	m_options.gps.load(*cfg);
+	m_fabmap_options.load(*cfg);
 	return true;
 }
 
@@ -74,6 +83,10 @@ int DetectApp::run(std::ostream& out)
 	if (!mrpt::system::fileExists(m_rawlog)) throw InputError(m_rawlog, "rawlog file does not exist");
 	Trajectory ground_truth;
 	if (!m_ground_truth.empty()) ground_truth = readTumTrajectory(m_ground_truth);
+	std::vector<FabMapStage::Stream> fabmap_streams;
+	for (const auto& [name, path] : {std::pair{"video", m_fabmap_video}, std::pair{"lidar", m_fabmap_lidar}})
+		if (!path.empty())
+			fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(path))});
 
 	fs::create_directories(m_out_dir);
 	const std::string frames_path = m_out_dir + "/frames.csv";
@@ -128,10 +141,28 @@ int DetectApp::run(std::ostream& out)
 	}
 	csv.close();
 	if (!csv) throw std::runtime_error(frames_path + ": write failed");
+
+	// The FAB-MAP stage runs before frames.csv is committed: if it fails,
+	// the run folder keeps the previous run's files untouched.
+	std::vector<FabMapStreamSummary> fabmap;
+	if (!fabmap_streams.empty())
+	{
+		std::vector<double> frame_times;
+		for (const auto& r : rows) frame_times.push_back(r.t);
+		const FabMapStage stage(fabmap_streams, m_fabmap_options, m_options.grouping.max_time_difference_s);
+		fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
+	}
 	frames_file.commit();
 
-	if (!reader.odometry().empty()) writeTumTrajectory(m_out_dir + "/odometry.txt", reader.odometry());
-	if (!reader.gpsTrack().empty()) writeTumTrajectory(m_out_dir + "/gps_enu.txt", reader.gpsTrack());
+	// Each optional output is written, or an earlier run's copy removed, so
+	// the folder describes this run only.
+	auto writeOrRemove = [&](const std::string& name, const Trajectory& t) {
+		if (!t.empty()) writeTumTrajectory(m_out_dir + "/" + name, t);
+		else fs::remove(m_out_dir + "/" + name);
+	};
+	writeOrRemove("odometry.txt", reader.odometry());
+	writeOrRemove("gps_enu.txt", reader.gpsTrack());
+	if (fabmap.empty()) fs::remove(m_out_dir + "/candidates.csv");
 
 	auto abs = [](const std::string& p) { return p.empty() ? p : fs::absolute(p).lexically_normal().string(); };
 	writeTextFileAtomically(m_out_dir + "/run.json", [&](std::ostream& o) {
@@ -148,6 +179,12 @@ int DetectApp::run(std::ostream& out)
 		  << "  \"odometry_records\": " << summary.odometry_records << ",\n"
 		  << "  \"gps_fixes\": " << summary.gps_fixes << ",\n"
 		  << "  \"ignored_records\": " << summary.ignored_records << ",\n"
+		  << "  \"fabmap\": [";
+		for (size_t i = 0; i < fabmap.size(); i++)
+			o << (i ? ", " : "") << "{\"stream\": \"" << fabmap[i].stream << "\", \"queries\": " << fabmap[i].queries
+			  << ", \"places\": " << fabmap[i].places << ", \"tentative_loops\": " << fabmap[i].tentative_loops
+			  << ", \"unmatched_records\": " << fabmap[i].unmatched_records << "}";
+		o << "],\n"
 		  << mrpt::format("  \"first_frame_s\": %.6f,\n  \"last_frame_s\": %.6f\n", summary.first_frame_s, summary.last_frame_s)
 		  << "}\n";
 	});
@@ -159,13 +196,18 @@ int DetectApp::run(std::ostream& out)
 		<< mrpt::format("  time span         %.3f s\n", summary.last_frame_s - summary.first_frame_s)
 		<< mrpt::format("  odometry records  %zu, GPS fixes %zu, ground truth for %zu frames\n",
 						summary.odometry_records, summary.gps_fixes, with_gt);
+	for (const auto& f : fabmap)
+		out << mrpt::format(
+			"  FAB-MAP %-6s     %zu queries, %zu places, %zu tentative loops (p >= %.2f)%s\n", f.stream.c_str(),
+			f.queries, f.places, f.tentative_loops, m_fabmap_options.loop_probability_threshold,
+			f.unmatched_records ? mrpt::format(", %zu records matched no frame", f.unmatched_records).c_str() : "");
 	out << "  frame  time_s      lidar_points  model   stereo\n";
 	const size_t shown = std::min<size_t>(rows.size(), 10);
 	for (size_t i = 0; i < shown; i++)
 		out << mrpt::format("  %5zu  %-10.3f  %12zu  %-6s  %s\n", rows[i].index, rows[i].t, rows[i].points,
 							rows[i].model.c_str(), rows[i].image.empty() ? "-" : rows[i].image.c_str());
 	if (rows.size() > shown) out << "  ... (" << rows.size() - shown << " more in frames.csv)\n";
-	out << "  wrote " << m_out_dir << "/{frames.csv,run.json}\n";
+	out << "  wrote " << m_out_dir << "/{frames.csv," << (fabmap.empty() ? "" : "candidates.csv,") << "run.json}\n";
 	return 0;
 }
 

@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/io/DriveReader.h>
 
 #include <iosfwd>
@@ -18,6 +19,9 @@ namespace placerec
  *   model, image size, odometry and ground-truth positions when known);
  * - `odometry.txt`, `gps_enu.txt`: the drive's motion records as TUM
  *   trajectories, when the rawlog has them;
+ * - `candidates.csv`: with a FAB-MAP model for a stream (--fabmap-video,
+ *   --fabmap-lidar), every query's candidates (FabMapStage.h), from the
+ *   rawlog's appearance records;
  * - `run.json`: what was read, from where, with which configuration; the
  *   viewer and evaluator find the rawlog and ground truth through it.
  * The place-recognition stages add their outputs to the same folder. */
@@ -35,8 +39,10 @@ class DetectApp
 
    private:
 	std::string m_rawlog, m_config, m_out_dir, m_ground_truth;
+	std::string m_fabmap_video, m_fabmap_lidar;
 	bool m_quiet = false;
 	DriveReaderOptions m_options;
+	FabMapOptions m_fabmap_options;
 };
 
 /** The sample drive in shareDirectory(). */

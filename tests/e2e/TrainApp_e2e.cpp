@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
 #include <placerec/fabmap/FabMap.h>
+#include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/RawlogWriter.h>
 #include <placerec/obs/CObservationAppearance.h>
 
@@ -111,4 +115,98 @@ TEST(TrainApp, BadTrainingInputIsAClearError)
 
 	EXPECT_EQ(train("fabmap --stream video --out x", out), 2);
 	EXPECT_EQ(train("vocabulary --rawlog x", out), 2);
+}
+
+namespace
+{
+/** A drive whose frames carry lidar clouds and video appearance records:
+ * 30 places, then the first 20 again. Returns each frame's place. */
+std::vector<int> writeDriveWithAppearances(const std::string& path, SyntheticScenes& scenes, const std::string& vocab)
+{
+	std::vector<WordIds> places;
+	for (int p = 0; p < 30; p++) places.push_back(scenes.makePlace());
+	std::vector<int> route;
+	for (int p = 0; p < 30; p++) route.push_back(p);
+	for (int p = 0; p < 20; p++) route.push_back(p);
+	RawlogWriter w(path);
+	for (size_t i = 0; i < route.size(); i++)
+	{
+		LidarCloud c;
+		for (int k = 0; k < 10; k++) c.points_sensor.emplace_back(5.0f + k, 1.0f, 0.5f);
+		c.timestamp_s = 2000.0 + 0.5 * i;
+		c.sensor_label = "LIDAR";
+		w.write(*pointCloudObservation(c));
+		CObservationAppearance a;
+		a.sensorLabel = "VIDEO_BOW";
+		a.timestamp = mrpt::Clock::fromDouble(c.timestamp_s + 0.01);
+		a.stream = "video";
+		a.vocabulary_id = vocab;
+		a.vocabulary_size = kV;
+		a.word_ids = scenes.observe(places[route[i]]);
+		w.write(a);
+	}
+	w.close();
+	return route;
+}
+}  // namespace
+
+TEST(DetectWithFabMap, WritesEveryCandidateAndFindsTheRevisits)
+{
+	TempDir dir;
+	SyntheticScenes scenes(kV, 40, 23);
+	std::vector<WordIds> training;
+	for (int i = 0; i < 400; i++) training.push_back(scenes.observe(scenes.makePlace()));
+	writeAppearances(dir.file("train.rawlog"), training, "video");
+	std::string out;
+	ASSERT_EQ(train("fabmap --rawlog " + dir.file("train.rawlog") + " --stream video --out " + dir.file("v.fabmap"), out), 0)
+		<< out;
+	const auto route = writeDriveWithAppearances(dir.file("drive.rawlog"), scenes, "vocab-A");
+
+	ASSERT_EQ(
+		runCommand(
+			binPath("placerec-detect") + " --rawlog " + dir.file("drive.rawlog") + " --fabmap-video " +
+				dir.file("v.fabmap") + " --out " + dir.file("run"),
+			out),
+		0)
+		<< out;
+	EXPECT_NE(out.find("FAB-MAP video      50 queries, 50 places"), std::string::npos) << out;
+
+	// Parse candidates.csv: the tentative loops, frame -> matched frame.
+	std::istringstream csv(readFile(dir.file("run/candidates.csv")));
+	std::string line;
+	std::getline(csv, line);
+	EXPECT_EQ(line.rfind("stream,frame,timestamp_s,update,place,new_place_probability,rank,", 0), 0u) << line;
+	std::map<int, int> loops;
+	std::set<int> queried;
+	while (std::getline(csv, line))
+	{
+		std::vector<std::string> f;
+		std::stringstream ss(line);
+		for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+		ASSERT_GE(f.size(), 11u) << line;
+		queried.insert(std::stoi(f[1]));
+		if (line.back() == '1') loops[std::stoi(f[1])] = std::stoi(f[8]);
+	}
+	EXPECT_EQ(queried.size(), 50u) << "every frame is queried";
+	size_t right = 0;
+	for (const auto& [frame, matched] : loops)
+	{
+		EXPECT_GE(frame, 30) << "no loop in the first traversal";
+		right += route[frame] == route[matched];
+	}
+	EXPECT_EQ(right, loops.size()) << "every tentative loop is at the right place";
+	EXPECT_GE(loops.size(), 18u) << "revisits found";
+	EXPECT_NE(readFile(dir.file("run/run.json")).find("\"stream\": \"video\", \"queries\": 50"), std::string::npos);
+
+	// A model for another vocabulary is refused, and the run folder stays.
+	const std::string before = readFile(dir.file("run/candidates.csv"));
+	writeDriveWithAppearances(dir.file("other.rawlog"), scenes, "vocab-B");
+	EXPECT_EQ(
+		runCommand(
+			binPath("placerec-detect") + " --rawlog " + dir.file("other.rawlog") + " --fabmap-video " +
+				dir.file("v.fabmap") + " --out " + dir.file("run"),
+			out),
+		1);
+	EXPECT_NE(out.find("but the FAB-MAP model is for 'vocab-A'"), std::string::npos) << out;
+	EXPECT_EQ(readFile(dir.file("run/candidates.csv")), before);
 }

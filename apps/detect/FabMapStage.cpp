@@ -1,0 +1,143 @@
+/* Multi-sensor place recognition (placerec). */
+#include "FabMapStage.h"
+
+#include <mrpt/core/format.h>
+#include <placerec/app/ProgressBar.h>
+#include <placerec/io/AtomicFile.h>
+#include <placerec/io/InputError.h>
+#include <placerec/io/RawlogReader.h>
+#include <placerec/obs/CObservationAppearance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <ostream>
+
+namespace placerec
+{
+namespace
+{
+struct Record
+{
+	double t;
+	WordIds words;
+	size_t entry;
+	std::string vocabulary_id;
+	uint32_t vocabulary_size;
+};
+
+/** The frame nearest `t` within `max_dt`, or -1. */
+long nearestFrame(const std::vector<double>& times, double t, double max_dt)
+{
+	const auto it = std::lower_bound(times.begin(), times.end(), t);
+	long best = -1;
+	double best_dt = max_dt;
+	for (auto c : {it, it == times.begin() ? it : it - 1})
+		if (c != times.end() && std::abs(*c - t) <= best_dt)
+		{
+			best_dt = std::abs(*c - t);
+			best = long(c - times.begin());
+		}
+	return best;
+}
+
+const char* updateName(PlaceUpdate u)
+{
+	switch (u)
+	{
+		case PlaceUpdate::AddedNewPlace: return "added";
+		case PlaceUpdate::MergedIntoPlace: return "merged";
+		case PlaceUpdate::SkippedAsRepeat: return "repeat";
+	}
+	return "?";
+}
+}  // namespace
+
+FabMapStage::FabMapStage(std::vector<Stream> streams, FabMapOptions options, double max_time_difference_s)
+	: m_streams(std::move(streams)), m_options(std::move(options)), m_max_dt_s(max_time_difference_s)
+{
+}
+
+std::vector<FabMapStreamSummary> FabMapStage::run(
+	const std::string& rawlog, const std::vector<double>& frame_times, const std::string& csv_path, bool quiet) const
+{
+	// Appearance records per stream, in time order.
+	std::map<std::string, std::vector<Record>> records;
+	{
+		RawlogReader reader(rawlog);
+		ProgressBar progress("placerec-detect: appearance records");
+		RawlogItem item;
+		while (reader.next(item))
+		{
+			const auto* a = dynamic_cast<const CObservationAppearance*>(item.observation.get());
+			if (!a) continue;
+			records[a->stream].push_back(
+				{mrpt::Clock::toDouble(a->timestamp), a->word_ids, item.entry_index, a->vocabulary_id,
+				 a->vocabulary_size});
+			if (!quiet) progress.update(reader.progress());
+		}
+		if (!quiet) progress.finish();
+	}
+
+	std::vector<FabMapStreamSummary> summaries;
+	writeTextFileAtomically(csv_path, [&](std::ostream& csv) {
+		csv << "stream,frame,timestamp_s,update,place,new_place_probability,rank,candidate_place,"
+			   "candidate_frame,probability,log_likelihood,tentative_loop\n";
+		for (const auto& stream : m_streams)
+		{
+			FabMapStreamSummary sum;
+			sum.stream = stream.name;
+			FabMap fabmap(stream.model, m_options, FabMapVariant::InvertedIndex2);
+			std::vector<long> place_frame;	// the frame that created each place
+			auto& recs = records[stream.name];
+			std::stable_sort(recs.begin(), recs.end(), [](const Record& a, const Record& b) { return a.t < b.t; });
+			for (const auto& r : recs)
+			{
+				const long frame = nearestFrame(frame_times, r.t, m_max_dt_s);
+				if (frame < 0)
+				{
+					sum.unmatched_records++;
+					continue;
+				}
+				const auto& model = *stream.model;
+				if (r.vocabulary_size != model.vocabularySize() ||
+					(!model.vocabulary_id.empty() && r.vocabulary_id != model.vocabulary_id))
+					throw InputError(
+						rawlog, "entry " + std::to_string(r.entry) + " (" + stream.name + "): appearance of vocabulary '" +
+									r.vocabulary_id + "' (" + std::to_string(r.vocabulary_size) +
+									" words) but the FAB-MAP model is for '" + model.vocabulary_id + "' (" +
+									std::to_string(model.vocabularySize()) + " words)");
+				FabMapStep step;
+				try
+				{
+					step = fabmap.process(r.words);
+				}
+				catch (const std::invalid_argument& e)
+				{
+					throw InputError(rawlog, "entry " + std::to_string(r.entry) + " (" + stream.name + "): " + e.what());
+				}
+				if (step.update == PlaceUpdate::AddedNewPlace) place_frame.push_back(frame);
+				sum.queries++;
+				const auto loop = step.query.tentativeLoop(m_options.loop_probability_threshold);
+				if (loop) sum.tentative_loops++;
+				const std::string head = mrpt::format(
+					"%s,%ld,%.6f,%s,%u,%.9g,", stream.name.c_str(), frame, r.t, updateName(step.update), step.place,
+					step.query.new_place_probability);
+				if (step.query.candidates.empty()) csv << head << "0,,,,,0\n";
+				for (size_t k = 0; k < step.query.candidates.size(); k++)
+				{
+					const auto& c = step.query.candidates[k];
+					csv << head
+						<< mrpt::format(
+							   "%zu,%u,%ld,%.9g,%.6f,%d\n", k + 1, c.place, place_frame.at(c.place), c.probability,
+							   c.log_likelihood, k == 0 && loop ? 1 : 0);
+				}
+			}
+			sum.places = fabmap.places();
+			summaries.push_back(sum);
+		}
+	});
+	return summaries;
+}
+
+}  // namespace placerec
