@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <queue>
 #include <stdexcept>
 
 namespace placerec
@@ -98,28 +99,45 @@ FabMapQuery FabMap::query(const WordIds& z) const
 				prior[j] = (1 - m_options.motion_weight) / eligible + m_options.motion_weight * moved[j] / total;
 	}
 
-	// Posterior, normalised over eligible places and the new place.
-	std::vector<double> log_post(eligible + 1);
+	// Posterior, normalised over eligible places and the new place, in two
+	// passes over the map (large maps make this loop count): the log prior
+	// is added in place and the maximum found, then the normaliser summed
+	// and the best candidates kept in a small heap.
 	const double log_existing = std::log1p(-m_options.new_place_prior);
-	if (motion)
-		for (uint32_t j = 0; j < eligible; j++) log_post[j] = ll[j] + log_existing + std::log(prior[j]);
-	else
+	const double log_uniform = log_existing - std::log(double(eligible));
+	auto logPrior = [&](uint32_t j) { return motion ? log_existing + std::log(prior[j]) : log_uniform; };
+	const double log_post_new = out.new_place_log_likelihood + std::log(m_options.new_place_prior);
+	double mx = log_post_new;
+	for (uint32_t j = 0; j < eligible; j++)
 	{
-		const double log_uniform = log_existing - std::log(double(eligible));
-		for (uint32_t j = 0; j < eligible; j++) log_post[j] = ll[j] + log_uniform;
+		ll[j] += motion ? logPrior(j) : log_uniform;
+		mx = std::max(mx, ll[j]);
 	}
-	log_post[eligible] = out.new_place_log_likelihood + std::log(m_options.new_place_prior);
-	const double norm = logSumExp(log_post);
-	out.new_place_probability = std::exp(log_post[eligible] - norm);
-
-	std::vector<uint32_t> order(eligible);
-	std::iota(order.begin(), order.end(), 0);
 	const size_t k = std::min<size_t>(eligible, size_t(m_options.top_candidates));
-	std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](uint32_t a, uint32_t b) {
-		return log_post[a] > log_post[b];
-	});
-	for (size_t i = 0; i < k; i++)
-		out.candidates.push_back({order[i], std::exp(log_post[order[i]] - norm), ll[order[i]]});
+	using Entry = std::pair<double, uint32_t>;	// (log posterior, place)
+	std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> best;  // min-heap of the top k
+	double sum = std::exp(log_post_new - mx);
+	const double cutoff = mx - 60.0;  // see logSumExp()
+	for (uint32_t j = 0; j < eligible; j++)
+	{
+		const double lp = ll[j];
+		if (lp > cutoff) sum += std::exp(lp - mx);
+		if (best.size() < k)
+			best.push({lp, j});
+		else if (lp > best.top().first)
+		{
+			best.pop();
+			best.push({lp, j});
+		}
+	}
+	const double norm = mx + std::log(sum);
+	out.new_place_probability = std::exp(log_post_new - norm);
+	out.candidates.resize(best.size());
+	for (size_t i = best.size(); i-- > 0; best.pop())
+	{
+		const auto [lp, j] = best.top();
+		out.candidates[i] = {j, std::exp(lp - norm), lp - logPrior(j)};
+	}
 	return out;
 }
 
