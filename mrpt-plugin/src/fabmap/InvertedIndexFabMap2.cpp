@@ -42,7 +42,7 @@ inline uint32_t makePosting(uint32_t place, uint32_t m, bool merged)
 
 /** A word switches to its complement above this share of the places, and
  * back below the mirror share; not before the map has this many places. */
-constexpr double kComplementAbove = 0.6;
+constexpr double kComplementAbove = 0.52;
 constexpr uint32_t kMinPlacesForComplement = 64;
 
 /** Appends with 1.5x growth: postings are the index's memory, and doubling
@@ -198,8 +198,7 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 				}
 				continue;
 			}
-			for (uint32_t e : m_postings[q])
-			{
+			auto add = [&](uint32_t e) {
 				const uint32_t j = postingPlace(e);
 				if (!(e & kMergedFlag))
 					out[j] += single;
@@ -208,7 +207,26 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 					const double e1 = t.placeValue(q, postingCount(e), m_observations[j]);
 					out[j] += (t.term(q, a, b, e1) - m_t0[q][ab]) - (t.term(q, 0, 0, e1) - m_t0[q][0]);
 				}
+			};
+			// The hot loop of a query: four postings at a time, one test for
+			// merged places (rare) among them.
+			const uint32_t* p = m_postings[q].data();
+			const size_t n = m_postings[q].size();
+			size_t i = 0;
+			for (; i + 4 <= n; i += 4)
+			{
+				const uint32_t e0 = p[i], e1 = p[i + 1], e2 = p[i + 2], e3 = p[i + 3];
+				if (((e0 | e1 | e2 | e3) & kMergedFlag) == 0)
+				{
+					out[e0 >> 8] += single;
+					out[e1 >> 8] += single;
+					out[e2 >> 8] += single;
+					out[e3 >> 8] += single;
+				}
+				else
+					for (size_t k = 0; k < 4; k++) add(p[i + k]);
 			}
+			for (; i < n; i++) add(p[i]);
 		}
 	}
 
