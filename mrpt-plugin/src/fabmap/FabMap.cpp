@@ -167,8 +167,10 @@ FabMapStep FabMap::process(const WordIds& z, double distance_m)
 		step.update = PlaceUpdate::AddedNewPlace;
 	}
 
-	// The posterior this frame leaves behind: the candidates' mass where it
-	// was, the new-place mass on the place the frame now belongs to.
+	// The posterior this frame leaves behind, for the motion prior: the
+	// candidates' mass where it was, the new-place mass on the place the
+	// frame now belongs to.
+	if (m_options.motion_spread_places == 0) return step;
 	m_previous_posterior.assign(places(), 0.0);
 	for (const auto& c : step.query.candidates) m_previous_posterior[c.place] += c.probability;
 	m_previous_posterior[step.place] += step.query.new_place_probability;
