@@ -17,6 +17,8 @@ set(PLACEREC_SOURCES
   src/fabmap/FabMapModel.cpp
   src/fabmap/FabMapTerms.cpp
   src/fabmap/InvertedIndexFabMap2.cpp
+  src/features/LocalShape.cpp
+  src/features/VdLsdExtractor.cpp
   src/io/AtomicFile.cpp
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp

@@ -35,6 +35,7 @@ add_executable(placerec_unittests
   unit/RawlogReader_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
   unit/TumFile_unittest.cpp
+  unit/VdLsdExtractor_unittest.cpp
   e2e/DetectApp_e2e.cpp
   e2e/RawlogTools_e2e.cpp
   e2e/TrainApp_e2e.cpp
@@ -72,6 +73,10 @@ if(PLACEREC_BUILD_BENCHMARKS)
   target_compile_definitions(placerec_bench_readers PRIVATE ${PLACEREC_TEST_DEFINITIONS})
   target_link_libraries(placerec_bench_readers PRIVATE placerec benchmark::benchmark)
   add_dependencies(placerec_bench_readers placerec_share)
+  add_executable(placerec_bench_features bench/FeaturesBench.cpp TestData.cpp)
+  target_include_directories(placerec_bench_features PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(placerec_bench_features PRIVATE ${PLACEREC_TEST_DEFINITIONS})
+  target_link_libraries(placerec_bench_features PRIVATE placerec benchmark::benchmark)
   add_executable(placerec_bench_fabmap bench/FabMapBench.cpp)
   target_include_directories(placerec_bench_fabmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(placerec_bench_fabmap PRIVATE placerec benchmark::benchmark)

@@ -10,6 +10,7 @@
 #include <placerec/config/StereoReadingOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/features/VdLsdOptions.h>
 
 #include <map>
 
@@ -76,7 +77,7 @@ class OptionsRoundTrip : public ::testing::Test
 };
 using AllOptions =
 	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions,
-					 FabMapTrainingOptions>;
+					 FabMapTrainingOptions, VdLsdOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
@@ -194,12 +195,15 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	GpsOptions p;
 	FabMapOptions f;
 	FabMapTrainingOptions t;
+	VdLsdOptions v;
 	g.load(*cfg);
 	l.load(*cfg);
 	s.load(*cfg);
 	p.load(*cfg);
 	f.load(*cfg);
 	t.load(*cfg);
+	v.load(*cfg);
+	EXPECT_EQ(valuesOf(v), valuesOf(VdLsdOptions{}));
 	EXPECT_EQ(valuesOf(g), valuesOf(FrameGroupingOptions{}));
 	EXPECT_EQ(valuesOf(l), valuesOf(LidarReadingOptions{}));
 	EXPECT_EQ(valuesOf(s), valuesOf(StereoReadingOptions{}));
@@ -218,7 +222,8 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 			 {"stereo_reading", s.validKeys()},
 			 {"gps", p.validKeys()},
 			 {"fabmap", f.validKeys()},
-			 {"fabmap_training", t.validKeys()}})
+			 {"fabmap_training", t.validKeys()},
+			 {"vdlsd", v.validKeys()}})
 	{
 		std::vector<std::string> present;
 		cfg->getAllKeys(section, present);

@@ -8,6 +8,7 @@
 #include <placerec/config/StereoReadingOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/features/VdLsdOptions.h>
 
 #include <algorithm>
 
@@ -17,7 +18,8 @@ const std::vector<std::string>& projectConfigSections()
 {
 	static const std::vector<std::string> sections = {
 		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
-		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection};
+		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
+		VdLsdOptions::kSection};
 	return sections;
 }
 

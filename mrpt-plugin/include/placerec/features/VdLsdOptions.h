@@ -1,0 +1,51 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/config/OptionsBase.h>
+
+namespace placerec
+{
+/** Variable-Dimensional Local Shape Descriptors of a lidar scan (Taati et
+ * al.; the paper's section III-A). See VdLsdExtractor.h for the method. */
+struct VdLsdOptions : public OptionsBase<VdLsdOptions>
+{
+	static constexpr const char* kSection = "vdlsd";
+
+	/** Scans are first thinned to one point per voxel of this size (0: off),
+	 * so the cost and the descriptors do not depend on the range-dependent
+	 * density of a spinning lidar. */
+	double voxel_size_m = 0.2;
+	/** Neighbourhood of a point: the points within this radius. */
+	double support_radius_m = 1.0;
+	/** Points with fewer neighbours have no local shape. */
+	int min_neighbours = 8;
+	/** The properties histogrammed, by name (VdLsdExtractor.h lists the 22),
+	 * comma-separated; the paper's default is three positional and three
+	 * dispersion properties. */
+	std::string properties = "pos_x,pos_y,pos_z,disp_l2_l1,disp_l3_l1,disp_l3_l2";
+	/** Bins per property: the descriptor has bins^properties entries. */
+	int bins = 2;
+	/** Saliency: a point is salient when its neighbourhood is not planar,
+	 * lambda3 / lambda2 >= this (planes and the ground give ~0). */
+	double min_saliency = 0.15;
+	/** Non-maximum suppression: a salient point must have the highest
+	 * saliency within this radius. */
+	double nms_radius_m = 1.0;
+	/** At most this many salient points a scan, the most salient first. */
+	int max_points = 1500;
+
+	template <class V>
+	void visitFields(V& v)
+	{
+		v.real("voxel_size_m", voxel_size_m, 0.0, 10.0, "metres, 0: off");
+		v.real("support_radius_m", support_radius_m, 0.05, 20.0, "metres");
+		v.integer("min_neighbours", min_neighbours, 3, 100000, "points");
+		v.text("properties", properties, "comma-separated property names");
+		v.integer("bins", bins, 1, 16, "bins per property");
+		v.real("min_saliency", min_saliency, 0.0, 1.0, "lambda3 / lambda2");
+		v.real("nms_radius_m", nms_radius_m, 0.0, 20.0, "metres");
+		v.integer("max_points", max_points, 1, 1000000, "salient points a scan");
+	}
+};
+
+}  // namespace placerec

@@ -1,0 +1,51 @@
+/* Multi-sensor place recognition (placerec). */
+#include <placerec/features/LocalShape.h>
+
+#include <Eigen/Eigenvalues>
+
+namespace placerec
+{
+LocalShape localShapeOf(
+	const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& neighbours, size_t min_neighbours)
+{
+	LocalShape shape;
+	if (neighbours.size() < std::max<size_t>(min_neighbours, 3)) return shape;
+	// Double precision: covariances of metre-scale points at 80 m range.
+	Eigen::Vector3d c = Eigen::Vector3d::Zero();
+	for (uint32_t i : neighbours) c += points[i].cast<double>();
+	c /= double(neighbours.size());
+	Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+	for (uint32_t i : neighbours)
+	{
+		const Eigen::Vector3d d = points[i].cast<double>() - c;
+		cov += d * d.transpose();
+	}
+	cov /= double(neighbours.size());
+	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+	if (eig.info() != Eigen::Success) return shape;
+	// Eigen sorts ascending; the frame wants lambda1 >= lambda2 >= lambda3.
+	Eigen::Matrix3d axes;
+	Eigen::Vector3d lambda;
+	for (int k = 0; k < 3; k++)
+	{
+		axes.col(k) = eig.eigenvectors().col(2 - k);
+		lambda[k] = std::max(0.0, eig.eigenvalues()[2 - k]);
+	}
+	for (int k = 0; k < 2; k++)
+	{
+		double m3 = 0;
+		for (uint32_t i : neighbours)
+		{
+			const double s = (points[i].cast<double>() - c).dot(axes.col(k));
+			m3 += s * s * s;
+		}
+		if (m3 < 0) axes.col(k) = -axes.col(k);
+	}
+	axes.col(2) = axes.col(0).cross(axes.col(1));
+	shape.axes = axes.cast<float>();
+	shape.eigenvalues = lambda.cast<float>();
+	shape.valid = lambda[0] > 0;
+	return shape;
+}
+
+}  // namespace placerec

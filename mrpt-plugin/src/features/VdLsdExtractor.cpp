@@ -1,0 +1,212 @@
+/* Multi-sensor place recognition (placerec). */
+#include <placerec/features/VdLsdExtractor.h>
+#include <placerec/app/CommandLine.h>
+
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace placerec
+{
+namespace
+{
+/** nanoflann's view of a point vector. */
+struct CloudView
+{
+	const std::vector<Eigen::Vector3f>& pts;
+	size_t kdtree_get_point_count() const { return pts.size(); }
+	float kdtree_get_pt(size_t i, size_t d) const { return pts[i][int(d)]; }
+	template <class BBox>
+	bool kdtree_get_bbox(BBox&) const
+	{
+		return false;
+	}
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudView>, CloudView, 3, size_t>;
+
+/** Indices of the points within `radius` of `q` (sorted by index). */
+void radiusSearch(const KdTree& tree, const Eigen::Vector3f& q, float radius, std::vector<std::pair<size_t, float>>& hits,
+				  std::vector<uint32_t>& out)
+{
+	hits.clear();
+	tree.radiusSearch(q.data(), radius * radius, hits, nanoflann::SearchParams(32, 0, false));
+	out.clear();
+	for (const auto& h : hits) out.push_back(uint32_t(h.first));
+	std::sort(out.begin(), out.end());
+}
+
+/** All 22 properties of neighbour n seen from point p (class comment). */
+void properties(const Eigen::Vector3f& xp, const LocalShape& sp, const Eigen::Vector3f& xn, const LocalShape& sn,
+				float radius, float out[22])
+{
+	const Eigen::Vector3f d = sp.axes.transpose() * (xn - xp) / radius;
+	const float u = std::abs(d.x()), v = std::abs(d.y()), w = std::abs(d.z());
+	out[0] = u;
+	out[1] = v;
+	out[2] = w;
+	out[3] = std::sqrt(u * u + v * v);
+	out[4] = std::sqrt(u * u + w * w);
+	out[5] = std::sqrt(v * v + w * w);
+	out[6] = std::sqrt(u * u + v * v + w * w);
+	const Eigen::Matrix3f r = sp.axes.transpose() * sn.axes;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) out[7 + 3 * i + j] = std::abs(r(i, j));
+	const Eigen::Vector3f l = sn.eigenvalues;
+	const float sum = l.sum();
+	out[16] = l[0] / sum;
+	out[17] = l[1] / sum;
+	out[18] = l[2] / sum;
+	out[19] = l[0] > 0 ? l[1] / l[0] : 0.f;
+	out[20] = l[0] > 0 ? l[2] / l[0] : 0.f;
+	out[21] = l[1] > 0 ? l[2] / l[1] : 0.f;
+}
+}  // namespace
+
+const std::vector<std::string>& VdLsdExtractor::propertyNames()
+{
+	static const std::vector<std::string> names = {
+		"pos_x",  "pos_y",	"pos_z",   "pos_xy",  "pos_xz",	 "pos_yz",	   "pos_xyz",	 "rot_11",
+		"rot_12", "rot_13", "rot_21",  "rot_22",  "rot_23",	 "rot_31",	   "rot_32",	 "rot_33",
+		"disp_l1", "disp_l2", "disp_l3", "disp_l2_l1", "disp_l3_l1", "disp_l3_l2"};
+	return names;
+}
+
+VdLsdExtractor::VdLsdExtractor(const VdLsdOptions& options) : m_options(options)
+{
+	const auto& names = propertyNames();
+	for (const auto& p : splitList(options.properties))
+	{
+		const auto it = std::find(names.begin(), names.end(), p);
+		if (it == names.end())
+		{
+			std::string valid;
+			for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+			throw std::invalid_argument("unknown VD-LSD property '" + p + "'; valid properties: " + valid);
+		}
+		m_properties.push_back(int(it - names.begin()));
+	}
+	if (m_properties.empty()) throw std::invalid_argument("VD-LSD needs at least one property");
+	const double length = std::pow(double(options.bins), double(m_properties.size()));
+	if (length > double(1 << 20)) throw std::invalid_argument("VD-LSD descriptor longer than 2^20 bins");
+	m_length = size_t(length);
+}
+
+std::vector<Eigen::Vector3f> voxelThin(const std::vector<Eigen::Vector3f>& points, double voxel_size_m)
+{
+	if (voxel_size_m <= 0) return points;
+	struct Cell
+	{
+		Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+		uint32_t n = 0;
+		uint32_t order = 0;
+	};
+	std::unordered_map<uint64_t, Cell> cells;
+	cells.reserve(points.size());
+	const double inv = 1.0 / voxel_size_m;
+	for (const auto& p : points)
+	{
+		// 21 bits a coordinate: +-10 km at 1 cm voxels.
+		auto key = [&](float c) { return uint64_t(int64_t(std::floor(c * inv)) + (1 << 20)) & 0x1FFFFF; };
+		const uint64_t k = key(p.x()) | key(p.y()) << 21 | key(p.z()) << 42;
+		auto [it, fresh] = cells.try_emplace(k);
+		if (fresh) it->second.order = uint32_t(cells.size() - 1);
+		it->second.sum += p.cast<double>();
+		it->second.n++;
+	}
+	// Output in order of first appearance, so the result is deterministic.
+	std::vector<Eigen::Vector3f> out(cells.size());
+	for (const auto& [k, c] : cells) out[c.order] = (c.sum / c.n).cast<float>();
+	return out;
+}
+
+VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input) const
+{
+	VdLsdFeatures f;
+	std::vector<Eigen::Vector3f> finite;
+	finite.reserve(input.size());
+	for (const auto& p : input)
+		if (p.allFinite()) finite.push_back(p);
+	const std::vector<Eigen::Vector3f> pts = voxelThin(finite, m_options.voxel_size_m);
+	f.descriptors.resize(0, Eigen::Index(m_length));
+	if (pts.empty()) return f;
+
+	const CloudView view{pts};
+	KdTree tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+	tree.buildIndex();
+	const float radius = float(m_options.support_radius_m);
+
+	// The local shape of every point: neighbours need theirs too.
+	std::vector<LocalShape> shapes(pts.size());
+	std::vector<std::pair<size_t, float>> hits;
+	std::vector<uint32_t> nb;
+	for (size_t i = 0; i < pts.size(); i++)
+	{
+		radiusSearch(tree, pts[i], radius, hits, nb);
+		shapes[i] = localShapeOf(pts, nb, size_t(m_options.min_neighbours));
+	}
+
+	// Salient candidates, then non-maximum suppression (ties: lower index).
+	std::vector<uint32_t> kept;
+	for (size_t i = 0; i < pts.size(); i++)
+	{
+		if (!shapes[i].valid || shapes[i].saliency() < m_options.min_saliency) continue;
+		bool is_max = true;
+		if (m_options.nms_radius_m > 0)
+		{
+			radiusSearch(tree, pts[i], float(m_options.nms_radius_m), hits, nb);
+			for (uint32_t j : nb)
+			{
+				if (j == i || !shapes[j].valid) continue;
+				const float sj = shapes[j].saliency(), si = shapes[i].saliency();
+				if (sj > si || (sj == si && j < i))
+				{
+					is_max = false;
+					break;
+				}
+			}
+		}
+		if (is_max) kept.push_back(uint32_t(i));
+	}
+	std::stable_sort(kept.begin(), kept.end(), [&](uint32_t a, uint32_t b) {
+		return shapes[a].saliency() > shapes[b].saliency();
+	});
+	if (kept.size() > size_t(m_options.max_points)) kept.resize(size_t(m_options.max_points));
+
+	// Descriptors: the joint histogram of the chosen properties.
+	const int bins = m_options.bins;
+	f.descriptors.setZero(Eigen::Index(kept.size()), Eigen::Index(m_length));
+	float props[22];
+	for (size_t k = 0; k < kept.size(); k++)
+	{
+		const uint32_t i = kept[k];
+		f.positions.push_back(pts[i]);
+		f.shapes.push_back(shapes[i]);
+		f.saliency.push_back(shapes[i].saliency());
+		radiusSearch(tree, pts[i], radius, hits, nb);
+		float total = 0;
+		for (uint32_t j : nb)
+		{
+			if (j == i || !shapes[j].valid) continue;
+			properties(pts[i], shapes[i], pts[j], shapes[j], radius, props);
+			size_t bin = 0;
+			for (size_t m = m_properties.size(); m-- > 0;)
+			{
+				const int b = std::min(bins - 1, int(props[m_properties[m]] * bins));
+				bin = bin * size_t(bins) + size_t(std::max(0, b));
+			}
+			f.descriptors(Eigen::Index(k), Eigen::Index(bin)) += 1.f;
+			total += 1.f;
+		}
+		if (total > 0)
+			f.descriptors.row(Eigen::Index(k)) /= total;
+		else
+			f.descriptors.row(Eigen::Index(k)).setConstant(1.f / float(m_length));
+	}
+	return f;
+}
+
+}  // namespace placerec
