@@ -44,6 +44,10 @@ target_link_libraries(placerec
          opencv_core
   PRIVATE mrpt::vision opencv_imgproc opencv_imgcodecs opencv_calib3d)
 
+# OpenMP spreads feature extraction over the cores.
+find_package(OpenMP REQUIRED)
+target_link_libraries(placerec PRIVATE OpenMP::OpenMP_CXX)
+
 # PCL is private: only PclCloudFiles.cpp includes it.
 target_link_libraries(placerec PRIVATE PkgConfig::PCL_IO)
 target_compile_options(placerec PRIVATE -Wall -Wextra)

@@ -6,21 +6,26 @@
 namespace placerec
 {
 LocalShape localShapeOf(
-	const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& neighbours, size_t min_neighbours)
+	const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& neighbours, size_t min_neighbours,
+	bool orient)
 {
 	LocalShape shape;
 	if (neighbours.size() < std::max<size_t>(min_neighbours, 3)) return shape;
-	// Double precision: covariances of metre-scale points at 80 m range.
-	Eigen::Vector3d c = Eigen::Vector3d::Zero();
-	for (uint32_t i : neighbours) c += points[i].cast<double>();
-	c /= double(neighbours.size());
-	Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+	// One pass, relative to the first neighbour (so the sums stay small at
+	// 80 m range), in double precision.
+	const Eigen::Vector3d origin = points[neighbours[0]].cast<double>();
+	Eigen::Vector3d s = Eigen::Vector3d::Zero();
+	Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
 	for (uint32_t i : neighbours)
 	{
-		const Eigen::Vector3d d = points[i].cast<double>() - c;
-		cov += d * d.transpose();
+		const Eigen::Vector3d d = points[i].cast<double>() - origin;
+		s += d;
+		ss.noalias() += d * d.transpose();
 	}
-	cov /= double(neighbours.size());
+	const double n = double(neighbours.size());
+	const Eigen::Vector3d mean = s / n;
+	const Eigen::Vector3d c = origin + mean;
+	const Eigen::Matrix3d cov = ss / n - mean * mean.transpose();
 	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
 	if (eig.info() != Eigen::Success) return shape;
 	// Eigen sorts ascending; the frame wants lambda1 >= lambda2 >= lambda3.
@@ -31,7 +36,7 @@ LocalShape localShapeOf(
 		axes.col(k) = eig.eigenvectors().col(2 - k);
 		lambda[k] = std::max(0.0, eig.eigenvalues()[2 - k]);
 	}
-	for (int k = 0; k < 2; k++)
+	for (int k = 0; orient && k < 2; k++)
 	{
 		double m3 = 0;
 		for (uint32_t i : neighbours)

@@ -28,7 +28,9 @@ struct CloudView
 };
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudView>, CloudView, 3, size_t>;
 
-/** Indices of the points within `radius` of `q` (sorted by index). */
+/** Indices of the points within `radius` of `q`, sorted by index so that
+ * sums over a neighbourhood do not depend on the tree's layout (a rigidly
+ * moved scan then gives bit-for-bit the same neighbourhoods). */
 void radiusSearch(const KdTree& tree, const Eigen::Vector3f& q, float radius, std::vector<std::pair<size_t, float>>& hits,
 				  std::vector<uint32_t>& out)
 {
@@ -139,38 +141,57 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	tree.buildIndex();
 	const float radius = float(m_options.support_radius_m);
 
-	// The local shape of every point: neighbours need theirs too.
+	// The local shape of every point (neighbours need theirs too), on all
+	// cores; unoriented: only salient points need the sign rule.
 	std::vector<LocalShape> shapes(pts.size());
+#pragma omp parallel
+	{
+		std::vector<std::pair<size_t, float>> hits_t;
+		std::vector<uint32_t> nb_t;
+#pragma omp for schedule(dynamic, 256)
+		for (size_t i = 0; i < pts.size(); i++)
+		{
+			radiusSearch(tree, pts[i], radius, hits_t, nb_t);
+			shapes[i] = localShapeOf(pts, nb_t, size_t(m_options.min_neighbours), false);
+		}
+	}
 	std::vector<std::pair<size_t, float>> hits;
 	std::vector<uint32_t> nb;
-	for (size_t i = 0; i < pts.size(); i++)
-	{
-		radiusSearch(tree, pts[i], radius, hits, nb);
-		shapes[i] = localShapeOf(pts, nb, size_t(m_options.min_neighbours));
-	}
 
-	// Salient candidates, then non-maximum suppression (ties: lower index).
-	std::vector<uint32_t> kept;
-	for (size_t i = 0; i < pts.size(); i++)
+	// Salient candidates, then non-maximum suppression (ties: lower index),
+	// on all cores.
+	std::vector<uint8_t> is_max(pts.size(), 0);
+	const float nms_radius = float(m_options.nms_radius_m);
+#pragma omp parallel
 	{
-		if (!shapes[i].valid || shapes[i].saliency() < m_options.min_saliency) continue;
-		bool is_max = true;
-		if (m_options.nms_radius_m > 0)
+		std::vector<std::pair<size_t, float>> hits_t;
+		std::vector<uint32_t> nb_t;
+#pragma omp for schedule(dynamic, 256)
+		for (size_t i = 0; i < pts.size(); i++)
 		{
-			radiusSearch(tree, pts[i], float(m_options.nms_radius_m), hits, nb);
-			for (uint32_t j : nb)
+			if (!shapes[i].valid || shapes[i].saliency() < m_options.min_saliency) continue;
+			bool best = true;
+			if (nms_radius > 0)
 			{
-				if (j == i || !shapes[j].valid) continue;
-				const float sj = shapes[j].saliency(), si = shapes[i].saliency();
-				if (sj > si || (sj == si && j < i))
+				radiusSearch(tree, pts[i], nms_radius, hits_t, nb_t);
+				const float si = shapes[i].saliency();
+				for (uint32_t j : nb_t)
 				{
-					is_max = false;
-					break;
+					if (j == i || !shapes[j].valid) continue;
+					const float sj = shapes[j].saliency();
+					if (sj > si || (sj == si && j < i))
+					{
+						best = false;
+						break;
+					}
 				}
 			}
+			is_max[i] = best;
 		}
-		if (is_max) kept.push_back(uint32_t(i));
 	}
+	std::vector<uint32_t> kept;
+	for (size_t i = 0; i < pts.size(); i++)
+		if (is_max[i]) kept.push_back(uint32_t(i));
 	std::stable_sort(kept.begin(), kept.end(), [&](uint32_t a, uint32_t b) {
 		return shapes[a].saliency() > shapes[b].saliency();
 	});
@@ -183,10 +204,11 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	for (size_t k = 0; k < kept.size(); k++)
 	{
 		const uint32_t i = kept[k];
+		radiusSearch(tree, pts[i], radius, hits, nb);
+		shapes[i] = localShapeOf(pts, nb, size_t(m_options.min_neighbours), true);	// oriented
 		f.positions.push_back(pts[i]);
 		f.shapes.push_back(shapes[i]);
 		f.saliency.push_back(shapes[i].saliency());
-		radiusSearch(tree, pts[i], radius, hits, nb);
 		float total = 0;
 		for (uint32_t j : nb)
 		{

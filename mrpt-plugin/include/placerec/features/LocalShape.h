@@ -28,8 +28,12 @@ struct LocalShape
 };
 
 /** The local shape of the points `neighbours` (indices into `points`),
- * centred on their centroid; invalid with fewer than `min_neighbours`. */
+ * centred on their centroid; invalid with fewer than `min_neighbours`.
+ * `orient`: apply the sign rule (a second pass over the neighbours); without
+ * it the axes' signs are arbitrary, which is all the descriptor needs of a
+ * neighbour's shape. */
 LocalShape localShapeOf(
-	const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& neighbours, size_t min_neighbours);
+	const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& neighbours, size_t min_neighbours,
+	bool orient = true);
 
 }  // namespace placerec
