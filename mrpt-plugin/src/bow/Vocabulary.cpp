@@ -1,0 +1,245 @@
+/* Multi-sensor place recognition (placerec). */
+#include <placerec/bow/Vocabulary.h>
+#include <placerec/io/AtomicFile.h>
+#include <placerec/io/InputError.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace placerec
+{
+namespace
+{
+/** FNV-1a, 64 bit. */
+uint64_t fnv1a(const void* data, size_t n, uint64_t h = 1469598103934665603ull)
+{
+	const auto* p = static_cast<const unsigned char*>(data);
+	for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * 1099511628211ull;
+	return h;
+}
+
+std::string hex(uint64_t v)
+{
+	char buf[24];
+	std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
+	return buf;
+}
+
+/** Nearest centre of each row of `data` and its squared distance. */
+void nearest(const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
+			 std::vector<uint32_t>& word, std::vector<float>* dist2)
+{
+	const Eigen::Index n = data.rows();
+	word.resize(size_t(n));
+	if (dist2) dist2->resize(size_t(n));
+	constexpr Eigen::Index kBlock = 1024;
+#pragma omp parallel for schedule(dynamic)
+	for (Eigen::Index b = 0; b < n; b += kBlock)
+	{
+		const Eigen::Index rows = std::min(kBlock, n - b);
+		// -2 x.c + |c|^2 per row; |x|^2 does not change the argmin.
+		const Eigen::MatrixXf scores =
+			(-2.0f * (data.middleRows(b, rows) * centres.transpose())).rowwise() + centre_norms.transpose();
+		for (Eigen::Index r = 0; r < rows; r++)
+		{
+			Eigen::Index best;
+			const float s = scores.row(r).minCoeff(&best);
+			word[size_t(b + r)] = uint32_t(best);
+			if (dist2) (*dist2)[size_t(b + r)] = std::max(0.0f, s + data.row(b + r).squaredNorm());
+		}
+	}
+}
+}  // namespace
+
+Vocabulary::Vocabulary(DescriptorMatrix centres, std::string kind)
+	: m_centres(std::move(centres)), m_kind(std::move(kind))
+{
+	m_centre_norms = m_centres.rowwise().squaredNorm();
+	uint64_t h = fnv1a(m_kind.data(), m_kind.size());
+	h = fnv1a(m_centres.data(), size_t(m_centres.size()) * sizeof(float), h);
+	m_id = m_kind + ":" + hex(h);
+}
+
+std::vector<uint32_t> Vocabulary::quantise(const DescriptorMatrix& descriptors) const
+{
+	if (descriptors.rows() > 0 && descriptors.cols() != m_centres.cols())
+		throw std::invalid_argument(
+			"descriptors of length " + std::to_string(descriptors.cols()) + " for a vocabulary of length " +
+			std::to_string(m_centres.cols()));
+	std::vector<uint32_t> words;
+	nearest(descriptors, m_centres, m_centre_norms, words, nullptr);
+	return words;
+}
+
+WordIds Vocabulary::appearance(const DescriptorMatrix& descriptors) const
+{
+	WordIds z = quantise(descriptors);
+	normaliseAppearanceVector(z);
+	return z;
+}
+
+DescriptorMatrix kMeans(const DescriptorMatrix& data, uint32_t k, int max_iterations, double tolerance, uint64_t seed)
+{
+	const Eigen::Index n = data.rows(), d = data.cols();
+	if (k == 0) throw std::invalid_argument("k-means needs k > 0");
+	if (n < Eigen::Index(k))
+		throw std::invalid_argument(
+			"k-means of " + std::to_string(n) + " descriptors into " + std::to_string(k) + " words");
+	if (!data.allFinite()) throw std::invalid_argument("k-means training data holds non-finite descriptors");
+	std::mt19937_64 rng(seed);
+
+	// k-means++ seeding on a subsample.
+	std::vector<Eigen::Index> sample(static_cast<size_t>(n));
+	for (Eigen::Index i = 0; i < n; i++) sample[size_t(i)] = i;
+	std::shuffle(sample.begin(), sample.end(), rng);
+	sample.resize(std::min<size_t>(size_t(n), std::max<size_t>(20000, 2 * size_t(k))));
+	DescriptorMatrix centres(k, d);
+	std::vector<double> d2(sample.size(), std::numeric_limits<double>::infinity());
+	size_t chosen = std::uniform_int_distribution<size_t>(0, sample.size() - 1)(rng);
+	for (uint32_t c = 0; c < k; c++)
+	{
+		centres.row(c) = data.row(sample[chosen]);
+		double total = 0;
+		for (size_t i = 0; i < sample.size(); i++)
+		{
+			d2[i] = std::min(d2[i], double((data.row(sample[i]) - centres.row(c)).squaredNorm()));
+			total += d2[i];
+		}
+		if (c + 1 == k) break;
+		if (total <= 0)
+		{
+			chosen = std::uniform_int_distribution<size_t>(0, sample.size() - 1)(rng);
+			continue;
+		}
+		double pick = std::uniform_real_distribution<double>(0, total)(rng);
+		chosen = sample.size() - 1;
+		for (size_t i = 0; i < sample.size(); i++)
+			if ((pick -= d2[i]) <= 0)
+			{
+				chosen = i;
+				break;
+			}
+	}
+
+	// Lloyd iterations.
+	std::vector<uint32_t> word, previous;
+	std::vector<float> dist2;
+	for (int it = 0; it < max_iterations; it++)
+	{
+		const Eigen::VectorXf norms = centres.rowwise().squaredNorm();
+		nearest(data, centres, norms, word, &dist2);
+		size_t changed = previous.empty() ? size_t(n) : 0;
+		if (!previous.empty())
+			for (size_t i = 0; i < word.size(); i++) changed += word[i] != previous[i];
+		previous = word;
+
+		Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, d);
+		std::vector<size_t> counts(k, 0);
+		for (Eigen::Index i = 0; i < n; i++)
+		{
+			sums.row(word[size_t(i)]) += data.row(i).cast<double>();
+			counts[word[size_t(i)]]++;
+		}
+		for (uint32_t c = 0; c < k; c++)
+		{
+			if (counts[c] > 0)
+			{
+				centres.row(c) = (sums.row(c) / double(counts[c])).cast<float>();
+				continue;
+			}
+			// Empty cluster: the point farthest from its centre starts it.
+			const auto far = std::max_element(dist2.begin(), dist2.end()) - dist2.begin();
+			centres.row(c) = data.row(far);
+			dist2[size_t(far)] = 0;
+		}
+		if (double(changed) < tolerance * double(n)) break;
+	}
+	return centres;
+}
+
+namespace
+{
+constexpr char kMagic[8] = {'P', 'L', 'R', 'C', 'V', 'O', 'C', 'B'};
+constexpr uint32_t kVersion = 1;
+}  // namespace
+
+void saveVocabulary(const std::string& path, const Vocabulary& v)
+{
+	std::string payload;
+	auto put = [&](const void* p, size_t n) { payload.append(static_cast<const char*>(p), n); };
+	const uint64_t kind_len = v.kind().size();
+	put(&kind_len, 8);
+	put(v.kind().data(), v.kind().size());
+	const uint32_t k = v.size(), len = uint32_t(v.descriptorLength());
+	put(&k, 4);
+	put(&len, 4);
+	put(v.centres().data(), size_t(v.centres().size()) * sizeof(float));
+
+	AtomicOutputFile out(path);
+	{
+		std::ofstream f(out.temporaryPath(), std::ios::binary);
+		const uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
+		f.write(kMagic, 8);
+		f.write(reinterpret_cast<const char*>(&kVersion), 4);
+		f.write(reinterpret_cast<const char*>(&size), 8);
+		f.write(reinterpret_cast<const char*>(&sum), 8);
+		f.write(payload.data(), std::streamsize(payload.size()));
+		if (!f) throw std::runtime_error(path + ": write failed");
+	}
+	out.commit();
+}
+
+Vocabulary loadVocabulary(const std::string& path, const std::string& expected_kind, int expected_length)
+{
+	std::ifstream f(path, std::ios::binary);
+	if (!f) throw InputError(path, "cannot open the vocabulary file");
+	std::stringstream ss;
+	ss << f.rdbuf();
+	const std::string all = ss.str();
+	constexpr size_t kHeader = 28;
+	if (all.size() < kHeader || std::memcmp(all.data(), kMagic, 8) != 0)
+		throw InputError(path, "not a placerec vocabulary file");
+	uint32_t version;
+	uint64_t size, sum;
+	std::memcpy(&version, all.data() + 8, 4);
+	std::memcpy(&size, all.data() + 12, 8);
+	std::memcpy(&sum, all.data() + 20, 8);
+	if (version != kVersion)
+		throw InputError(path, "vocabulary format version " + std::to_string(version) + ", this build reads version " +
+								   std::to_string(kVersion));
+	if (all.size() - kHeader != size) throw InputError(path, "vocabulary file is truncated");
+	if (fnv1a(all.data() + kHeader, size) != sum) throw InputError(path, "vocabulary file is corrupt (checksum mismatch)");
+
+	size_t pos = kHeader;
+	auto get = [&](void* p, size_t n) {
+		if (all.size() - pos < n) throw InputError(path, "vocabulary file is truncated");
+		std::memcpy(p, all.data() + pos, n);
+		pos += n;
+	};
+	uint64_t kind_len;
+	get(&kind_len, 8);
+	if (kind_len > 256) throw InputError(path, "vocabulary file is corrupt (descriptor kind)");
+	std::string kind(kind_len, '\0');
+	get(kind.data(), kind_len);
+	uint32_t k, len;
+	get(&k, 4);
+	get(&len, 4);
+	if (uint64_t(k) * len * sizeof(float) != all.size() - pos)
+		throw InputError(path, "vocabulary file is truncated (centres)");
+	DescriptorMatrix centres(k, len);
+	get(centres.data(), size_t(k) * len * sizeof(float));
+	if (!expected_kind.empty() && kind != expected_kind)
+		throw InputError(path, "vocabulary of '" + kind + "' descriptors, expected '" + expected_kind + "'");
+	if (expected_length > 0 && int(len) != expected_length)
+		throw InputError(
+			path, "vocabulary trained for descriptor length " + std::to_string(len) + ", expected " +
+					  std::to_string(expected_length));
+	return Vocabulary(std::move(centres), kind);
+}
+
+}  // namespace placerec

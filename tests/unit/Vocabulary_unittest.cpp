@@ -1,0 +1,114 @@
+/* Multi-sensor place recognition (placerec). */
+#include <gtest/gtest.h>
+#include <placerec/bow/Vocabulary.h>
+#include <placerec/io/InputError.h>
+
+#include <random>
+
+#include "TestData.h"
+
+using namespace placerec;
+using namespace placerec::test;
+
+namespace
+{
+/** `clusters` planted centres in `dim` dimensions, `per` noisy points each. */
+DescriptorMatrix planted(int clusters, int dim, int per, float noise, uint64_t seed, DescriptorMatrix& truth)
+{
+	std::mt19937_64 rng(seed);
+	std::uniform_real_distribution<float> u(0.f, 10.f);
+	std::normal_distribution<float> g(0.f, noise);
+	truth.resize(clusters, dim);
+	for (int c = 0; c < clusters; c++)
+		for (int j = 0; j < dim; j++) truth(c, j) = u(rng);
+	DescriptorMatrix data(clusters * per, dim);
+	for (int c = 0; c < clusters; c++)
+		for (int p = 0; p < per; p++)
+			for (int j = 0; j < dim; j++) data(c * per + p, j) = truth(c, j) + g(rng);
+	return data;
+}
+
+uint32_t bruteNearest(const DescriptorMatrix& centres, const Eigen::RowVectorXf& x)
+{
+	Eigen::Index best;
+	(centres.rowwise() - x).rowwise().squaredNorm().minCoeff(&best);
+	return uint32_t(best);
+}
+}  // namespace
+
+TEST(KMeans, RecoversPlantedClusters)
+{
+	DescriptorMatrix truth;
+	const DescriptorMatrix data = planted(25, 16, 80, 0.1f, 1, truth);
+	const DescriptorMatrix centres = kMeans(data, 25, 50, 1e-4, 7);
+	ASSERT_EQ(centres.rows(), 25);
+	// Every planted centre has a learnt one within the noise (0.1 x sqrt(16)
+	// per point, averaged over 80 points), and vice versa.
+	for (int c = 0; c < 25; c++)
+	{
+		const Eigen::RowVectorXf t = truth.row(c);
+		EXPECT_LT((centres.rowwise() - t).rowwise().norm().minCoeff(), 0.1f) << "planted centre " << c;
+		const Eigen::RowVectorXf l = centres.row(c);
+		EXPECT_LT((truth.rowwise() - l).rowwise().norm().minCoeff(), 0.1f) << "learnt centre " << c;
+	}
+	EXPECT_EQ(kMeans(data, 25, 50, 1e-4, 7), centres) << "deterministic for a seed";
+}
+
+TEST(Vocabulary, QuantisationIsTheExactNearestWord)
+{
+	DescriptorMatrix truth;
+	const DescriptorMatrix data = planted(40, 64, 30, 1.0f, 2, truth);
+	const Vocabulary vocab(kMeans(data, 40, 20, 1e-3, 3), "vdlsd");
+	const auto words = vocab.quantise(data);
+	for (Eigen::Index i = 0; i < data.rows(); i++)
+		ASSERT_EQ(words[size_t(i)], bruteNearest(vocab.centres(), data.row(i))) << "descriptor " << i;
+	const WordIds z = vocab.appearance(data.topRows(100));
+	EXPECT_TRUE(std::is_sorted(z.begin(), z.end()));
+	EXPECT_LE(z.size(), 40u);
+	EXPECT_THROW(vocab.quantise(DescriptorMatrix::Zero(3, 32)), std::invalid_argument);
+	EXPECT_TRUE(vocab.quantise(DescriptorMatrix(0, 64)).empty());
+}
+
+TEST(Vocabulary, FileRoundTripIsExactAndKeepsTheId)
+{
+	DescriptorMatrix truth;
+	const Vocabulary v(kMeans(planted(10, 8, 20, 0.2f, 4, truth), 10, 20, 1e-3, 5), "sift");
+	TempDir dir;
+	saveVocabulary(dir.file("v.voc"), v);
+	const Vocabulary back = loadVocabulary(dir.file("v.voc"), "sift", 8);
+	EXPECT_EQ(back.centres(), v.centres());
+	EXPECT_EQ(back.id(), v.id());
+	EXPECT_EQ(v.id().rfind("sift:", 0), 0u);
+	EXPECT_NE(Vocabulary(v.centres() * 2.0f, "sift").id(), v.id());
+}
+
+TEST(Vocabulary, BadFilesAndDataAreErrors)
+{
+	DescriptorMatrix truth;
+	const DescriptorMatrix data = planted(10, 8, 20, 0.2f, 6, truth);
+	const Vocabulary v(kMeans(data, 10, 20, 1e-3, 5), "vdlsd");
+	TempDir dir;
+	saveVocabulary(dir.file("v.voc"), v);
+	const std::string bytes = readFile(dir.file("v.voc"));
+	auto expect = [&](const std::string& name, const std::string& content, const std::string& what,
+					  const std::string& kind = "vdlsd", int length = 8) {
+		writeFile(dir.file(name), content);
+		const std::string msg = inputErrorMessage([&] { loadVocabulary(dir.file(name), kind, length); });
+		EXPECT_NE(msg.find(dir.file(name)), std::string::npos) << msg;
+		EXPECT_NE(msg.find(what), std::string::npos) << msg;
+	};
+	expect("cut.voc", bytes.substr(0, bytes.size() - 9), "truncated");
+	std::string flipped = bytes;
+	flipped[bytes.size() - 3] ^= 1;
+	expect("flip.voc", flipped, "checksum");
+	std::string version = bytes;
+	version[8] = 2;
+	expect("ver.voc", version, "version 2");
+	expect("len.voc", bytes, "trained for descriptor length 8, expected 64", "vdlsd", 64);
+	expect("kind.voc", bytes, "expected 'sift'", "sift", 8);
+
+	EXPECT_THROW(kMeans(data.topRows(5), 10, 10, 1e-3, 1), std::invalid_argument);
+	DescriptorMatrix nan = data;
+	nan(3, 2) = std::numeric_limits<float>::quiet_NaN();
+	EXPECT_THROW(kMeans(nan, 10, 10, 1e-3, 1), std::invalid_argument);
+}
