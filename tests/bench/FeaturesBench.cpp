@@ -3,6 +3,7 @@
 // scan (121,618 points), including voxel thinning, neighbourhoods and every
 // local shape.
 #include <benchmark/benchmark.h>
+#include <placerec/bow/Vocabulary.h>
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/io/KittiFiles.h>
 
@@ -25,5 +26,26 @@ static void BM_VdLsdKittiScan(benchmark::State& state)
 	state.counters["salient_points"] = double(features);
 }
 BENCHMARK(BM_VdLsdKittiScan)->Unit(benchmark::kMillisecond);
+
+
+// Quantisation of a frame's 2,000 SIFT descriptors (128-D) against a
+// 10,000-word vocabulary: exact, by matrix products.
+static void BM_Quantise2000SiftTo10kWords(benchmark::State& state)
+{
+	const DescriptorMatrix words = DescriptorMatrix::Random(10000, 128);
+	const DescriptorMatrix frame = DescriptorMatrix::Random(2000, 128);
+	const Vocabulary vocab(words, "sift");
+	for (auto _ : state) benchmark::DoNotOptimize(vocab.quantise(frame));
+}
+BENCHMARK(BM_Quantise2000SiftTo10kWords)->Unit(benchmark::kMillisecond);
+
+// k-means: 100,000 VD-LSD-sized descriptors (64-D) into 1,000 words, ten
+// Lloyd iterations (the 1,000,000 x 10,000 case scales as N x k).
+static void BM_KMeans100kTo1kWords10Iterations(benchmark::State& state)
+{
+	const DescriptorMatrix data = DescriptorMatrix::Random(100000, 64);
+	for (auto _ : state) benchmark::DoNotOptimize(kMeans(data, 1000, 10, 0.0, 1));
+}
+BENCHMARK(BM_KMeans100kTo1kWords10Iterations)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

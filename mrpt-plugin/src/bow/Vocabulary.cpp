@@ -37,20 +37,34 @@ void nearest(const DescriptorMatrix& data, const DescriptorMatrix& centres, cons
 	const Eigen::Index n = data.rows();
 	word.resize(size_t(n));
 	if (dist2) dist2->resize(size_t(n));
-	constexpr Eigen::Index kBlock = 1024;
-#pragma omp parallel for schedule(dynamic)
-	for (Eigen::Index b = 0; b < n; b += kBlock)
+	// 128 descriptors a block: the score block (128 x k floats) stays in cache.
+	constexpr Eigen::Index kBlock = 128;
+#pragma omp parallel
 	{
-		const Eigen::Index rows = std::min(kBlock, n - b);
-		// -2 x.c + |c|^2 per row; |x|^2 does not change the argmin.
-		const Eigen::MatrixXf scores =
-			(-2.0f * (data.middleRows(b, rows) * centres.transpose())).rowwise() + centre_norms.transpose();
-		for (Eigen::Index r = 0; r < rows; r++)
+		DescriptorMatrix dots;	// row-major: each descriptor's scores are contiguous
+#pragma omp for schedule(dynamic)
+		for (Eigen::Index b = 0; b < n; b += kBlock)
 		{
-			Eigen::Index best;
-			const float s = scores.row(r).minCoeff(&best);
-			word[size_t(b + r)] = uint32_t(best);
-			if (dist2) (*dist2)[size_t(b + r)] = std::max(0.0f, s + data.row(b + r).squaredNorm());
+			const Eigen::Index rows = std::min(kBlock, n - b);
+			// x.c for the block by one matrix product (GEMM); then the
+			// argmin of |c|^2 - 2 x.c (|x|^2 does not change it).
+			dots.noalias() = data.middleRows(b, rows) * centres.transpose();
+			for (Eigen::Index r = 0; r < rows; r++)
+			{
+				Eigen::Index best = 0;
+				float s = std::numeric_limits<float>::infinity();
+				for (Eigen::Index c = 0; c < dots.cols(); c++)
+				{
+					const float v = centre_norms[c] - 2.0f * dots(r, c);
+					if (v < s)
+					{
+						s = v;
+						best = c;
+					}
+				}
+				word[size_t(b + r)] = uint32_t(best);
+				if (dist2) (*dist2)[size_t(b + r)] = std::max(0.0f, s + data.row(b + r).squaredNorm());
+			}
 		}
 	}
 }
