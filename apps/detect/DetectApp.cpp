@@ -6,6 +6,7 @@
 #include <mrpt/core/format.h>
 #include <mrpt/system/filesystem.h>
 #include <placerec/app/CommandLine.h>
+#include <placerec/bow/LidarWords.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
@@ -30,13 +31,15 @@ namespace
 const char* kUsage =
 	"usage: placerec-detect [--rawlog FILE] [--config FILE.ini] [--out DIR]\n"
 	"                       [--ground-truth GT.txt] [--fabmap-video M.fabmap] [--fabmap-lidar M.fabmap]\n"
-	"                       [--quiet]\n"
+	"                       [--vocabulary-lidar lidar.voc] [--quiet]\n"
 	"  --rawlog        drive to process (default: the bundled sample drive)\n"
 	"  --config        INI configuration (default: share/placerec/config-ini/placerec.ini)\n"
 	"  --out           run folder to write (default: placerec-run)\n"
 	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt if present)\n"
 	"  --fabmap-video, --fabmap-lidar  FAB-MAP model of a stream (placerec-train fabmap): runs\n"
-	"                  FAB-MAP over the rawlog's appearance records, writes candidates.csv\n";
+	"                  FAB-MAP over the rawlog's appearance records, writes candidates.csv\n"
+	"  --vocabulary-lidar  the lidar vocabulary (placerec-train vocabulary): the lidar stream's\n"
+	"                  appearance is computed from the scans (VD-LSD words), not read\n";
 
 std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.3f")
 {
@@ -47,7 +50,8 @@ std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.
 bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& out)
 {
 	const CommandLine cl(
-		args, {"rawlog", "config", "out", "ground-truth", "fabmap-video", "fabmap-lidar"}, {"help", "quiet"});
+		args, {"rawlog", "config", "out", "ground-truth", "fabmap-video", "fabmap-lidar", "vocabulary-lidar"},
+		{"help", "quiet"});
 	if (cl.has("help"))
 	{
 		out << kUsage;
@@ -62,6 +66,9 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_ground_truth = cl.get("ground-truth");
 	m_fabmap_video = cl.get("fabmap-video");
 	m_fabmap_lidar = cl.get("fabmap-lidar");
+	m_vocabulary_lidar = cl.get("vocabulary-lidar");
+	if (!m_vocabulary_lidar.empty() && m_fabmap_lidar.empty())
+		throw UsageError("--vocabulary-lidar needs --fabmap-lidar (the lidar FAB-MAP model)");
 	if (m_ground_truth.empty())
 	{
 		const std::string beside = rawlogStem(m_rawlog) + "_ground_truth.txt";
@@ -74,6 +81,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_options.stereo.load(*cfg);
 	m_options.gps.load(*cfg);
 	m_fabmap_options.load(*cfg);
+	m_vdlsd.load(*cfg);
 	return true;
 }
 
@@ -86,7 +94,16 @@ int DetectApp::run(std::ostream& out)
 	std::vector<FabMapStage::Stream> fabmap_streams;
 	for (const auto& [name, path] : {std::pair{"video", m_fabmap_video}, std::pair{"lidar", m_fabmap_lidar}})
 		if (!path.empty())
-			fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(path))});
+			fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(path)), {}, {}});
+	std::optional<LidarWords> lidar_words;
+	if (!m_vocabulary_lidar.empty())
+	{
+		lidar_words.emplace(
+			m_vdlsd, loadVocabulary(m_vocabulary_lidar, "vdlsd", int(VdLsdExtractor(m_vdlsd).descriptorLength())));
+		auto& lidar = fabmap_streams.back();
+		lidar.computed.emplace();
+		lidar.computed_vocabulary_id = lidar_words->vocabulary().id();
+	}
 
 	fs::create_directories(m_out_dir);
 	const std::string frames_path = m_out_dir + "/frames.csv";
@@ -117,6 +134,8 @@ int DetectApp::run(std::ostream& out)
 			}
 			if (f.stereo)
 				r.image = mrpt::format("%dx%d", f.stereo->left.cols, f.stereo->left.rows);
+			if (lidar_words && f.lidar)
+				fabmap_streams.back().computed->push_back({f.index, f.timestamp_s, lidar_words->appearance(*f.lidar)});
 			rows.push_back(r);
 		},
 		[&](double fraction) {

@@ -4,6 +4,7 @@
 #include <placerec/fabmap/FabMap.h>
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,9 @@ struct FabMapStreamSummary
 };
 
 /** placerec-detect's FAB-MAP stage: runs one FabMap per stream over the
- * drive's appearance vectors (CObservationAppearance records of the
- * rawlog, each assigned to the frame nearest in time) and writes every
+ * drive's appearance vectors (computed from the frames, or the
+ * CObservationAppearance records of the rawlog, each assigned to the frame
+ * nearest in time) and writes every
  * query's candidates, so that later stages and precision-recall curves can
  * use all of them, not only those above the threshold.
  *
@@ -32,10 +34,22 @@ struct FabMapStreamSummary
 class FabMapStage
 {
    public:
+	/** A frame's appearance computed from its raw data (the lidar stream's
+	 * VD-LSD words), used instead of the rawlog's records for its stream. */
+	struct FrameAppearance
+	{
+		size_t frame;
+		double timestamp_s;
+		WordIds words;
+	};
+
 	struct Stream
 	{
 		std::string name;  ///< "video" or "lidar"
 		std::shared_ptr<const FabMapModel> model;
+		/** Set: the stream's appearance comes from these, of this vocabulary. */
+		std::optional<std::vector<FrameAppearance>> computed;
+		std::string computed_vocabulary_id;
 	};
 
 	FabMapStage(std::vector<Stream> streams, FabMapOptions options, double max_time_difference_s);

@@ -3,6 +3,7 @@
 
 #include <mrpt/core/format.h>
 #include <placerec/app/CommandLine.h>
+#include <placerec/bow/LidarWords.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
@@ -19,11 +20,16 @@ namespace placerec
 namespace
 {
 const char* kUsage =
-	"usage: placerec-train fabmap --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...]\n"
-	"                      --stream video|lidar --out MODEL.fabmap [--config FILE.ini] [--quiet]\n"
-	"  --config  INI configuration, section [fabmap_training] (default: the shipped placerec.ini)\n"
-	"  Learns the stream's Chow-Liu tree and new-place samples from the\n"
-	"  CObservationAppearance records of the training rawlogs.\n";
+	"usage: placerec-train vocabulary --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...]\n"
+	"                      --stream lidar --out lidar.voc [--config FILE.ini] [--quiet]\n"
+	"       placerec-train fabmap --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...]\n"
+	"                      --stream video|lidar --out MODEL.fabmap [--vocabulary lidar.voc]\n"
+	"                      [--config FILE.ini] [--quiet]\n"
+	"  vocabulary: k-means of the scans' VD-LSD descriptors ([vdlsd], [vocabulary_training]).\n"
+	"  fabmap: Chow-Liu tree and new-place samples ([fabmap_training]) from appearance\n"
+	"          vectors: the scans quantised with --vocabulary, else the rawlogs'\n"
+	"          CObservationAppearance records.\n"
+	"  --config  INI configuration (default: the shipped placerec.ini)\n";
 }  // namespace
 
 bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& out)
@@ -33,7 +39,9 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 		out << kUsage;
 		return false;
 	}
-	if (args[0] != "fabmap") throw UsageError("unknown training stage '" + args[0] + "' (fabmap)");
+	m_stage = args[0];
+	if (m_stage != "fabmap" && m_stage != "vocabulary")
+		throw UsageError("unknown training stage '" + m_stage + "' (vocabulary, fabmap)");
 	std::vector<std::string> rest(args.begin() + 1, args.end());
 	// --rawlog may repeat: collect every occurrence before parsing the rest.
 	std::vector<std::string> others;
@@ -47,19 +55,96 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 		else
 			others.push_back(rest[i]);
 	}
-	const CommandLine cl(others, {"stream", "out", "config"}, {"quiet"});
+	const CommandLine cl(others, {"stream", "out", "config", "vocabulary"}, {"quiet"});
 	if (m_rawlogs.empty()) throw UsageError("missing required option --rawlog");
 	m_stream = cl.required("stream");
 	if (m_stream != "video" && m_stream != "lidar") throw UsageError("--stream must be video or lidar");
 	m_out = cl.required("out");
 	m_quiet = cl.has("quiet");
+	m_vocabulary = cl.get("vocabulary");
+	if (m_stream == "video" && (m_stage == "vocabulary" || !m_vocabulary.empty()))
+		throw UsageError("video vocabularies need SIFT features, which are not built yet; use --stream lidar");
+	if (m_stage == "vocabulary" && !m_vocabulary.empty()) throw UsageError("--vocabulary is for the fabmap stage");
 	m_config = cl.get("config", defaultConfigPath());
-	m_options.load(*openAppConfig(m_config));
+	const auto cfg = openAppConfig(m_config);
+	m_options.load(*cfg);
+	m_vocabulary_options.load(*cfg);
+	m_vdlsd.load(*cfg);
+	m_reading.grouping.load(*cfg);
+	m_reading.lidar.load(*cfg);
+	m_reading.stereo.load(*cfg);
+	m_reading.gps.load(*cfg);
 	return true;
 }
 
-int TrainApp::run(std::ostream& out)
+int TrainApp::run(std::ostream& out) { return m_stage == "vocabulary" ? runVocabulary(out) : runFabMap(out); }
+
+void TrainApp::forEachTrainingScan(size_t every, const std::function<void(const LidarCloud&)>& f) const
 {
+	size_t seen = 0;
+	for (const auto& path : m_rawlogs)
+	{
+		ProgressBar progress("placerec-train: scans of " + path);
+		DriveReader(path, m_reading)
+			.read(
+				[&](SensorFrame& frame) {
+					if (frame.lidar && seen++ % every == 0) f(*frame.lidar);
+				},
+				[&](double fraction) {
+					if (!m_quiet) progress.update(fraction);
+				});
+		if (!m_quiet) progress.finish();
+	}
+}
+
+int TrainApp::runVocabulary(std::ostream& out)
+{
+	const VdLsdExtractor extractor(m_vdlsd);
+	std::vector<DescriptorMatrix> per_scan;
+	size_t rows = 0, scans = 0;
+	forEachTrainingScan(size_t(m_vocabulary_options.subsample_every), [&](const LidarCloud& cloud) {
+		per_scan.push_back(extractor.extract(cloud.points_sensor).descriptors);
+		rows += size_t(per_scan.back().rows());
+		scans++;
+	});
+	if (rows == 0) throw InputError(m_rawlogs.front(), "no lidar scans with salient points to train a vocabulary on");
+	// Evenly spaced descriptors, at most max_descriptors of them.
+	const size_t keep = std::min(rows, size_t(m_vocabulary_options.max_descriptors));
+	DescriptorMatrix data(Eigen::Index(keep), Eigen::Index(extractor.descriptorLength()));
+	size_t r = 0, k = 0;
+	for (const auto& m : per_scan)
+		for (Eigen::Index i = 0; i < m.rows(); i++, r++)
+			if (k < keep && r * keep / rows == k) data.row(Eigen::Index(k++)) = m.row(i);
+	data.conservativeResize(Eigen::Index(k), data.cols());
+	const uint32_t words = uint32_t(std::min<size_t>(size_t(m_vocabulary_options.words), k));
+	const auto t0 = std::chrono::steady_clock::now();
+	const Vocabulary vocab(
+		kMeans(data, words, m_vocabulary_options.max_iterations, m_vocabulary_options.tolerance,
+			   uint64_t(m_vocabulary_options.seed)),
+		"vdlsd");
+	const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+	saveVocabulary(m_out, vocab);
+	out << mrpt::format(
+		"placerec-train: lidar vocabulary of %u words from %zu descriptors of %zu scans; k-means in %.2f s\n",
+		vocab.size(), k, scans, seconds)
+		<< "  wrote " << m_out << " (" << vocab.id() << ")\n";
+	return 0;
+}
+
+int TrainApp::runFabMap(std::ostream& out)
+{
+	if (!m_vocabulary.empty())
+	{
+		const LidarWords words(
+			m_vdlsd, loadVocabulary(m_vocabulary, "vdlsd", int(VdLsdExtractor(m_vdlsd).descriptorLength())));
+		std::vector<WordIds> training;
+		forEachTrainingScan(size_t(m_options.subsample_every), [&](const LidarCloud& cloud) {
+			training.push_back(words.appearance(cloud));
+		});
+		if (training.empty()) throw InputError(m_rawlogs.front(), "no lidar scans to train on");
+		return writeModel(out, training, training.size(), words.vocabulary().size(), words.vocabulary().id());
+	}
+
 	std::vector<WordIds> training;
 	std::string vocabulary_id;
 	uint32_t vocabulary_size = 0;
@@ -100,7 +185,13 @@ int TrainApp::run(std::ostream& out)
 	}
 	if (training.empty())
 		throw InputError(m_rawlogs.front(), "no '" + m_stream + "' appearance records (CObservationAppearance) to train on");
+	return writeModel(out, training, seen, vocabulary_size, vocabulary_id);
+}
 
+int TrainApp::writeModel(
+	std::ostream& out, const std::vector<WordIds>& training, size_t seen, uint32_t vocabulary_size,
+	const std::string& vocabulary_id) const
+{
 	const auto t0 = std::chrono::steady_clock::now();
 	const FabMapModel model = learnFabMapModel(
 		training, vocabulary_size, m_options.laplace_alpha, size_t(m_options.new_place_samples), vocabulary_id);

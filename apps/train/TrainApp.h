@@ -1,7 +1,11 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/bow/VocabularyTrainingOptions.h>
+#include <placerec/fabmap/AppearanceVector.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/features/VdLsdOptions.h>
+#include <placerec/io/DriveReader.h>
 
 #include <iosfwd>
 #include <string>
@@ -9,13 +13,16 @@
 
 namespace placerec
 {
-/** placerec-train fabmap: learns one stream's FAB-MAP model (Chow-Liu tree
- * and new-place samples) from the appearance vectors that training rawlogs
- * carry as CObservationAppearance records, and writes the model file.
- *
- * The records' vocabulary (id and size) must be the same throughout; a
- * record with a word outside its vocabulary, no record of the stream, or a
- * mixed vocabulary is an InputError naming the rawlog. */
+/** placerec-train, the offline stages, in order:
+ * - `vocabulary --stream lidar`: VD-LSD descriptors of the training
+ *   rawlogs' lidar scans, clustered by k-means into the stream's vocabulary
+ *   file. (The video stream's vocabulary needs SIFT, not built yet.)
+ * - `fabmap`: the stream's FAB-MAP model (Chow-Liu tree and new-place
+ *   samples) from appearance vectors: computed from the scans with
+ *   `--vocabulary`, or taken from the rawlogs' CObservationAppearance
+ *   records without it.
+ * Bad input (no training data, a record of another vocabulary or with a
+ * word outside it) is an InputError naming the rawlog. */
 class TrainApp
 {
    public:
@@ -24,9 +31,21 @@ class TrainApp
 	int run(std::ostream& out);
 
    private:
+	int runVocabulary(std::ostream& out);
+	int runFabMap(std::ostream& out);
+	int writeModel(
+		std::ostream& out, const std::vector<WordIds>& training, size_t seen, uint32_t vocabulary_size,
+		const std::string& vocabulary_id) const;
+	/** Every lidar frame of the training rawlogs, every `every`-th kept. */
+	void forEachTrainingScan(size_t every, const std::function<void(const LidarCloud&)>& f) const;
+
+	std::string m_stage;
 	std::vector<std::string> m_rawlogs;
-	std::string m_stream, m_out, m_config;
+	std::string m_stream, m_out, m_config, m_vocabulary;
 	bool m_quiet = false;
+	DriveReaderOptions m_reading;
+	VdLsdOptions m_vdlsd;
+	VocabularyTrainingOptions m_vocabulary_options;
 	FabMapTrainingOptions m_options;
 };
 

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 #include <placerec/fabmap/FabMap.h>
+
+#include <algorithm>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/RawlogWriter.h>
 #include <placerec/obs/CObservationAppearance.h>
@@ -209,4 +211,60 @@ TEST(DetectWithFabMap, WritesEveryCandidateAndFindsTheRevisits)
 		1);
 	EXPECT_NE(out.find("but the FAB-MAP model is for 'vocab-A'"), std::string::npos) << out;
 	EXPECT_EQ(readFile(dir.file("run/candidates.csv")), before);
+}
+
+// The lidar stream from raw scans: VD-LSD words of a trained vocabulary,
+// a FAB-MAP model trained on them, and placerec-detect running both. Four
+// scans cannot say how well places are recognised (their own frames are
+// the new-place samples); this checks the stages fit together.
+TEST(LidarStream, VocabularyFabMapAndDetectFromRawScans)
+{
+	TempDir dir;
+	const std::string sample = PLACEREC_SAMPLE_RAWLOG;
+	writeFile(dir.file("t.ini"), "[vocabulary_training]\nwords = 40\n[fabmap]\nexclude_recent_places = 0\n");
+	const std::string cfg = " --config " + dir.file("t.ini") + " --quiet";
+	std::string out;
+	ASSERT_EQ(train("vocabulary --rawlog " + sample + " --stream lidar --out " + dir.file("l.voc") + cfg, out), 0) << out;
+	EXPECT_NE(out.find("lidar vocabulary of 40 words"), std::string::npos) << out;
+	ASSERT_EQ(
+		train("fabmap --rawlog " + sample + " --stream lidar --vocabulary " + dir.file("l.voc") + " --out " +
+				  dir.file("l.fabmap") + cfg,
+			  out),
+		0)
+		<< out;
+	const FabMapModel model = loadFabMapModel(dir.file("l.fabmap"));
+	EXPECT_EQ(model.vocabularySize(), 40u);
+	EXPECT_EQ(model.vocabulary_id.rfind("vdlsd:", 0), 0u);
+
+	ASSERT_EQ(
+		runCommand(
+			binPath("placerec-detect") + " --rawlog " + sample + " --vocabulary-lidar " + dir.file("l.voc") +
+				" --fabmap-lidar " + dir.file("l.fabmap") + " --out " + dir.file("run") + cfg,
+			out),
+		0)
+		<< out;
+	EXPECT_NE(out.find("FAB-MAP lidar      4 queries, 4 places"), std::string::npos) << out;
+	const std::string csv = readFile(dir.file("run/candidates.csv"));
+	for (int frame = 0; frame < 4; frame++)
+		EXPECT_NE(csv.find("\nlidar," + std::to_string(frame) + ","), std::string::npos) << csv;
+	// Frame 3 (KITTI 199) has the three earlier frames as candidates.
+	EXPECT_NE(csv.find("\nlidar,3,20.630960,added,3,"), std::string::npos) << csv;
+	EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1 + 1 + 2 + 3) << csv;
+
+	// A vocabulary other than the model's is refused.
+	writeFile(dir.file("u.ini"), "[vocabulary_training]\nwords = 30\n");
+	ASSERT_EQ(train("vocabulary --rawlog " + sample + " --stream lidar --out " + dir.file("m.voc") + " --config " +
+						dir.file("u.ini") + " --quiet",
+					out),
+			  0);
+	EXPECT_EQ(
+		runCommand(
+			binPath("placerec-detect") + " --rawlog " + sample + " --vocabulary-lidar " + dir.file("m.voc") +
+				" --fabmap-lidar " + dir.file("l.fabmap") + " --out " + dir.file("run2") + cfg,
+			out),
+		1);
+	EXPECT_NE(out.find("but the FAB-MAP model is for 'vdlsd:"), std::string::npos) << out;
+
+	EXPECT_EQ(train("vocabulary --rawlog " + sample + " --stream video --out x.voc", out), 2);
+	EXPECT_NE(out.find("need SIFT features"), std::string::npos) << out;
 }

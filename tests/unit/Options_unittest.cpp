@@ -3,6 +3,7 @@
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/core/format.h>
+#include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/config/AppConfig.h>
 #include <placerec/config/FrameGroupingOptions.h>
 #include <placerec/config/GpsOptions.h>
@@ -77,7 +78,7 @@ class OptionsRoundTrip : public ::testing::Test
 };
 using AllOptions =
 	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions,
-					 FabMapTrainingOptions, VdLsdOptions>;
+					 FabMapTrainingOptions, VdLsdOptions, VocabularyTrainingOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
@@ -196,6 +197,7 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	FabMapOptions f;
 	FabMapTrainingOptions t;
 	VdLsdOptions v;
+	VocabularyTrainingOptions w;
 	g.load(*cfg);
 	l.load(*cfg);
 	s.load(*cfg);
@@ -203,7 +205,9 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	f.load(*cfg);
 	t.load(*cfg);
 	v.load(*cfg);
+	w.load(*cfg);
 	EXPECT_EQ(valuesOf(v), valuesOf(VdLsdOptions{}));
+	EXPECT_EQ(valuesOf(w), valuesOf(VocabularyTrainingOptions{}));
 	EXPECT_EQ(valuesOf(g), valuesOf(FrameGroupingOptions{}));
 	EXPECT_EQ(valuesOf(l), valuesOf(LidarReadingOptions{}));
 	EXPECT_EQ(valuesOf(s), valuesOf(StereoReadingOptions{}));
@@ -223,7 +227,8 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 			 {"gps", p.validKeys()},
 			 {"fabmap", f.validKeys()},
 			 {"fabmap_training", t.validKeys()},
-			 {"vdlsd", v.validKeys()}})
+			 {"vdlsd", v.validKeys()},
+			 {"vocabulary_training", w.validKeys()}})
 	{
 		std::vector<std::string> present;
 		cfg->getAllKeys(section, present);

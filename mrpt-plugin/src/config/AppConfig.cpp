@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/system/filesystem.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/config/FrameGroupingOptions.h>
 #include <placerec/config/GpsOptions.h>
 #include <placerec/config/LidarReadingOptions.h>
@@ -19,7 +20,7 @@ const std::vector<std::string>& projectConfigSections()
 	static const std::vector<std::string> sections = {
 		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
 		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
-		VdLsdOptions::kSection};
+		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection};
 	return sections;
 }
 
