@@ -22,6 +22,7 @@ set(PLACEREC_SOURCES
   src/features/LocalShape.cpp
   src/features/VdLsdExtractor.cpp
   src/io/AtomicFile.cpp
+  src/io/ChecksummedFile.cpp
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp
   src/io/KittiFiles.cpp

@@ -1,6 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <placerec/bow/Vocabulary.h>
-#include <placerec/io/AtomicFile.h>
+#include <placerec/io/ChecksummedFile.h>
 #include <placerec/io/InputError.h>
 
 #include <algorithm>
@@ -15,14 +15,6 @@ namespace placerec
 {
 namespace
 {
-/** FNV-1a, 64 bit. */
-uint64_t fnv1a(const void* data, size_t n, uint64_t h = 1469598103934665603ull)
-{
-	const auto* p = static_cast<const unsigned char*>(data);
-	for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * 1099511628211ull;
-	return h;
-}
-
 std::string hex(uint64_t v)
 {
 	char buf[24];
@@ -74,8 +66,8 @@ Vocabulary::Vocabulary(DescriptorMatrix centres, std::string kind)
 	: m_centres(std::move(centres)), m_kind(std::move(kind))
 {
 	m_centre_norms = m_centres.rowwise().squaredNorm();
-	uint64_t h = fnv1a(m_kind.data(), m_kind.size());
-	h = fnv1a(m_centres.data(), size_t(m_centres.size()) * sizeof(float), h);
+	uint64_t h = fnv1a64(m_kind.data(), m_kind.size());
+	h = fnv1a64(m_centres.data(), size_t(m_centres.size()) * sizeof(float), h);
 	m_id = m_kind + ":" + hex(h);
 }
 
@@ -194,42 +186,13 @@ void saveVocabulary(const std::string& path, const Vocabulary& v)
 	put(&len, 4);
 	put(v.centres().data(), size_t(v.centres().size()) * sizeof(float));
 
-	AtomicOutputFile out(path);
-	{
-		std::ofstream f(out.temporaryPath(), std::ios::binary);
-		const uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
-		f.write(kMagic, 8);
-		f.write(reinterpret_cast<const char*>(&kVersion), 4);
-		f.write(reinterpret_cast<const char*>(&size), 8);
-		f.write(reinterpret_cast<const char*>(&sum), 8);
-		f.write(payload.data(), std::streamsize(payload.size()));
-		if (!f) throw std::runtime_error(path + ": write failed");
-	}
-	out.commit();
+	writeChecksummedFile(path, kMagic, kVersion, payload);
 }
 
 Vocabulary loadVocabulary(const std::string& path, const std::string& expected_kind, int expected_length)
 {
-	std::ifstream f(path, std::ios::binary);
-	if (!f) throw InputError(path, "cannot open the vocabulary file");
-	std::stringstream ss;
-	ss << f.rdbuf();
-	const std::string all = ss.str();
-	constexpr size_t kHeader = 28;
-	if (all.size() < kHeader || std::memcmp(all.data(), kMagic, 8) != 0)
-		throw InputError(path, "not a placerec vocabulary file");
-	uint32_t version;
-	uint64_t size, sum;
-	std::memcpy(&version, all.data() + 8, 4);
-	std::memcpy(&size, all.data() + 12, 8);
-	std::memcpy(&sum, all.data() + 20, 8);
-	if (version != kVersion)
-		throw InputError(path, "vocabulary format version " + std::to_string(version) + ", this build reads version " +
-								   std::to_string(kVersion));
-	if (all.size() - kHeader != size) throw InputError(path, "vocabulary file is truncated");
-	if (fnv1a(all.data() + kHeader, size) != sum) throw InputError(path, "vocabulary file is corrupt (checksum mismatch)");
-
-	size_t pos = kHeader;
+	const std::string all = readChecksummedFile(path, kMagic, kVersion, "vocabulary");
+	size_t pos = 0;
 	auto get = [&](void* p, size_t n) {
 		if (all.size() - pos < n) throw InputError(path, "vocabulary file is truncated");
 		std::memcpy(p, all.data() + pos, n);

@@ -1,6 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <placerec/fabmap/FabMapModel.h>
-#include <placerec/io/AtomicFile.h>
+#include <placerec/io/ChecksummedFile.h>
 #include <placerec/io/InputError.h>
 
 #include <cstring>
@@ -42,14 +42,6 @@ namespace
 {
 constexpr char kMagic[8] = {'P', 'L', 'R', 'C', 'F', 'A', 'B', 'M'};
 constexpr uint32_t kVersion = 1;
-
-/** FNV-1a, 64 bit: detects corruption, not tampering. */
-uint64_t checksum(const std::string& bytes)
-{
-	uint64_t h = 1469598103934665603ull;
-	for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-	return h;
-}
 
 class Writer
 {
@@ -122,43 +114,12 @@ void saveFabMapModel(const std::string& path, const FabMapModel& model)
 	w.pod<uint64_t>(model.new_place_samples.size());
 	for (const auto& s : model.new_place_samples) w.array(s);
 
-	AtomicOutputFile out(path);
-	{
-		std::ofstream f(out.temporaryPath(), std::ios::binary);
-		f.write(kMagic, sizeof(kMagic));
-		f.write(reinterpret_cast<const char*>(&kVersion), sizeof(kVersion));
-		const uint64_t sum = checksum(w.bytes()), size = w.bytes().size();
-		f.write(reinterpret_cast<const char*>(&size), sizeof(size));
-		f.write(reinterpret_cast<const char*>(&sum), sizeof(sum));
-		f.write(w.bytes().data(), std::streamsize(w.bytes().size()));
-		if (!f) throw std::runtime_error(path + ": write failed");
-	}
-	out.commit();
+	writeChecksummedFile(path, kMagic, kVersion, w.bytes());
 }
 
 FabMapModel loadFabMapModel(const std::string& path)
 {
-	std::ifstream f(path, std::ios::binary);
-	if (!f) throw InputError(path, "cannot open the FAB-MAP model file");
-	std::stringstream ss;
-	ss << f.rdbuf();
-	const std::string all = ss.str();
-	constexpr size_t kHeader = sizeof(kMagic) + sizeof(uint32_t) + 2 * sizeof(uint64_t);
-	if (all.size() < kHeader || std::memcmp(all.data(), kMagic, sizeof(kMagic)) != 0)
-		throw InputError(path, "not a placerec FAB-MAP model file");
-	uint32_t version;
-	uint64_t size, sum;
-	std::memcpy(&version, all.data() + 8, 4);
-	std::memcpy(&size, all.data() + 12, 8);
-	std::memcpy(&sum, all.data() + 20, 8);
-	if (version != kVersion)
-		throw InputError(
-			path, "FAB-MAP model format version " + std::to_string(version) + ", this build reads version " +
-					  std::to_string(kVersion));
-	const std::string payload = all.substr(kHeader);
-	if (payload.size() != size) throw InputError(path, "FAB-MAP model file is truncated");
-	if (checksum(payload) != sum) throw InputError(path, "FAB-MAP model file is corrupt (checksum mismatch)");
-
+	const std::string payload = readChecksummedFile(path, kMagic, kVersion, "FAB-MAP model");
 	Reader r(payload, path);
 	FabMapModel m;
 	const auto id = r.array<char>();
