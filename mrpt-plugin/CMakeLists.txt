@@ -20,6 +20,8 @@ set(PLACEREC_SOURCES
   src/fabmap/FabMapTerms.cpp
   src/fabmap/InvertedIndexFabMap2.cpp
   src/features/LocalShape.cpp
+  src/features/SiftExtractor.cpp
+  src/features/StereoMatcher.cpp
   src/features/VdLsdExtractor.cpp
   src/io/AtomicFile.cpp
   src/io/ChecksummedFile.cpp
@@ -45,7 +47,7 @@ target_include_directories(placerec PUBLIC
 target_link_libraries(placerec
   PUBLIC mrpt::obs mrpt::maps mrpt::topography Eigen3::Eigen
          opencv_core
-  PRIVATE mrpt::vision opencv_imgproc opencv_imgcodecs opencv_calib3d)
+  PRIVATE mrpt::vision opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_features2d)
 
 # OpenMP spreads feature extraction over the cores.
 find_package(OpenMP REQUIRED)

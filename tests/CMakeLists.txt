@@ -33,6 +33,7 @@ add_executable(placerec_unittests
   unit/ObservationAppearance_unittest.cpp
   unit/Options_unittest.cpp
   unit/RawlogReader_unittest.cpp
+  unit/SiftStereo_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
   unit/TumFile_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
@@ -77,7 +78,7 @@ if(PLACEREC_BUILD_BENCHMARKS)
   add_executable(placerec_bench_features bench/FeaturesBench.cpp TestData.cpp)
   target_include_directories(placerec_bench_features PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(placerec_bench_features PRIVATE ${PLACEREC_TEST_DEFINITIONS})
-  target_link_libraries(placerec_bench_features PRIVATE placerec benchmark::benchmark)
+  target_link_libraries(placerec_bench_features PRIVATE placerec benchmark::benchmark opencv_imgcodecs opencv_imgproc)
   add_executable(placerec_bench_fabmap bench/FabMapBench.cpp)
   target_include_directories(placerec_bench_fabmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(placerec_bench_fabmap PRIVATE placerec benchmark::benchmark)

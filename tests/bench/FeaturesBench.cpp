@@ -4,8 +4,13 @@
 // local shape.
 #include <benchmark/benchmark.h>
 #include <placerec/bow/Vocabulary.h>
+#include <placerec/features/SiftExtractor.h>
+#include <placerec/features/StereoMatcher.h>
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/io/KittiFiles.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "TestData.h"
 
@@ -47,5 +52,48 @@ static void BM_KMeans100kTo1kWords10Iterations(benchmark::State& state)
 	for (auto _ : state) benchmark::DoNotOptimize(kMeans(data, 1000, 10, 0.0, 1));
 }
 BENCHMARK(BM_KMeans100kTo1kWords10Iterations)->Unit(benchmark::kSecond)->Iterations(1);
+
+namespace
+{
+/** A KITTI-size (1241 x 376) grey image cut from a real photograph, and a
+ * right image with a 20 px disparity. */
+std::pair<cv::Mat, cv::Mat> kittiSizePair()
+{
+	cv::Mat img = cv::imread(test::mrptDataset("stereo-calib/0_left.jpg"), cv::IMREAD_GRAYSCALE), big;
+	cv::resize(img, big, cv::Size(1241, 931));
+	const cv::Mat left = big(cv::Rect(0, 280, 1241, 376)).clone();
+	cv::Mat right;
+	const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -20.0, 0, 1, 0);
+	cv::warpAffine(left, right, shift, left.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+	return {left, right};
+}
+}  // namespace
+
+static void BM_SiftKittiImage(benchmark::State& state)
+{
+	const auto [left, right] = kittiSizePair();
+	const SiftExtractor x{SiftOptions{}};
+	size_t n = 0;
+	for (auto _ : state) n = x.extract(left).size();
+	state.counters["features"] = double(n);
+}
+BENCHMARK(BM_SiftKittiImage)->Unit(benchmark::kMillisecond);
+
+static void BM_StereoCorrespondenceKitti(benchmark::State& state)
+{
+	const auto [left, right] = kittiSizePair();
+	const SiftOptions o;
+	const SiftExtractor x(o);
+	const auto lf = x.extract(left), rf = x.extract(right);
+	StereoPair pair;
+	pair.fx = pair.fy = 718.856;
+	pair.cx = 607.19;
+	pair.cy = 185.22;
+	pair.baseline_m = 0.537;
+	size_t n = 0;
+	for (auto _ : state) n = matchStereo(pair, lf, rf, o).size();
+	state.counters["matches"] = double(n);
+}
+BENCHMARK(BM_StereoCorrespondenceKitti)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

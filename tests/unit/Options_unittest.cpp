@@ -11,6 +11,7 @@
 #include <placerec/config/StereoReadingOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 
 #include <map>
@@ -78,7 +79,7 @@ class OptionsRoundTrip : public ::testing::Test
 };
 using AllOptions =
 	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions,
-					 FabMapTrainingOptions, VdLsdOptions, VocabularyTrainingOptions>;
+					 FabMapTrainingOptions, VdLsdOptions, VocabularyTrainingOptions, SiftOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
@@ -198,6 +199,7 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	FabMapTrainingOptions t;
 	VdLsdOptions v;
 	VocabularyTrainingOptions w;
+	SiftOptions x;
 	g.load(*cfg);
 	l.load(*cfg);
 	s.load(*cfg);
@@ -206,6 +208,8 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	t.load(*cfg);
 	v.load(*cfg);
 	w.load(*cfg);
+	x.load(*cfg);
+	EXPECT_EQ(valuesOf(x), valuesOf(SiftOptions{}));
 	EXPECT_EQ(valuesOf(v), valuesOf(VdLsdOptions{}));
 	EXPECT_EQ(valuesOf(w), valuesOf(VocabularyTrainingOptions{}));
 	EXPECT_EQ(valuesOf(g), valuesOf(FrameGroupingOptions{}));
@@ -228,7 +232,8 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 			 {"fabmap", f.validKeys()},
 			 {"fabmap_training", t.validKeys()},
 			 {"vdlsd", v.validKeys()},
-			 {"vocabulary_training", w.validKeys()}})
+			 {"vocabulary_training", w.validKeys()},
+			 {"sift", x.validKeys()}})
 	{
 		std::vector<std::string> present;
 		cfg->getAllKeys(section, present);

@@ -9,6 +9,7 @@
 #include <placerec/config/StereoReadingOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 
 #include <algorithm>
@@ -20,7 +21,7 @@ const std::vector<std::string>& projectConfigSections()
 	static const std::vector<std::string> sections = {
 		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
 		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
-		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection};
+		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection, SiftOptions::kSection};
 	return sections;
 }
 

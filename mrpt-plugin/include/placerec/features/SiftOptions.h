@@ -1,0 +1,43 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/config/OptionsBase.h>
+
+namespace placerec
+{
+/** SIFT on the left image and stereo correspondences for verification
+ * (SiftExtractor.h, StereoMatcher.h). */
+struct SiftOptions : public OptionsBase<SiftOptions>
+{
+	static constexpr const char* kSection = "sift";
+
+	/** At most this many features an image (the strongest). */
+	int max_features = 2000;
+	double contrast_threshold = 0.04;
+	double edge_threshold = 10.0;
+	/** Features smaller than this (keypoint diameter, pixels) are ignored:
+	 * the paper drops the smallest scales, which gravel on the ground gives. */
+	double min_size_px = 4.0;
+	/** Stereo: candidate matches on the same row (+- this many pixels) of
+	 * the rectified right image, with a disparity in the range below. */
+	double row_tolerance_px = 1.5;
+	double min_disparity_px = 1.0;
+	double max_disparity_px = 200.0;
+	/** Lowe's ratio test: best / second-best descriptor distance below this. */
+	double stereo_ratio = 0.8;
+
+	template <class V>
+	void visitFields(V& v)
+	{
+		v.integer("max_features", max_features, 1, 1000000, "features an image");
+		v.real("contrast_threshold", contrast_threshold, 0.0, 1.0, "OpenCV SIFT");
+		v.real("edge_threshold", edge_threshold, 0.0, 1000.0, "OpenCV SIFT");
+		v.real("min_size_px", min_size_px, 0.0, 1000.0, "keypoint diameter, pixels");
+		v.real("row_tolerance_px", row_tolerance_px, 0.0, 50.0, "pixels");
+		v.real("min_disparity_px", min_disparity_px, 0.0, 10000.0, "pixels");
+		v.real("max_disparity_px", max_disparity_px, 0.0, 10000.0, "pixels");
+		v.real("stereo_ratio", stereo_ratio, 0.0, 1.0, "best / second best");
+	}
+};
+
+}  // namespace placerec

@@ -1,0 +1,62 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/features/StereoMatcher.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace placerec
+{
+std::vector<StereoPoint> matchStereo(
+	const StereoPair& pair, const SiftFeatures& left, const SiftFeatures& right, const SiftOptions& options)
+{
+	std::vector<StereoPoint> out;
+	if (left.size() == 0 || right.size() == 0 || pair.fx <= 0 || pair.baseline_m <= 0) return out;
+
+	// Right features by row, so each left feature scans only its band.
+	std::vector<size_t> by_row(right.size());
+	for (size_t i = 0; i < by_row.size(); i++) by_row[i] = i;
+	std::sort(by_row.begin(), by_row.end(),
+			  [&](size_t a, size_t b) { return right.keypoints[a].pt.y < right.keypoints[b].pt.y; });
+
+	const mrpt::poses::CPose3D cam(pair.left_camera_pose_on_vehicle);
+	const float tol = float(options.row_tolerance_px);
+	for (size_t i = 0; i < left.size(); i++)
+	{
+		const cv::Point2f pl = left.keypoints[i].pt;
+		const auto lo = std::lower_bound(by_row.begin(), by_row.end(), pl.y - tol,
+										 [&](size_t r, float y) { return right.keypoints[r].pt.y < y; });
+		float best = std::numeric_limits<float>::infinity(), second = best;
+		size_t best_j = 0;
+		for (auto it = lo; it != by_row.end() && right.keypoints[*it].pt.y <= pl.y + tol; ++it)
+		{
+			const float d = pl.x - right.keypoints[*it].pt.x;
+			if (d < options.min_disparity_px || d > options.max_disparity_px) continue;
+			const float dist = (left.descriptors.row(Eigen::Index(i)) - right.descriptors.row(Eigen::Index(*it))).norm();
+			if (dist < best)
+			{
+				second = best;
+				best = dist;
+				best_j = *it;
+			}
+			else if (dist < second)
+				second = dist;
+		}
+		if (!std::isfinite(best) || (std::isfinite(second) && best >= options.stereo_ratio * second)) continue;
+
+		StereoPoint s;
+		s.left_index = i;
+		s.disparity_px = pl.x - right.keypoints[best_j].pt.x;
+		const double Z = pair.fx * pair.baseline_m / s.disparity_px;
+		s.point_camera = Eigen::Vector3f(
+			float((pl.x - pair.cx) * Z / pair.fx), float((pl.y - pair.cy) * Z / pair.fy), float(Z));
+		double vx, vy, vz;
+		cam.composePoint(s.point_camera.x(), s.point_camera.y(), s.point_camera.z(), vx, vy, vz);
+		s.point_vehicle = Eigen::Vector3f(float(vx), float(vy), float(vz));
+		out.push_back(s);
+	}
+	return out;
+}
+
+}  // namespace placerec
