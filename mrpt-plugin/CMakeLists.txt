@@ -4,7 +4,7 @@ set(PLACEREC_SOURCES
   src/app/CommandLine.cpp
   src/app/ProgressBar.cpp
   src/app/ShareDirectory.cpp
-  src/bow/LidarWords.cpp
+  src/bow/StreamWords.cpp
   src/bow/Vocabulary.cpp
   src/core/BeamTable.cpp
   src/core/FrameGrouper.cpp

@@ -6,7 +6,7 @@
 #include <mrpt/core/format.h>
 #include <mrpt/system/filesystem.h>
 #include <placerec/app/CommandLine.h>
-#include <placerec/bow/LidarWords.h>
+#include <placerec/bow/StreamWords.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
@@ -31,15 +31,15 @@ namespace
 const char* kUsage =
 	"usage: placerec-detect [--rawlog FILE] [--config FILE.ini] [--out DIR]\n"
 	"                       [--ground-truth GT.txt] [--fabmap-video M.fabmap] [--fabmap-lidar M.fabmap]\n"
-	"                       [--vocabulary-lidar lidar.voc] [--quiet]\n"
+	"                       [--vocabulary-video video.voc] [--vocabulary-lidar lidar.voc] [--quiet]\n"
 	"  --rawlog        drive to process (default: the bundled sample drive)\n"
 	"  --config        INI configuration (default: share/placerec/config-ini/placerec.ini)\n"
 	"  --out           run folder to write (default: placerec-run)\n"
 	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt if present)\n"
 	"  --fabmap-video, --fabmap-lidar  FAB-MAP model of a stream (placerec-train fabmap): runs\n"
 	"                  FAB-MAP over the rawlog's appearance records, writes candidates.csv\n"
-	"  --vocabulary-lidar  the lidar vocabulary (placerec-train vocabulary): the lidar stream's\n"
-	"                  appearance is computed from the scans (VD-LSD words), not read\n";
+	"  --vocabulary-video, --vocabulary-lidar  a stream's vocabulary (placerec-train vocabulary):\n"
+	"                  its appearance is computed from the frames (SIFT / VD-LSD words), not read\n";
 
 std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.3f")
 {
@@ -50,7 +50,9 @@ std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.
 bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& out)
 {
 	const CommandLine cl(
-		args, {"rawlog", "config", "out", "ground-truth", "fabmap-video", "fabmap-lidar", "vocabulary-lidar"},
+		args,
+		{"rawlog", "config", "out", "ground-truth", "fabmap-video", "fabmap-lidar", "vocabulary-video",
+		 "vocabulary-lidar"},
 		{"help", "quiet"});
 	if (cl.has("help"))
 	{
@@ -66,7 +68,10 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_ground_truth = cl.get("ground-truth");
 	m_fabmap_video = cl.get("fabmap-video");
 	m_fabmap_lidar = cl.get("fabmap-lidar");
+	m_vocabulary_video = cl.get("vocabulary-video");
 	m_vocabulary_lidar = cl.get("vocabulary-lidar");
+	if (!m_vocabulary_video.empty() && m_fabmap_video.empty())
+		throw UsageError("--vocabulary-video needs --fabmap-video (the video FAB-MAP model)");
 	if (!m_vocabulary_lidar.empty() && m_fabmap_lidar.empty())
 		throw UsageError("--vocabulary-lidar needs --fabmap-lidar (the lidar FAB-MAP model)");
 	if (m_ground_truth.empty())
@@ -82,6 +87,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_options.gps.load(*cfg);
 	m_fabmap_options.load(*cfg);
 	m_vdlsd.load(*cfg);
+	m_sift.load(*cfg);
 	return true;
 }
 
@@ -91,18 +97,23 @@ int DetectApp::run(std::ostream& out)
 	if (!mrpt::system::fileExists(m_rawlog)) throw InputError(m_rawlog, "rawlog file does not exist");
 	Trajectory ground_truth;
 	if (!m_ground_truth.empty()) ground_truth = readTumTrajectory(m_ground_truth);
+	// Each stream with a FAB-MAP model; with a vocabulary too, its words are
+	// computed from the frames as they are read.
 	std::vector<FabMapStage::Stream> fabmap_streams;
-	for (const auto& [name, path] : {std::pair{"video", m_fabmap_video}, std::pair{"lidar", m_fabmap_lidar}})
-		if (!path.empty())
-			fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(path)), {}, {}});
-	std::optional<LidarWords> lidar_words;
-	if (!m_vocabulary_lidar.empty())
+	std::vector<std::unique_ptr<StreamWords>> words;  // parallel to fabmap_streams
+	for (const auto& [name, model, vocabulary] :
+		 {std::tuple{"video", m_fabmap_video, m_vocabulary_video}, std::tuple{"lidar", m_fabmap_lidar, m_vocabulary_lidar}})
 	{
-		lidar_words.emplace(
-			m_vdlsd, loadVocabulary(m_vocabulary_lidar, "vdlsd", int(VdLsdExtractor(m_vdlsd).descriptorLength())));
-		auto& lidar = fabmap_streams.back();
-		lidar.computed.emplace();
-		lidar.computed_vocabulary_id = lidar_words->vocabulary().id();
+		if (model.empty()) continue;
+		fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(model)), {}, {}});
+		words.emplace_back();
+		if (vocabulary.empty()) continue;
+		auto features = makeStreamFeatures(name, m_vdlsd, m_sift);
+		const std::string kind = features->descriptorKind();
+		const int length = features->descriptorLength();
+		words.back() = std::make_unique<StreamWords>(std::move(features), loadVocabulary(vocabulary, kind, length));
+		fabmap_streams.back().computed.emplace();
+		fabmap_streams.back().computed_vocabulary_id = words.back()->vocabulary().id();
 	}
 
 	fs::create_directories(m_out_dir);
@@ -134,8 +145,10 @@ int DetectApp::run(std::ostream& out)
 			}
 			if (f.stereo)
 				r.image = mrpt::format("%dx%d", f.stereo->left.cols, f.stereo->left.rows);
-			if (lidar_words && f.lidar)
-				fabmap_streams.back().computed->push_back({f.index, f.timestamp_s, lidar_words->appearance(*f.lidar)});
+			for (size_t k = 0; k < words.size(); k++)
+				if (words[k])
+					if (auto z = words[k]->appearance(f))
+						fabmap_streams[k].computed->push_back({f.index, f.timestamp_s, std::move(*z)});
 			rows.push_back(r);
 		},
 		[&](double fraction) {

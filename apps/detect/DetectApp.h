@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/fabmap/FabMapOptions.h>
+#include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 #include <placerec/io/DriveReader.h>
 
@@ -22,8 +23,9 @@ namespace placerec
  *   trajectories, when the rawlog has them;
  * - `candidates.csv`: with a FAB-MAP model for a stream (--fabmap-video,
  *   --fabmap-lidar), every query's candidates (FabMapStage.h), from the
- *   rawlog's appearance records, or for the lidar stream with
- *   --vocabulary-lidar from the scans' VD-LSD words;
+ *   rawlog's appearance records, or with the stream's vocabulary
+ *   (--vocabulary-video, --vocabulary-lidar) from the frames' SIFT / VD-LSD
+ *   words;
  * - `run.json`: what was read, from where, with which configuration; the
  *   viewer and evaluator find the rawlog and ground truth through it.
  * The place-recognition stages add their outputs to the same folder. */
@@ -41,11 +43,12 @@ class DetectApp
 
    private:
 	std::string m_rawlog, m_config, m_out_dir, m_ground_truth;
-	std::string m_fabmap_video, m_fabmap_lidar, m_vocabulary_lidar;
+	std::string m_fabmap_video, m_fabmap_lidar, m_vocabulary_video, m_vocabulary_lidar;
 	bool m_quiet = false;
 	DriveReaderOptions m_options;
 	FabMapOptions m_fabmap_options;
 	VdLsdOptions m_vdlsd;
+	SiftOptions m_sift;
 };
 
 /** The sample drive in shareDirectory(). */

@@ -3,7 +3,7 @@
 
 #include <mrpt/core/format.h>
 #include <placerec/app/CommandLine.h>
-#include <placerec/bow/LidarWords.h>
+#include <placerec/bow/StreamWords.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
@@ -21,13 +21,14 @@ namespace
 {
 const char* kUsage =
 	"usage: placerec-train vocabulary --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...]\n"
-	"                      --stream lidar --out lidar.voc [--config FILE.ini] [--quiet]\n"
+	"                      --stream video|lidar --out STREAM.voc [--config FILE.ini] [--quiet]\n"
 	"       placerec-train fabmap --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...]\n"
-	"                      --stream video|lidar --out MODEL.fabmap [--vocabulary lidar.voc]\n"
+	"                      --stream video|lidar --out MODEL.fabmap [--vocabulary STREAM.voc]\n"
 	"                      [--config FILE.ini] [--quiet]\n"
-	"  vocabulary: k-means of the scans' VD-LSD descriptors ([vdlsd], [vocabulary_training]).\n"
+	"  vocabulary: k-means of the stream's descriptors: VD-LSD of the scans ([vdlsd]) or SIFT\n"
+	"              of the left images ([sift]); [vocabulary_training].\n"
 	"  fabmap: Chow-Liu tree and new-place samples ([fabmap_training]) from appearance\n"
-	"          vectors: the scans quantised with --vocabulary, else the rawlogs'\n"
+	"          vectors: the frames quantised with --vocabulary, else the rawlogs'\n"
 	"          CObservationAppearance records.\n"
 	"  --config  INI configuration (default: the shipped placerec.ini)\n";
 }  // namespace
@@ -62,14 +63,13 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	m_out = cl.required("out");
 	m_quiet = cl.has("quiet");
 	m_vocabulary = cl.get("vocabulary");
-	if (m_stream == "video" && (m_stage == "vocabulary" || !m_vocabulary.empty()))
-		throw UsageError("video vocabularies need SIFT features, which are not built yet; use --stream lidar");
 	if (m_stage == "vocabulary" && !m_vocabulary.empty()) throw UsageError("--vocabulary is for the fabmap stage");
 	m_config = cl.get("config", defaultConfigPath());
 	const auto cfg = openAppConfig(m_config);
 	m_options.load(*cfg);
 	m_vocabulary_options.load(*cfg);
 	m_vdlsd.load(*cfg);
+	m_sift.load(*cfg);
 	m_reading.grouping.load(*cfg);
 	m_reading.lidar.load(*cfg);
 	m_reading.stereo.load(*cfg);
@@ -79,16 +79,18 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 
 int TrainApp::run(std::ostream& out) { return m_stage == "vocabulary" ? runVocabulary(out) : runFabMap(out); }
 
-void TrainApp::forEachTrainingScan(size_t every, const std::function<void(const LidarCloud&)>& f) const
+void TrainApp::forEachTrainingFrame(size_t every, const std::function<void(const SensorFrame&)>& f) const
 {
+	// `every` counts the frames that carry the stream's sensor.
+	const bool lidar = m_stream == "lidar";
 	size_t seen = 0;
 	for (const auto& path : m_rawlogs)
 	{
-		ProgressBar progress("placerec-train: scans of " + path);
+		ProgressBar progress("placerec-train: frames of " + path);
 		DriveReader(path, m_reading)
 			.read(
 				[&](SensorFrame& frame) {
-					if (frame.lidar && seen++ % every == 0) f(*frame.lidar);
+					if ((lidar ? bool(frame.lidar) : bool(frame.stereo)) && seen++ % every == 0) f(frame);
 				},
 				[&](double fraction) {
 					if (!m_quiet) progress.update(fraction);
@@ -99,20 +101,21 @@ void TrainApp::forEachTrainingScan(size_t every, const std::function<void(const 
 
 int TrainApp::runVocabulary(std::ostream& out)
 {
-	const VdLsdExtractor extractor(m_vdlsd);
-	std::vector<DescriptorMatrix> per_scan;
-	size_t rows = 0, scans = 0;
-	forEachTrainingScan(size_t(m_vocabulary_options.subsample_every), [&](const LidarCloud& cloud) {
-		per_scan.push_back(extractor.extract(cloud.points_sensor).descriptors);
-		rows += size_t(per_scan.back().rows());
-		scans++;
+	const auto features = makeStreamFeatures(m_stream, m_vdlsd, m_sift);
+	std::vector<DescriptorMatrix> per_frame;
+	size_t rows = 0, frames = 0;
+	forEachTrainingFrame(size_t(m_vocabulary_options.subsample_every), [&](const SensorFrame& frame) {
+		per_frame.push_back(*features->descriptors(frame));
+		rows += size_t(per_frame.back().rows());
+		frames++;
 	});
-	if (rows == 0) throw InputError(m_rawlogs.front(), "no lidar scans with salient points to train a vocabulary on");
+	if (rows == 0)
+		throw InputError(m_rawlogs.front(), "no " + m_stream + " frames with features to train a vocabulary on");
 	// Evenly spaced descriptors, at most max_descriptors of them.
 	const size_t keep = std::min(rows, size_t(m_vocabulary_options.max_descriptors));
-	DescriptorMatrix data(Eigen::Index(keep), Eigen::Index(extractor.descriptorLength()));
+	DescriptorMatrix data(Eigen::Index(keep), Eigen::Index(features->descriptorLength()));
 	size_t r = 0, k = 0;
-	for (const auto& m : per_scan)
+	for (const auto& m : per_frame)
 		for (Eigen::Index i = 0; i < m.rows(); i++, r++)
 			if (k < keep && r * keep / rows == k) data.row(Eigen::Index(k++)) = m.row(i);
 	data.conservativeResize(Eigen::Index(k), data.cols());
@@ -121,12 +124,12 @@ int TrainApp::runVocabulary(std::ostream& out)
 	const Vocabulary vocab(
 		kMeans(data, words, m_vocabulary_options.max_iterations, m_vocabulary_options.tolerance,
 			   uint64_t(m_vocabulary_options.seed)),
-		"vdlsd");
+		features->descriptorKind());
 	const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 	saveVocabulary(m_out, vocab);
 	out << mrpt::format(
-		"placerec-train: lidar vocabulary of %u words from %zu descriptors of %zu scans; k-means in %.2f s\n",
-		vocab.size(), k, scans, seconds)
+		"placerec-train: %s vocabulary of %u words from %zu descriptors of %zu frames; k-means in %.2f s\n",
+		m_stream.c_str(), vocab.size(), k, frames, seconds)
 		<< "  wrote " << m_out << " (" << vocab.id() << ")\n";
 	return 0;
 }
@@ -135,13 +138,15 @@ int TrainApp::runFabMap(std::ostream& out)
 {
 	if (!m_vocabulary.empty())
 	{
-		const LidarWords words(
-			m_vdlsd, loadVocabulary(m_vocabulary, "vdlsd", int(VdLsdExtractor(m_vdlsd).descriptorLength())));
+		auto features = makeStreamFeatures(m_stream, m_vdlsd, m_sift);
+		const std::string kind = features->descriptorKind();
+		const int length = features->descriptorLength();
+		const StreamWords words(std::move(features), loadVocabulary(m_vocabulary, kind, length));
 		std::vector<WordIds> training;
-		forEachTrainingScan(size_t(m_options.subsample_every), [&](const LidarCloud& cloud) {
-			training.push_back(words.appearance(cloud));
+		forEachTrainingFrame(size_t(m_options.subsample_every), [&](const SensorFrame& frame) {
+			training.push_back(*words.appearance(frame));
 		});
-		if (training.empty()) throw InputError(m_rawlogs.front(), "no lidar scans to train on");
+		if (training.empty()) throw InputError(m_rawlogs.front(), "no " + m_stream + " frames to train on");
 		return writeModel(out, training, training.size(), words.vocabulary().size(), words.vocabulary().id());
 	}
 

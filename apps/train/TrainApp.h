@@ -4,6 +4,7 @@
 #include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/fabmap/AppearanceVector.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 #include <placerec/io/DriveReader.h>
 
@@ -14,11 +15,11 @@
 namespace placerec
 {
 /** placerec-train, the offline stages, in order:
- * - `vocabulary --stream lidar`: VD-LSD descriptors of the training
- *   rawlogs' lidar scans, clustered by k-means into the stream's vocabulary
- *   file. (The video stream's vocabulary needs SIFT, not built yet.)
+ * - `vocabulary`: the stream's descriptors of the training rawlogs (VD-LSD
+ *   of the lidar scans, SIFT of the left images), clustered by k-means into
+ *   the stream's vocabulary file.
  * - `fabmap`: the stream's FAB-MAP model (Chow-Liu tree and new-place
- *   samples) from appearance vectors: computed from the scans with
+ *   samples) from appearance vectors: computed from the frames with
  *   `--vocabulary`, or taken from the rawlogs' CObservationAppearance
  *   records without it.
  * Bad input (no training data, a record of another vocabulary or with a
@@ -36,8 +37,8 @@ class TrainApp
 	int writeModel(
 		std::ostream& out, const std::vector<WordIds>& training, size_t seen, uint32_t vocabulary_size,
 		const std::string& vocabulary_id) const;
-	/** Every lidar frame of the training rawlogs, every `every`-th kept. */
-	void forEachTrainingScan(size_t every, const std::function<void(const LidarCloud&)>& f) const;
+	/** Every `every`-th frame of the training rawlogs with the stream's sensor. */
+	void forEachTrainingFrame(size_t every, const std::function<void(const SensorFrame&)>& f) const;
 
 	std::string m_stage;
 	std::vector<std::string> m_rawlogs;
@@ -45,6 +46,7 @@ class TrainApp
 	bool m_quiet = false;
 	DriveReaderOptions m_reading;
 	VdLsdOptions m_vdlsd;
+	SiftOptions m_sift;
 	VocabularyTrainingOptions m_vocabulary_options;
 	FabMapTrainingOptions m_options;
 };

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <placerec/bow/Vocabulary.h>
 #include <placerec/fabmap/FabMap.h>
 
 #include <algorithm>
@@ -265,6 +266,57 @@ TEST(LidarStream, VocabularyFabMapAndDetectFromRawScans)
 		1);
 	EXPECT_NE(out.find("but the FAB-MAP model is for 'vdlsd:"), std::string::npos) << out;
 
-	EXPECT_EQ(train("vocabulary --rawlog " + sample + " --stream video --out x.voc", out), 2);
-	EXPECT_NE(out.find("need SIFT features"), std::string::npos) << out;
+	EXPECT_EQ(train("vocabulary --rawlog " + sample + " --stream video --out " + dir.file("x.voc"), out), 1);
+	EXPECT_NE(out.find("no video frames with features"), std::string::npos) << "the sample has no images: " << out;
+}
+
+// The video stream from images: SIFT words of a trained vocabulary. The
+// frames are KITTI scans with real stereo pairs of mrpt-common as images.
+TEST(VideoStream, VocabularyFabMapAndDetectFromImages)
+{
+	TempDir dir;
+	std::filesystem::copy(dataPath("kitti00"), dir.file("seq"), std::filesystem::copy_options::recursive);
+	std::filesystem::create_directories(dir.file("seq/image_2"));
+	std::filesystem::create_directories(dir.file("seq/image_3"));
+	const char* frames[] = {"000094", "000095", "000198", "000199"};
+	for (int i = 0; i < 4; i++)
+		for (const auto& [side, folder] : {std::pair{"left", "image_2"}, std::pair{"right", "image_3"}})
+			std::filesystem::copy_file(
+				mrptDataset("stereo-calib/" + std::to_string(i) + "_" + side + ".jpg"),
+				dir.file(std::string("seq/") + folder + "/" + frames[i] + ".png"));
+	std::string out;
+	ASSERT_EQ(runCommand(binPath("placerec-rawlog") + " import-kitti --sequence " + dir.file("seq") +
+							 " --frames 94,95,198,199 --sensors stereo --out " + dir.file("d.rawlog"),
+						 out),
+			  0)
+		<< out;
+	writeFile(dir.file("t.ini"), "[vocabulary_training]\nwords = 50\n[fabmap]\nexclude_recent_places = 0\n");
+	const std::string cfg = " --config " + dir.file("t.ini") + " --quiet";
+	const std::string rawlog = dir.file("d.rawlog");
+	ASSERT_EQ(train("vocabulary --rawlog " + rawlog + " --stream video --out " + dir.file("v.voc") + cfg, out), 0) << out;
+	EXPECT_NE(out.find("video vocabulary of 50 words"), std::string::npos) << out;
+	EXPECT_EQ(loadVocabulary(dir.file("v.voc"), "sift", 128).size(), 50u);
+	ASSERT_EQ(train("fabmap --rawlog " + rawlog + " --stream video --vocabulary " + dir.file("v.voc") + " --out " +
+						dir.file("v.fabmap") + cfg,
+					out),
+			  0)
+		<< out;
+	ASSERT_EQ(
+		runCommand(
+			binPath("placerec-detect") + " --rawlog " + rawlog + " --vocabulary-video " + dir.file("v.voc") +
+				" --fabmap-video " + dir.file("v.fabmap") + " --out " + dir.file("run") + cfg,
+			out),
+		0)
+		<< out;
+	EXPECT_NE(out.find("FAB-MAP video      4 queries, 4 places"), std::string::npos) << out;
+	const std::string csv = readFile(dir.file("run/candidates.csv"));
+	EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1 + 1 + 2 + 3) << csv;
+	// A lidar vocabulary is no video vocabulary.
+	EXPECT_EQ(
+		runCommand(binPath("placerec-detect") + " --rawlog " + rawlog + " --vocabulary-video " + dir.file("v.voc") +
+					   " --fabmap-video " + dir.file("v.fabmap") + " --vocabulary-lidar " + dir.file("v.voc") +
+					   " --fabmap-lidar " + dir.file("v.fabmap") + " --out " + dir.file("run2") + cfg,
+				   out),
+		1);
+	EXPECT_NE(out.find("vocabulary of 'sift' descriptors, expected 'vdlsd'"), std::string::npos) << out;
 }

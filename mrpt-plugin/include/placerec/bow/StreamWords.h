@@ -1,0 +1,51 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/bow/Vocabulary.h>
+#include <placerec/features/SiftOptions.h>
+#include <placerec/features/VdLsdOptions.h>
+#include <placerec/io/DriveReader.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace placerec
+{
+/** A sensor stream's features of a frame: VD-LSD of the lidar scan
+ * ("lidar"), or SIFT of the left image ("video"). */
+class StreamFeatures
+{
+   public:
+	virtual ~StreamFeatures() = default;
+	virtual std::string stream() const = 0;
+	/** The descriptor kind its vocabularies are trained for ("vdlsd", "sift"). */
+	virtual std::string descriptorKind() const = 0;
+	virtual int descriptorLength() const = 0;
+	/** The frame's descriptors, or nullopt when it lacks the stream's sensor. */
+	virtual std::optional<DescriptorMatrix> descriptors(const SensorFrame& frame) const = 0;
+};
+
+/** Throws std::invalid_argument for a stream other than "video" or "lidar". */
+std::unique_ptr<StreamFeatures> makeStreamFeatures(
+	const std::string& stream, const VdLsdOptions& vdlsd, const SiftOptions& sift);
+
+/** A stream's bag of words: its features of a frame quantised against the
+ * stream's vocabulary into the frame's appearance vector. */
+class StreamWords
+{
+   public:
+	/** Throws std::invalid_argument when the vocabulary was trained for
+	 * another descriptor kind or length than the features give. */
+	StreamWords(std::unique_ptr<StreamFeatures> features, Vocabulary vocabulary);
+
+	std::optional<WordIds> appearance(const SensorFrame& frame) const;
+	const Vocabulary& vocabulary() const { return m_vocabulary; }
+	const StreamFeatures& features() const { return *m_features; }
+
+   private:
+	std::unique_ptr<StreamFeatures> m_features;
+	Vocabulary m_vocabulary;
+};
+
+}  // namespace placerec
