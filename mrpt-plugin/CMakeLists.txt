@@ -6,6 +6,7 @@ set(PLACEREC_SOURCES
   src/app/ShareDirectory.cpp
   src/bow/StreamWords.cpp
   src/bow/Vocabulary.cpp
+  src/bow/VocabularyTree.cpp
   src/core/BeamTable.cpp
   src/core/FrameGrouper.cpp
   src/core/LidarCloud.cpp

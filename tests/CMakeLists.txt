@@ -38,6 +38,7 @@ add_executable(placerec_unittests
   unit/TumFile_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
   unit/Vocabulary_unittest.cpp
+  unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
   e2e/RawlogTools_e2e.cpp
   e2e/TrainApp_e2e.cpp

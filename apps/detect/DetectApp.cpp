@@ -88,6 +88,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_fabmap_options.load(*cfg);
 	m_vdlsd.load(*cfg);
 	m_sift.load(*cfg);
+	m_quantisation.load(*cfg);
 	return true;
 }
 
@@ -111,7 +112,8 @@ int DetectApp::run(std::ostream& out)
 		auto features = makeStreamFeatures(name, m_vdlsd, m_sift);
 		const std::string kind = features->descriptorKind();
 		const int length = features->descriptorLength();
-		words.back() = std::make_unique<StreamWords>(std::move(features), loadVocabulary(vocabulary, kind, length));
+		words.back() = std::make_unique<StreamWords>(
+			std::move(features), loadVocabulary(vocabulary, kind, length), m_quantisation);
 		fabmap_streams.back().computed.emplace();
 		fabmap_streams.back().computed_vocabulary_id = words.back()->vocabulary().id();
 	}

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/fabmap/FabMapOptions.h>
+#include <placerec/bow/QuantisationOptions.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 #include <placerec/io/DriveReader.h>
@@ -49,6 +50,7 @@ class DetectApp
 	FabMapOptions m_fabmap_options;
 	VdLsdOptions m_vdlsd;
 	SiftOptions m_sift;
+	QuantisationOptions m_quantisation;
 };
 
 /** The sample drive in shareDirectory(). */

@@ -70,6 +70,7 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	m_vocabulary_options.load(*cfg);
 	m_vdlsd.load(*cfg);
 	m_sift.load(*cfg);
+	m_quantisation.load(*cfg);
 	m_reading.grouping.load(*cfg);
 	m_reading.lidar.load(*cfg);
 	m_reading.stereo.load(*cfg);
@@ -141,7 +142,7 @@ int TrainApp::runFabMap(std::ostream& out)
 		auto features = makeStreamFeatures(m_stream, m_vdlsd, m_sift);
 		const std::string kind = features->descriptorKind();
 		const int length = features->descriptorLength();
-		const StreamWords words(std::move(features), loadVocabulary(m_vocabulary, kind, length));
+		const StreamWords words(std::move(features), loadVocabulary(m_vocabulary, kind, length), m_quantisation);
 		std::vector<WordIds> training;
 		forEachTrainingFrame(size_t(m_options.subsample_every), [&](const SensorFrame& frame) {
 			training.push_back(*words.appearance(frame));

@@ -4,6 +4,7 @@
 #include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/fabmap/AppearanceVector.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
+#include <placerec/bow/QuantisationOptions.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 #include <placerec/io/DriveReader.h>
@@ -47,6 +48,7 @@ class TrainApp
 	DriveReaderOptions m_reading;
 	VdLsdOptions m_vdlsd;
 	SiftOptions m_sift;
+	QuantisationOptions m_quantisation;
 	VocabularyTrainingOptions m_vocabulary_options;
 	FabMapTrainingOptions m_options;
 };

@@ -4,6 +4,7 @@
 // local shape.
 #include <benchmark/benchmark.h>
 #include <placerec/bow/Vocabulary.h>
+#include <placerec/bow/VocabularyTree.h>
 #include <placerec/features/SiftExtractor.h>
 #include <placerec/features/StereoMatcher.h>
 #include <placerec/features/VdLsdExtractor.h>
@@ -43,6 +44,19 @@ static void BM_Quantise2000SiftTo10kWords(benchmark::State& state)
 	for (auto _ : state) benchmark::DoNotOptimize(vocab.quantise(frame));
 }
 BENCHMARK(BM_Quantise2000SiftTo10kWords)->Unit(benchmark::kMillisecond);
+
+// The same with the vocabulary tree (approximate; its agreement with the
+// exact word is measured by VocabularyTree_unittest on real SIFT).
+static void BM_Quantise2000SiftTo10kWordsTree(benchmark::State& state)
+{
+	const DescriptorMatrix words = DescriptorMatrix::Random(10000, 128);
+	const DescriptorMatrix frame = DescriptorMatrix::Random(2000, 128);
+	const Vocabulary vocab(words, "sift");
+	const VocabularyTree tree(vocab);
+	for (auto _ : state) benchmark::DoNotOptimize(tree.quantise(frame));
+	state.counters["tree_nodes"] = double(tree.nodes());
+}
+BENCHMARK(BM_Quantise2000SiftTo10kWordsTree)->Unit(benchmark::kMillisecond);
 
 // k-means: 100,000 VD-LSD-sized descriptors (64-D) into 1,000 words, ten
 // Lloyd iterations (the 1,000,000 x 10,000 case scales as N x k).

@@ -252,6 +252,19 @@ TEST(LidarStream, VocabularyFabMapAndDetectFromRawScans)
 	EXPECT_NE(csv.find("\nlidar,3,20.630960,added,3,"), std::string::npos) << csv;
 	EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1 + 1 + 2 + 3) << csv;
 
+	// The tree quantiser gives the same stage (approximate words).
+	writeFile(dir.file("tree.ini"), "[fabmap]\nexclude_recent_places = 0\n[quantisation]\nmethod = tree\n"
+									 "tree_branching = 4\ntree_leaf_size = 8\n");
+	ASSERT_EQ(
+		runCommand(
+			binPath("placerec-detect") + " --rawlog " + sample + " --vocabulary-lidar " + dir.file("l.voc") +
+				" --fabmap-lidar " + dir.file("l.fabmap") + " --out " + dir.file("run_tree") + " --config " +
+				dir.file("tree.ini") + " --quiet",
+			out),
+		0)
+		<< out;
+	EXPECT_NE(out.find("FAB-MAP lidar      4 queries, 4 places"), std::string::npos) << out;
+
 	// A vocabulary other than the model's is refused.
 	writeFile(dir.file("u.ini"), "[vocabulary_training]\nwords = 30\n");
 	ASSERT_EQ(train("vocabulary --rawlog " + sample + " --stream lidar --out " + dir.file("m.voc") + " --config " +

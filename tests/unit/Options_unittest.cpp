@@ -3,6 +3,7 @@
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/core/format.h>
+#include <placerec/bow/QuantisationOptions.h>
 #include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/config/AppConfig.h>
 #include <placerec/config/FrameGroupingOptions.h>
@@ -79,7 +80,8 @@ class OptionsRoundTrip : public ::testing::Test
 };
 using AllOptions =
 	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions,
-					 FabMapTrainingOptions, VdLsdOptions, VocabularyTrainingOptions, SiftOptions>;
+					 FabMapTrainingOptions, VdLsdOptions, VocabularyTrainingOptions, SiftOptions,
+					 QuantisationOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
@@ -200,6 +202,7 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	VdLsdOptions v;
 	VocabularyTrainingOptions w;
 	SiftOptions x;
+	QuantisationOptions qo;
 	g.load(*cfg);
 	l.load(*cfg);
 	s.load(*cfg);
@@ -209,7 +212,9 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	v.load(*cfg);
 	w.load(*cfg);
 	x.load(*cfg);
+	qo.load(*cfg);
 	EXPECT_EQ(valuesOf(x), valuesOf(SiftOptions{}));
+	EXPECT_EQ(valuesOf(qo), valuesOf(QuantisationOptions{}));
 	EXPECT_EQ(valuesOf(v), valuesOf(VdLsdOptions{}));
 	EXPECT_EQ(valuesOf(w), valuesOf(VocabularyTrainingOptions{}));
 	EXPECT_EQ(valuesOf(g), valuesOf(FrameGroupingOptions{}));
@@ -233,7 +238,8 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 			 {"fabmap_training", t.validKeys()},
 			 {"vdlsd", v.validKeys()},
 			 {"vocabulary_training", w.validKeys()},
-			 {"sift", x.validKeys()}})
+			 {"sift", x.validKeys()},
+			 {"quantisation", qo.validKeys()}})
 	{
 		std::vector<std::string> present;
 		cfg->getAllKeys(section, present);

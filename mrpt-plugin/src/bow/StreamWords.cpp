@@ -52,7 +52,8 @@ std::unique_ptr<StreamFeatures> makeStreamFeatures(
 	throw std::invalid_argument("unknown stream '" + stream + "' (video, lidar)");
 }
 
-StreamWords::StreamWords(std::unique_ptr<StreamFeatures> features, Vocabulary vocabulary)
+StreamWords::StreamWords(
+	std::unique_ptr<StreamFeatures> features, Vocabulary vocabulary, const QuantisationOptions& quantisation)
 	: m_features(std::move(features)), m_vocabulary(std::move(vocabulary))
 {
 	if (m_vocabulary.kind() != m_features->descriptorKind() ||
@@ -61,13 +62,15 @@ StreamWords::StreamWords(std::unique_ptr<StreamFeatures> features, Vocabulary vo
 			"the " + m_features->stream() + " vocabulary holds '" + m_vocabulary.kind() + "' descriptors of length " +
 			std::to_string(m_vocabulary.descriptorLength()) + ", the stream gives '" + m_features->descriptorKind() +
 			"' of length " + std::to_string(m_features->descriptorLength()));
+	if (quantisation.method == "tree")
+		m_tree = std::make_unique<VocabularyTree>(m_vocabulary, quantisation.tree_branching, quantisation.tree_leaf_size);
 }
 
 std::optional<WordIds> StreamWords::appearance(const SensorFrame& frame) const
 {
 	const auto d = m_features->descriptors(frame);
 	if (!d) return std::nullopt;
-	return m_vocabulary.appearance(*d);
+	return m_tree ? m_tree->appearance(*d) : m_vocabulary.appearance(*d);
 }
 
 }  // namespace placerec

@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/system/filesystem.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/bow/QuantisationOptions.h>
 #include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/config/FrameGroupingOptions.h>
 #include <placerec/config/GpsOptions.h>
@@ -21,7 +22,8 @@ const std::vector<std::string>& projectConfigSections()
 	static const std::vector<std::string> sections = {
 		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
 		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
-		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection, SiftOptions::kSection};
+		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection, SiftOptions::kSection,
+		QuantisationOptions::kSection};
 	return sections;
 }
 

@@ -1,7 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/bow/QuantisationOptions.h>
 #include <placerec/bow/Vocabulary.h>
+#include <placerec/bow/VocabularyTree.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 #include <placerec/io/DriveReader.h>
@@ -37,7 +39,9 @@ class StreamWords
    public:
 	/** Throws std::invalid_argument when the vocabulary was trained for
 	 * another descriptor kind or length than the features give. */
-	StreamWords(std::unique_ptr<StreamFeatures> features, Vocabulary vocabulary);
+	StreamWords(
+		std::unique_ptr<StreamFeatures> features, Vocabulary vocabulary,
+		const QuantisationOptions& quantisation = QuantisationOptions{});
 
 	std::optional<WordIds> appearance(const SensorFrame& frame) const;
 	const Vocabulary& vocabulary() const { return m_vocabulary; }
@@ -46,6 +50,7 @@ class StreamWords
    private:
 	std::unique_ptr<StreamFeatures> m_features;
 	Vocabulary m_vocabulary;
+	std::unique_ptr<VocabularyTree> m_tree;	 ///< set for the tree quantiser
 };
 
 }  // namespace placerec
