@@ -26,7 +26,9 @@ LocalShape localShapeOf(
 	const Eigen::Vector3d mean = s / n;
 	const Eigen::Vector3d c = origin + mean;
 	const Eigen::Matrix3d cov = ss / n - mean * mean.transpose();
-	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+	// Closed-form 3x3 solver: tens of thousands of neighbourhoods a scan.
+	Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+	eig.computeDirect(cov);
 	if (eig.info() != Eigen::Success) return shape;
 	// Eigen sorts ascending; the frame wants lambda1 >= lambda2 >= lambda3.
 	Eigen::Matrix3d axes;

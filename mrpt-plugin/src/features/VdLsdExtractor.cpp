@@ -142,8 +142,12 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	const float radius = float(m_options.support_radius_m);
 
 	// The local shape of every point (neighbours need theirs too), on all
-	// cores; unoriented: only salient points need the sign rule.
+	// cores; unoriented: only salient points need the sign rule. When the
+	// suppression radius is the support radius, the neighbour lists are
+	// kept for it instead of searching twice.
+	const bool keep_lists = m_options.nms_radius_m == m_options.support_radius_m;
 	std::vector<LocalShape> shapes(pts.size());
+	std::vector<std::vector<uint32_t>> lists(keep_lists ? pts.size() : 0);
 #pragma omp parallel
 	{
 		std::vector<std::pair<size_t, float>> hits_t;
@@ -153,6 +157,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 		{
 			radiusSearch(tree, pts[i], radius, hits_t, nb_t);
 			shapes[i] = localShapeOf(pts, nb_t, size_t(m_options.min_neighbours), false);
+			if (keep_lists) lists[i] = nb_t;
 		}
 	}
 	std::vector<std::pair<size_t, float>> hits;
@@ -173,9 +178,10 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 			bool best = true;
 			if (nms_radius > 0)
 			{
-				radiusSearch(tree, pts[i], nms_radius, hits_t, nb_t);
+				if (!keep_lists) radiusSearch(tree, pts[i], nms_radius, hits_t, nb_t);
+				const std::vector<uint32_t>& around = keep_lists ? lists[i] : nb_t;
 				const float si = shapes[i].saliency();
-				for (uint32_t j : nb_t)
+				for (uint32_t j : around)
 				{
 					if (j == i || !shapes[j].valid) continue;
 					const float sj = shapes[j].saliency();
