@@ -109,11 +109,7 @@ int DetectApp::run(std::ostream& out)
 		fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(model)), {}, {}});
 		words.emplace_back();
 		if (vocabulary.empty()) continue;
-		auto features = makeStreamFeatures(name, m_vdlsd, m_sift);
-		const std::string kind = features->descriptorKind();
-		const int length = features->descriptorLength();
-		words.back() = std::make_unique<StreamWords>(
-			std::move(features), loadVocabulary(vocabulary, kind, length), m_quantisation);
+		words.back() = loadStreamWords(name, vocabulary, m_vdlsd, m_sift, m_quantisation);
 		fabmap_streams.back().computed.emplace();
 		fabmap_streams.back().computed_vocabulary_id = words.back()->vocabulary().id();
 	}

@@ -89,15 +89,14 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 			sum.stream = stream.name;
 			FabMap fabmap(stream.model, m_options, FabMapVariant::InvertedIndex2);
 			std::vector<long> place_frame;	// the frame that created each place
+			auto& recs = records[stream.name];
 			if (stream.computed)
 			{
-				auto& recs = records[stream.name];
 				recs.clear();
 				for (const auto& fa : *stream.computed)
 					recs.push_back({fa.timestamp_s, fa.words, 0, stream.computed_vocabulary_id,
 									stream.model->vocabularySize()});
 			}
-			auto& recs = records[stream.name];
 			std::stable_sort(recs.begin(), recs.end(), [](const Record& a, const Record& b) { return a.t < b.t; });
 			for (const auto& r : recs)
 			{

@@ -139,16 +139,13 @@ int TrainApp::runFabMap(std::ostream& out)
 {
 	if (!m_vocabulary.empty())
 	{
-		auto features = makeStreamFeatures(m_stream, m_vdlsd, m_sift);
-		const std::string kind = features->descriptorKind();
-		const int length = features->descriptorLength();
-		const StreamWords words(std::move(features), loadVocabulary(m_vocabulary, kind, length), m_quantisation);
+		const auto words = loadStreamWords(m_stream, m_vocabulary, m_vdlsd, m_sift, m_quantisation);
 		std::vector<WordIds> training;
 		forEachTrainingFrame(size_t(m_options.subsample_every), [&](const SensorFrame& frame) {
-			training.push_back(*words.appearance(frame));
+			training.push_back(*words->appearance(frame));
 		});
 		if (training.empty()) throw InputError(m_rawlogs.front(), "no " + m_stream + " frames to train on");
-		return writeModel(out, training, training.size(), words.vocabulary().size(), words.vocabulary().id());
+		return writeModel(out, training, training.size(), words->vocabulary().size(), words->vocabulary().id());
 	}
 
 	std::vector<WordIds> training;

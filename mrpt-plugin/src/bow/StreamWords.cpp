@@ -73,4 +73,13 @@ std::optional<WordIds> StreamWords::appearance(const SensorFrame& frame) const
 	return m_tree ? m_tree->appearance(*d) : m_vocabulary.appearance(*d);
 }
 
+std::unique_ptr<StreamWords> loadStreamWords(
+	const std::string& stream, const std::string& vocabulary_path, const VdLsdOptions& vdlsd,
+	const SiftOptions& sift, const QuantisationOptions& quantisation)
+{
+	auto features = makeStreamFeatures(stream, vdlsd, sift);
+	Vocabulary vocabulary = loadVocabulary(vocabulary_path, features->descriptorKind(), features->descriptorLength());
+	return std::make_unique<StreamWords>(std::move(features), std::move(vocabulary), quantisation);
+}
+
 }  // namespace placerec

@@ -193,20 +193,13 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 				for (uint32_t e : m_exceptions[q])
 				{
 					const uint32_t j = postingPlace(e);
-					const double e1 = t.placeValue(q, postingCount(e), m_observations[j]);
-					out[j] += (t.term(q, a, b, e1) - m_t0[q][ab]) - (t.term(q, 0, 0, e1) - m_t0[q][0]) - single;
+					out[j] += mergedCorrection(q, a, b, e, m_observations[j]) - single;
 				}
 				continue;
 			}
 			auto add = [&](uint32_t e) {
 				const uint32_t j = postingPlace(e);
-				if (!(e & kMergedFlag))
-					out[j] += single;
-				else
-				{
-					const double e1 = t.placeValue(q, postingCount(e), m_observations[j]);
-					out[j] += (t.term(q, a, b, e1) - m_t0[q][ab]) - (t.term(q, 0, 0, e1) - m_t0[q][0]);
-				}
+				out[j] += (e & kMergedFlag) ? mergedCorrection(q, a, b, e, m_observations[j]) : single;
 			};
 			// The hot loop of a query: four postings at a time, one test for
 			// merged places (rare) among them.
@@ -244,6 +237,15 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 	}
 
    private:
+	/** The correction of word q at a merged place (posting e, n
+	 * observations) for query values a (word) and b (parent). */
+	double mergedCorrection(uint32_t q, int a, int b, uint32_t e, uint32_t n) const
+	{
+		const auto& t = *m_terms;
+		const double e1 = t.placeValue(q, postingCount(e), n);
+		return (t.term(q, a, b, e1) - m_t0[q][a * 2 + b]) - (t.term(q, 0, 0, e1) - m_t0[q][0]);
+	}
+
 	/** The posting of place j in a posting list, or where it would go. */
 	static std::vector<uint32_t>::iterator find(std::vector<uint32_t>& post, uint32_t j)
 	{

@@ -210,13 +210,14 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	for (size_t k = 0; k < kept.size(); k++)
 	{
 		const uint32_t i = kept[k];
-		radiusSearch(tree, pts[i], radius, hits, nb);
-		shapes[i] = localShapeOf(pts, nb, size_t(m_options.min_neighbours), true);	// oriented
+		if (!keep_lists) radiusSearch(tree, pts[i], radius, hits, nb);
+		const std::vector<uint32_t>& around = keep_lists ? lists[i] : nb;
+		shapes[i] = localShapeOf(pts, around, size_t(m_options.min_neighbours), true);	// oriented
 		f.positions.push_back(pts[i]);
 		f.shapes.push_back(shapes[i]);
 		f.saliency.push_back(shapes[i].saliency());
 		float total = 0;
-		for (uint32_t j : nb)
+		for (uint32_t j : around)
 		{
 			if (j == i || !shapes[j].valid) continue;
 			properties(pts[i], shapes[i], pts[j], shapes[j], radius, props);

@@ -53,4 +53,10 @@ class StreamWords
 	std::unique_ptr<VocabularyTree> m_tree;	 ///< set for the tree quantiser
 };
 
+/** The stream's features with its vocabulary file, checked to be of the
+ * descriptor kind and length the features give (InputError otherwise). */
+std::unique_ptr<StreamWords> loadStreamWords(
+	const std::string& stream, const std::string& vocabulary_path, const VdLsdOptions& vdlsd,
+	const SiftOptions& sift, const QuantisationOptions& quantisation);
+
 }  // namespace placerec
