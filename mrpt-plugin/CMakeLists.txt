@@ -60,6 +60,25 @@ target_compile_options(placerec PRIVATE -Wall -Wextra)
 set_target_properties(placerec PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# The drive simulator: its own library, so that only the programs that
+# simulate link MRPT's OpenGL (off-screen EGL rendering).
+add_library(placerec_sim SHARED
+  src/sim/Daylight.cpp
+  src/sim/DriveSimulator.cpp
+  src/sim/LidarSimulator.cpp
+  src/sim/RayCaster.cpp
+  src/sim/Route.cpp
+  src/sim/StereoRenderer.cpp
+  src/sim/Textures.cpp
+  src/sim/World.cpp
+)
+add_library(placerec::placerec_sim ALIAS placerec_sim)
+target_link_libraries(placerec_sim PUBLIC placerec mrpt::opengl
+  PRIVATE opencv_imgproc opencv_imgcodecs OpenMP::OpenMP_CXX)
+target_compile_options(placerec_sim PRIVATE -Wall -Wextra)
+set_target_properties(placerec_sim PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
 # The plugin: a module MRPT's loadPluginModules() dlopen()s; loading it
 # registers the project's serializable classes.
 add_library(placerec_mrpt_plugin MODULE plugin/PlaceRecPlugin.cpp)
@@ -69,7 +88,7 @@ set_target_properties(placerec_mrpt_plugin PROPERTIES
   INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
 
 # Exported CMake package: find_package(placerec) gives placerec::placerec.
-install(TARGETS placerec EXPORT placerecTargets
+install(TARGETS placerec placerec_sim EXPORT placerecTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS placerec_mrpt_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -4,9 +4,10 @@ add_library(placerec_rawlog_tool STATIC
   ImportKitti.cpp
   ImportClouds.cpp
   Info.cpp
+  Simulate.cpp
 )
 target_include_directories(placerec_rawlog_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(placerec_rawlog_tool PUBLIC placerec PRIVATE opencv_imgcodecs)
+target_link_libraries(placerec_rawlog_tool PUBLIC placerec placerec_sim PRIVATE opencv_imgcodecs)
 target_compile_options(placerec_rawlog_tool PRIVATE -Wall -Wextra)
 
 add_executable(placerec-rawlog main.cpp)

@@ -34,6 +34,7 @@ add_executable(placerec_unittests
   unit/Options_unittest.cpp
   unit/RawlogReader_unittest.cpp
   unit/SiftStereo_unittest.cpp
+  unit/Simulator_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
   unit/TumFile_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
@@ -47,8 +48,8 @@ add_executable(placerec_unittests
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_rawlog_tool placerec_detect_app placerec_train_app mrpt::vision
-  opencv_imgcodecs opencv_imgproc GTest::gtest GTest::gtest_main)
+  placerec placerec_sim placerec_rawlog_tool placerec_detect_app placerec_train_app mrpt::vision
+  opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
 add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
 

@@ -29,6 +29,11 @@ std::optional<BeamTable> simulatedBeamTable(const std::string& model)
 {
 	if (model == "PLACEREC_SIM32") return evenlySpaced(model, 32, -25.0, 15.0);
 	if (model == "PLACEREC_SIM64") return evenlySpaced(model, 64, -24.8, 2.0);
+	// The simulator's models, with the vertical field of view of the real
+	// sensors' data sheets (64, 32 and 16 beams, evenly spaced).
+	if (model == "PLACEREC_SIM_HDL64E") return evenlySpaced(model, 64, -24.8, 2.0);
+	if (model == "PLACEREC_SIM_HDL32E") return evenlySpaced(model, 32, -30.67, 10.67);
+	if (model == "PLACEREC_SIM_VLP16") return evenlySpaced(model, 16, -15.0, 15.0);
 	return std::nullopt;
 }
 

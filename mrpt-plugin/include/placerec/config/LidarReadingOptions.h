@@ -24,7 +24,8 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 	{
 		v.choice(
 			"default_lidar_model", default_lidar_model,
-			{"VLP16", "HDL32", "HDL64", "PLACEREC_SIM32", "PLACEREC_SIM64"},
+			{"VLP16", "HDL32", "HDL64", "PLACEREC_SIM32", "PLACEREC_SIM64",
+			 "PLACEREC_SIM_HDL64E", "PLACEREC_SIM_HDL32E", "PLACEREC_SIM_VLP16"},
 			"beam table when the observation names none");
 		v.real("min_range_m", min_range_m, 0.0, 1000.0, "metres");
 		v.real("max_range_m", max_range_m, 0.1, 1000.0, "metres");

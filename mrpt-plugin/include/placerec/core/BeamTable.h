@@ -34,7 +34,10 @@ struct BeamTable
 
 /** Tables of the project's own simulated lidars ("PLACEREC_SIM32": 32 beams
  * evenly spaced from -25 to +15 degrees; "PLACEREC_SIM64": 64 beams from
- * -24.8 to +2 degrees), which fire all beams of a column at once. Returns
+ * -24.8 to +2 degrees; the simulator's "PLACEREC_SIM_HDL64E" (-24.8 to +2),
+ * "PLACEREC_SIM_HDL32E" (-30.67 to +10.67) and "PLACEREC_SIM_VLP16" (-15 to
+ * +15), the data-sheet fields of view of the real sensors, evenly spaced),
+ * which fire all beams of a column at once. Returns
  * nullopt for any other name; the Velodyne models come from MRPT's
  * calibration files through lidarBeamTable() (LidarAdaptor.h). */
 std::optional<BeamTable> simulatedBeamTable(const std::string& model);

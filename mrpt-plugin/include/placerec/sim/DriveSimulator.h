@@ -1,0 +1,83 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/sim/LidarSimulator.h>
+#include <placerec/sim/StereoRenderer.h>
+#include <placerec/sim/World.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace placerec::sim
+{
+/** Everything `placerec-rawlog simulate` can be told. */
+struct DriveOptions
+{
+	Profile profile = Profile::Urban;
+	uint64_t seed = 1;
+	std::string out_dir;
+	double route_length_m = 3000;
+	/** Frames (lidar sweep + stereo pair) per second. */
+	double rate_hz = 2;
+	/** Cruising speed; 0: the profile's (8 m/s urban, 11 m/s rural). */
+	double speed_mps = 0;
+	/** Stop after this many frames (0: drive the whole route). */
+	size_t max_frames = 0;
+
+	bool with_lidar = true;
+	LidarSimOptions lidar;
+	/** "rotating" (CObservationRotatingScan) or "pointcloud". */
+	std::string lidar_format = "rotating";
+
+	bool with_camera = true;
+	StereoRigOptions camera;
+	/** "png" (lossless) or "jpg" (quality 92, a tenth of the size). */
+	std::string image_format = "png";
+
+	/** Time of day of the urban and rural drives. */
+	double hour = 12;
+	/** Times of day of the lighting profile's runs (default 09:00 to 21:00
+	 * every hour). */
+	std::vector<double> hours;
+
+	double odometry_rate_hz = 10, gps_rate_hz = 1;
+	/** GPS white noise and the standard deviation of its slowly wandering
+	 * bias, metres (horizontal; vertical is twice as bad). */
+	double gps_noise_m = 1.0, gps_bias_m = 1.5;
+	/** Geodetic origin of the world frame (CFB Suffield, Alberta, where
+	 * the reference system was tested). */
+	double origin_latitude_deg = 50.2667, origin_longitude_deg = -111.1667, origin_height_m = 750;
+};
+
+/** Checks every option before any work starts: unknown profile or model,
+ * non-positive rates, zero-beam lidars, unwritable output folder...
+ * Throws std::invalid_argument saying what is wrong. Creates out_dir. */
+void validateDriveOptions(const DriveOptions& options);
+
+/** One rawlog written: a drive at one time of day. */
+struct DriveRun
+{
+	double hour = 12;
+	std::string rawlog, ground_truth;
+	size_t frames = 0;
+};
+
+struct SimulationResult
+{
+	std::vector<DriveRun> runs;
+	std::string world_json;
+	double route_length_m = 0, route_duration_s = 0;
+};
+
+/** Generates the world, drives the route and writes, per run,
+ * `drive.rawlog` (observations-only, gz; images in `drive_Images/`) and
+ * `ground_truth.txt` (TUM, T_world_vehicle), in `out_dir` for the urban and
+ * rural profiles and in `out_dir/hour_HH/` for each hour of the lighting
+ * profile; then `out_dir/world.json`. Each rawlog appears under its final
+ * name only when complete. Same options, same bytes. */
+SimulationResult simulateDrives(
+	const DriveOptions& options,
+	const std::function<void(double fraction, const std::string& detail)>& progress = {});
+
+}  // namespace placerec::sim

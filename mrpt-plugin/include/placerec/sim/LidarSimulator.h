@@ -1,0 +1,68 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <mrpt/math/TPose3D.h>
+#include <placerec/core/BeamTable.h>
+#include <placerec/sim/RayCaster.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace placerec::sim
+{
+struct LidarSimOptions
+{
+	/** "hdl64e" (default), "hdl32e" or "vlp16". */
+	std::string model = "hdl64e";
+	double azimuth_resolution_deg = 0.2;
+	double min_range_m = 1.0, max_range_m = 120.0;
+	double range_noise_m = 0.02;
+	/** Chance that a return is lost (dark or specular surfaces, etc.). */
+	double dropout = 0.01;
+	/** Chance that a beam passes through a tree crown. */
+	double foliage_gap = 0.25;
+	/** The lidar's position on the vehicle: on a mast at about 2 m. */
+	double mount_x_m = 0.2, mount_z_m = 2.0;
+};
+
+/** The beam table name a simulated model writes into `lidarModel`
+ * ("PLACEREC_SIM_HDL64E" ...); throws std::invalid_argument for an unknown
+ * model, naming the valid ones. */
+std::string simulatedLidarModelName(const std::string& model);
+
+/** One simulated sweep: the organised range image of a spinning
+ * multi-beam lidar, as the reader's cloudFromRangeImage() decodes it with
+ * the model's beam table, in the sensor frame (x forward, z up). The sweep
+ * is taken at one instant (no motion skew). */
+struct SimulatedSweep
+{
+	RangeImage image;
+	std::string lidar_model;
+	mrpt::math::TPose3D sensor_on_vehicle;
+};
+
+class LidarSimulator
+{
+   public:
+	LidarSimulator(const World& world, const LidarSimOptions& options);
+
+	/** `noise_seed` decides the sweep's noise, dropouts and canopy gaps. */
+	SimulatedSweep sweep(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed) const;
+
+	const BeamTable& beams() const { return m_beams; }
+	uint32_t columns() const { return m_columns; }
+
+   private:
+	const World& m_world;
+	LidarSimOptions m_opts;
+	RayCaster m_caster;
+	BeamTable m_beams;
+	uint32_t m_columns;
+	/** Rays (row-major) that hit the vehicle's own body: never a return. */
+	std::vector<bool> m_ego_blocked;
+	/** Unit ray directions in the sensor frame, row-major. */
+	std::vector<std::array<double, 3>> m_directions;
+};
+
+}  // namespace placerec::sim

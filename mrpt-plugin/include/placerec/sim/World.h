@@ -1,0 +1,151 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace placerec::sim
+{
+/** What a surface is made of: decides its lidar reflectivity, whether the
+ * lidar sees through it now and then (foliage), and how it is drawn. */
+enum class Material : uint8_t
+{
+	Pavement,
+	Kerb,
+	Facade,
+	Roof,
+	CarBody,
+	CarGlass,
+	Pole,
+	Trunk,
+	Foliage,
+	Fence,
+	Sign
+};
+const char* materialName(Material m);
+
+using Rgb = std::array<uint8_t, 3>;
+
+/** A box standing on z0, rotated by `yaw` about the vertical through its
+ * centre: buildings, sidewalk slabs, cars, fence rails. */
+struct Box
+{
+	double cx = 0, cy = 0, z0 = 0;
+	double half_x = 0, half_y = 0, height = 0;
+	double yaw = 0;
+	Material material = Material::Facade;
+	Rgb colour{128, 128, 128};
+	/** Index into World::buildings when this box is a building, else -1. */
+	int building = -1;
+};
+
+/** A vertical cylinder: poles, trunks, fence posts. */
+struct Cylinder
+{
+	double cx = 0, cy = 0, z0 = 0, z1 = 0, radius = 0;
+	Material material = Material::Pole;
+	Rgb colour{90, 90, 90};
+};
+
+/** A sphere: tree crowns, lamp heads. */
+struct Sphere
+{
+	double cx = 0, cy = 0, cz = 0, radius = 0;
+	Material material = Material::Foliage;
+	Rgb colour{40, 90, 30};
+};
+
+/** How a building's facade looks; two buildings with the same style look
+ * alike (the world's deliberate look-alikes). */
+struct FacadeStyle
+{
+	uint64_t seed = 0;
+	Rgb wall{180, 160, 140};
+	bool brick = false;
+	double floor_height_m = 3.0, window_spacing_m = 3.0;
+	double window_width_m = 1.2, window_height_m = 1.5;
+	bool shop_front = false;
+};
+
+struct Building
+{
+	size_t box = 0;
+	FacadeStyle style;
+	/** The building this one was made to look like, or -1. */
+	int twin_of = -1;
+};
+
+/** A straight road between two intersections of the grid. */
+struct RoadSegment
+{
+	double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+	double width_m = 8;
+	bool gravel = false;
+};
+
+/** Gentle relief: a sum of plane waves, zero in the urban profile. */
+struct Terrain
+{
+	struct Wave
+	{
+		double amplitude_m, kx, ky, phase;
+	};
+	std::vector<Wave> waves;
+
+	double height(double x, double y) const;
+	/** dh/dx, dh/dy. */
+	std::array<double, 2> gradient(double x, double y) const;
+	/** An upper bound of |gradient|, for ray marching. */
+	double maxSlope() const;
+	double maxHeight() const;
+};
+
+enum class Profile
+{
+	Urban,
+	Rural,
+	Lighting
+};
+const char* profileName(Profile p);
+/** Throws std::invalid_argument naming the valid profiles. */
+Profile parseProfile(const std::string& name);
+
+struct WorldOptions
+{
+	Profile profile = Profile::Urban;
+	uint64_t seed = 1;
+	/** Target length of the whole route; sets the block size (never below
+	 * the profile's minimum block). */
+	double route_length_m = 3000;
+};
+
+/** A procedurally generated world: a street grid of `blocks_x` x `blocks_y`
+ * route blocks of `block_m` (with one ring of extra blocks around, so that
+ * both sides of every driven street are built), its roads, terrain, and
+ * everything standing on it. Frame: x east, y north, z up, metres. */
+struct World
+{
+	Profile profile = Profile::Urban;
+	uint64_t seed = 0;
+	double block_m = 80;
+	int blocks_x = 4, blocks_y = 2;
+	double road_width_m = 8;
+	double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+	Terrain terrain;
+	std::vector<RoadSegment> roads;
+	std::vector<Box> boxes;
+	std::vector<Cylinder> cylinders;
+	std::vector<Sphere> spheres;
+	std::vector<Building> buildings;
+	bool clouds = true;
+};
+
+/** The same options always give the same world. */
+World generateWorld(const WorldOptions& options);
+
+/** Smallest block each profile uses, metres. */
+double minimumBlockSize(Profile p);
+
+}  // namespace placerec::sim

@@ -1,0 +1,401 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/img/CImage.h>
+#include <mrpt/opengl/CFBORender.h>
+#include <mrpt/opengl/COpenGLScene.h>
+#include <mrpt/opengl/CSetOfTexturedTriangles.h>
+#include <mrpt/opengl/CSetOfTriangles.h>
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/sim/SimRandom.h>
+#include <placerec/sim/StereoRenderer.h>
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+
+#include "Textures.h"
+
+namespace placerec::sim
+{
+using mrpt::math::TPoint3Df;
+using mrpt::opengl::TTriangle;
+
+namespace
+{
+mrpt::img::TColor colourOf(const Rgb& c, double f = 1.0)
+{
+	auto ch = [f](uint8_t v) { return uint8_t(std::clamp(v * f, 0.0, 255.0)); };
+	return {ch(c[0]), ch(c[1]), ch(c[2])};
+}
+
+/** Triangles of one colour; quads are given anticlockwise seen from the
+ * side they face. */
+struct SolidMesh
+{
+	mrpt::opengl::CSetOfTriangles::Ptr mesh = mrpt::opengl::CSetOfTriangles::Create();
+
+	void triangle(const TPoint3Df& a, const TPoint3Df& b, const TPoint3Df& c, const mrpt::img::TColor& col)
+	{
+		TTriangle t(a, b, c);
+		for (auto& v : t.vertices) v.setColor(col);
+		mesh->insertTriangle(t);
+	}
+	void quad(const TPoint3Df& a, const TPoint3Df& b, const TPoint3Df& c, const TPoint3Df& d,
+			  const mrpt::img::TColor& col)
+	{
+		triangle(a, b, c, col);
+		triangle(a, c, d, col);
+	}
+	/** A yawed box: four sides and the top (the bottom is never seen). */
+	void box(double cx, double cy, double z0, double hx, double hy, double h, double yaw,
+			 const mrpt::img::TColor& side, const mrpt::img::TColor& top)
+	{
+		const double c = std::cos(yaw), s = std::sin(yaw);
+		auto P = [&](double lx, double ly, double z)
+		{ return TPoint3Df(float(cx + c * lx - s * ly), float(cy + s * lx + c * ly), float(z)); };
+		const double xs[4] = {-hx, hx, hx, -hx}, ys[4] = {-hy, -hy, hy, hy};
+		for (int k = 0; k < 4; k++)
+		{
+			const int n = (k + 1) % 4;
+			quad(P(xs[k], ys[k], z0), P(xs[n], ys[n], z0), P(xs[n], ys[n], z0 + h), P(xs[k], ys[k], z0 + h), side);
+		}
+		quad(P(-hx, -hy, z0 + h), P(hx, -hy, z0 + h), P(hx, hy, z0 + h), P(-hx, hy, z0 + h), top);
+	}
+	void prism(const Cylinder& cy, const mrpt::img::TColor& col)
+	{
+		const int n = 8;
+		for (int k = 0; k < n; k++)
+		{
+			const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
+			const TPoint3Df p0(float(cy.cx + cy.radius * std::cos(a0)), float(cy.cy + cy.radius * std::sin(a0)), float(cy.z0));
+			const TPoint3Df p1(float(cy.cx + cy.radius * std::cos(a1)), float(cy.cy + cy.radius * std::sin(a1)), float(cy.z0));
+			const TPoint3Df q0(p0.x, p0.y, float(cy.z1)), q1(p1.x, p1.y, float(cy.z1));
+			quad(p0, p1, q1, q0, col);
+			triangle(TPoint3Df(float(cy.cx), float(cy.cy), float(cy.z1)), q0, q1, col);
+		}
+	}
+	/** An icosahedron subdivided once (80 faces), each face's shade
+	 * jittered, so that crowns show leafy texture. */
+	void sphere(const Sphere& s, SimRandom& rng)
+	{
+		const double t = (1 + std::sqrt(5.0)) / 2;
+		std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+												{0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+		const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+							  {11, 10, 2}, {10, 7, 6}, {7, 1, 8},	{3, 9, 4},	{3, 4, 2},	 {3, 2, 6}, {3, 6, 8},
+							  {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},	 {9, 8, 1}};
+		auto unit = [](std::array<double, 3> p)
+		{
+			const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+			return std::array<double, 3>{p[0] / n, p[1] / n, p[2] / n};
+		};
+		auto mid = [&](const std::array<double, 3>& a, const std::array<double, 3>& b)
+		{ return unit({a[0] + b[0], a[1] + b[1], a[2] + b[2]}); };
+		auto P = [&](const std::array<double, 3>& u)
+		{ return TPoint3Df(float(s.cx + s.radius * u[0]), float(s.cy + s.radius * u[1]), float(s.cz + s.radius * u[2])); };
+		for (const auto& face : f)
+		{
+			const auto a = unit(v[face[0]]), b = unit(v[face[1]]), c = unit(v[face[2]]);
+			const auto ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+			for (const auto& tri : {std::array{a, ab, ca}, std::array{ab, b, bc}, std::array{ca, bc, c}, std::array{ab, bc, ca}})
+				triangle(P(tri[0]), P(tri[1]), P(tri[2]), colourOf(s.colour, rng.uniform(0.7, 1.3)));
+		}
+	}
+};
+
+/** A textured quad; (u0, v0) at a, anticlockwise a-b-c-d, v grows down the
+ * texture image. */
+void texturedQuad(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a, const TPoint3Df& b,
+				  const TPoint3Df& c, const TPoint3Df& d, float u0, float u1, float v0, float v1)
+{
+	auto tri = [&](const TPoint3Df& p, float pu, float pv, const TPoint3Df& q, float qu, float qv,
+				   const TPoint3Df& r, float ru, float rv)
+	{
+		TTriangle t(p, q, r);
+		t.vertices[0].uv = {pu, pv};
+		t.vertices[1].uv = {qu, qv};
+		t.vertices[2].uv = {ru, rv};
+		for (auto& v : t.vertices) v.setColor({255, 255, 255});
+		set.insertTriangle(t);
+	};
+	// a=(u0,v1) bottom-left, b=(u1,v1), c=(u1,v0), d=(u0,v0): walls are
+	// given bottom edge first.
+	tri(a, u0, v1, b, u1, v1, c, u1, v0);
+	tri(a, u0, v1, c, u1, v0, d, u0, v0);
+}
+
+mrpt::img::CImage toImage(const cv::Mat& bgr)
+{
+	return mrpt::img::CImage(bgr.clone(), mrpt::img::DEEP_COPY);
+}
+}  // namespace
+
+struct StereoRenderer::Impl
+{
+	const World& world;
+	Daylight light;
+	StereoRigOptions rig;
+	mrpt::opengl::COpenGLScene scene;
+	std::unique_ptr<mrpt::opengl::CFBORender> fbo;
+	mrpt::img::TCamera camera;
+	SolidMesh solids, unlit;
+
+	/** The renderer is given the light times its render_scale. */
+	Impl(const World& w, const Daylight& l, const StereoRigOptions& r)
+		: world(w), light(l.scaledForRendering()), rig(r), render_scale(l.render_scale)
+	{
+	}
+	double render_scale;
+
+	void build()
+	{
+		auto vp = scene.getViewport();
+		vp->setCustomBackgroundColor({light.sky_horizon[0], light.sky_horizon[1], light.sky_horizon[2]});
+		vp->setViewportClipDistances(0.3f, 4000.0f);
+		auto& lp = vp->lightParameters();
+		lp.diffuse = {light.sun[0], light.sun[1], light.sun[2], 1.0f};
+		lp.ambient = {light.ambient[0], light.ambient[1], light.ambient[2], 1.0f};
+		lp.specular = {0, 0, 0, 1};
+		if (light.to_sun[2] > 0)
+			lp.direction = {float(-light.to_sun[0]), float(-light.to_sun[1]), float(-light.to_sun[2])};
+		else
+			lp.direction = {0, 0, -1};
+
+		ground();
+		roads();
+		buildings();
+		props();
+		sky();
+		scene.insert(solids.mesh);
+		unlit.mesh->enableLight(false);
+		scene.insert(unlit.mesh);
+	}
+
+	void ground()
+	{
+		const double m = 500;
+		const double x0 = world.min_x - m, x1 = world.max_x + m, y0 = world.min_y - m, y1 = world.max_y + m;
+		if (world.terrain.waves.empty())
+		{
+			solids.quad({float(x0), float(y0), 0}, {float(x1), float(y0), 0}, {float(x1), float(y1), 0},
+						{float(x0), float(y1), 0}, {75, 75, 78});
+			return;
+		}
+		auto grass = mrpt::opengl::CSetOfTexturedTriangles::Create();
+		grass->assignImage(toImage(grassTexture(world.seed)));
+		const double cell = 8;
+		for (double x = x0; x < x1; x += cell)
+			for (double y = y0; y < y1; y += cell)
+			{
+				auto P = [&](double px, double py) { return TPoint3Df(float(px), float(py), float(world.terrain.height(px, py))); };
+				texturedQuad(*grass, P(x, y), P(x + cell, y), P(x + cell, y + cell), P(x, y + cell), 0, 1, 0, 1);
+			}
+		scene.insert(grass);
+	}
+
+	void roads()
+	{
+		const bool gravel = world.profile != Profile::Urban;
+		const double piece = gravel ? 6.0 : 18.0, lift = gravel ? 0.05 : 0.02;
+		auto set = mrpt::opengl::CSetOfTexturedTriangles::Create();
+		set->assignImage(toImage(roadTexture(gravel, world.road_width_m, piece, world.seed)));
+		for (const RoadSegment& r : world.roads)
+		{
+			const double len = std::hypot(r.x1 - r.x0, r.y1 - r.y0);
+			const double dx = (r.x1 - r.x0) / len, dy = (r.y1 - r.y0) / len;
+			const double hw = r.width_m / 2;
+			for (double t = 0; t < len - 1e-6; t += piece)
+			{
+				const double t1 = std::min(len, t + piece);
+				auto P = [&](double along, double side)
+				{
+					const double x = r.x0 + dx * along - dy * side, y = r.y0 + dy * along + dx * side;
+					return TPoint3Df(float(x), float(y), float(world.terrain.height(x, y) + lift));
+				};
+				// Across the road: v from the right edge (v=1) to the left (0).
+				texturedQuad(*set, P(t, -hw), P(t1, -hw), P(t1, hw), P(t, hw), 0, float((t1 - t) / piece), 0, 1);
+			}
+		}
+		scene.insert(set);
+	}
+
+	/** Facades go into a few large atlas textures: MRPT keeps at most 192
+	 * textures alive per process, fewer than a city has buildings. */
+	void buildings()
+	{
+		const int atlas_size = 4096, gap = 2;
+		struct Placed
+		{
+			size_t building;
+			int atlas;
+			cv::Rect rect;
+		};
+		std::vector<cv::Mat> atlases;
+		std::vector<Placed> placed;
+		int x = 0, y = 0, shelf = 0;
+		for (size_t i = 0; i < world.buildings.size(); i++)
+		{
+			const Building& b = world.buildings[i];
+			const Box& box = world.boxes[b.box];
+			const double walls[4] = {2 * box.half_x, 2 * box.half_y, 2 * box.half_x, 2 * box.half_y};
+			const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
+			const double ppm = std::min(10.0, (atlas_size - 2 * gap) / perimeter);
+			const cv::Mat tex = facadeTexture(b.style, walls, box.height, ppm);
+			if (x + tex.cols > atlas_size)
+			{
+				x = 0;
+				y += shelf + gap;
+				shelf = 0;
+			}
+			if (atlases.empty() || y + tex.rows > atlas_size)
+			{
+				atlases.emplace_back(atlas_size, atlas_size, CV_8UC3, cv::Scalar(128, 128, 128));
+				x = y = shelf = 0;
+			}
+			const cv::Rect rect(x, y, tex.cols, tex.rows);
+			tex.copyTo(atlases.back()(rect));
+			placed.push_back({i, int(atlases.size()) - 1, rect});
+			x += tex.cols + gap;
+			shelf = std::max(shelf, tex.rows);
+		}
+		if (!atlases.empty()) atlases.back() = atlases.back().rowRange(0, std::max(1, y + shelf)).clone();
+
+		std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> sets;
+		for (const cv::Mat& a : atlases)
+		{
+			sets.push_back(mrpt::opengl::CSetOfTexturedTriangles::Create());
+			sets.back()->assignImage(toImage(a));
+		}
+		for (const Placed& p : placed)
+		{
+			const Box& box = world.boxes[world.buildings[p.building].box];
+			const cv::Mat& atlas = atlases[size_t(p.atlas)];
+			const double walls[4] = {2 * box.half_x, 2 * box.half_y, 2 * box.half_x, 2 * box.half_y};
+			const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
+			const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+			auto P = [&](double lx, double ly, double z)
+			{ return TPoint3Df(float(box.cx + c * lx - s * ly), float(box.cy + s * lx + c * ly), float(z)); };
+			auto U = [&](double along) { return float((p.rect.x + along / perimeter * p.rect.width) / atlas.cols); };
+			const float v0 = float(double(p.rect.y) / atlas.rows), v1 = float(double(p.rect.y + p.rect.height) / atlas.rows);
+			const double xs[4] = {-box.half_x, box.half_x, box.half_x, -box.half_x};
+			const double ys[4] = {-box.half_y, -box.half_y, box.half_y, box.half_y};
+			double u = 0;
+			const double top = box.z0 + box.height;
+			for (int k = 0; k < 4; k++)
+			{
+				const int n = (k + 1) % 4;
+				texturedQuad(*sets[size_t(p.atlas)], P(xs[k], ys[k], box.z0), P(xs[n], ys[n], box.z0),
+							 P(xs[n], ys[n], top), P(xs[k], ys[k], top), U(u), U(u + walls[k]), v0, v1);
+				u += walls[k];
+			}
+			solids.quad(P(-box.half_x, -box.half_y, top), P(box.half_x, -box.half_y, top),
+						P(box.half_x, box.half_y, top), P(-box.half_x, box.half_y, top), colourOf(box.colour, 0.45));
+		}
+		for (auto& set : sets) scene.insert(set);
+	}
+
+	void props()
+	{
+		SimRandom rng = SimRandom::stream(world.seed, "render-props");
+		for (const Box& b : world.boxes)
+		{
+			if (b.building >= 0) continue;
+			const auto col = colourOf(b.colour);
+			solids.box(b.cx, b.cy, b.z0, b.half_x, b.half_y, b.height, b.yaw, col,
+					   b.material == Material::Kerb ? colourOf(b.colour, 0.92) : col);
+		}
+		for (const Cylinder& c : world.cylinders) solids.prism(c, colourOf(c.colour));
+		for (const Sphere& s : world.spheres) solids.sphere(s, rng);
+	}
+
+	void sky()
+	{
+		// A ring of panels far beyond the world, showing sky and clouds;
+		// unlit, their colours are the time of day's.
+		const double cx = (world.min_x + world.max_x) / 2, cy = (world.min_y + world.max_y) / 2;
+		const double R = std::hypot(world.max_x - world.min_x, world.max_y - world.min_y) / 2 + 1500;
+		const double top = R * std::tan(40 * M_PI / 180);
+		auto set = mrpt::opengl::CSetOfTexturedTriangles::Create();
+		set->assignImage(toImage(skyTexture(light, world.seed)));
+		set->enableLight(false);
+		// 64 panels; the strip wraps around four times (one copy would be
+		// stretched too thin to show any cloud detail).
+		const int n = 64, copies = 4;
+		for (int k = 0; k < n; k++)
+		{
+			const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
+			const TPoint3Df p0(float(cx + R * std::cos(a0)), float(cy + R * std::sin(a0)), -60.f);
+			const TPoint3Df p1(float(cx + R * std::cos(a1)), float(cy + R * std::sin(a1)), -60.f);
+			// Facing inwards: anticlockwise seen from the centre.
+			texturedQuad(*set, p1, p0, TPoint3Df(p0.x, p0.y, float(top)), TPoint3Df(p1.x, p1.y, float(top)),
+						 float((k % (n / copies)) + 1) / (n / copies), float(k % (n / copies)) / (n / copies), 0, 1);
+		}
+		scene.insert(set);
+	}
+
+	void renderAt(const mrpt::poses::CPose3D& camera_pose, cv::Mat& out)
+	{
+		auto& cam = fbo->getCamera(scene);
+		cam.setProjectiveFromPinhole(camera);
+		cam.set6DOFMode(true);
+		cam.setPose(camera_pose);
+		mrpt::img::CImage img;
+		fbo->render_RGB(scene, img);
+		out = img.asCvMatRef().clone();
+	}
+};
+
+StereoRenderer::StereoRenderer(const World& world, const Daylight& light, const StereoRigOptions& rig)
+	: m_impl(std::make_unique<Impl>(world, light, rig))
+{
+	auto& cam = m_impl->camera;
+	cam.ncols = uint32_t(rig.width);
+	cam.nrows = uint32_t(rig.height);
+	const double f = (rig.width / 2.0) / std::tan(rig.horizontal_fov_deg * M_PI / 360.0);
+	cam.setIntrinsicParamsFromValues(f, f, rig.width / 2.0, rig.height / 2.0);
+	cam.dist.fill(0);
+	m_impl->fbo = std::make_unique<mrpt::opengl::CFBORender>(unsigned(rig.width), unsigned(rig.height));
+	m_impl->build();
+}
+
+StereoRenderer::~StereoRenderer() = default;
+
+mrpt::img::TCamera StereoRenderer::intrinsics() const { return m_impl->camera; }
+
+mrpt::math::TPose3D StereoRenderer::leftCameraOnVehicle() const
+{
+	const auto& r = m_impl->rig;
+	return {r.mount_x_m, r.mount_y_m, r.mount_z_m, -M_PI / 2, 0, -M_PI / 2};
+}
+
+mrpt::math::TPose3D StereoRenderer::rightCameraOnLeft() const { return {m_impl->rig.baseline_m, 0, 0, 0, 0, 0}; }
+
+void StereoRenderer::renderRadiance(const mrpt::math::TPose3D& camera_pose_world, cv::Mat& image)
+{
+	m_impl->renderAt(mrpt::poses::CPose3D(camera_pose_world), image);
+}
+
+void StereoRenderer::addMarker(const mrpt::math::TPoint3D& c, double size_m, const Rgb& colour)
+{
+	const double h = size_m / 2;
+	SolidMesh marker;
+	marker.box(c.x, c.y, c.z - h, h, h, size_m, 0, colourOf(colour), colourOf(colour));
+	// The side facing down is drawn too: a marker may be seen from below.
+	marker.quad({float(c.x - h), float(c.y + h), float(c.z - h)}, {float(c.x + h), float(c.y + h), float(c.z - h)},
+				{float(c.x + h), float(c.y - h), float(c.z - h)}, {float(c.x - h), float(c.y - h), float(c.z - h)}, colourOf(colour));
+	marker.mesh->enableLight(false);
+	m_impl->scene.insert(marker.mesh);
+}
+
+void StereoRenderer::render(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, cv::Mat& left, cv::Mat& right)
+{
+	const mrpt::poses::CPose3D vehicle(vehicle_pose);
+	const mrpt::poses::CPose3D left_pose = vehicle + mrpt::poses::CPose3D(leftCameraOnVehicle());
+	const mrpt::poses::CPose3D right_pose = left_pose + mrpt::poses::CPose3D(rightCameraOnLeft());
+	m_impl->renderAt(left_pose, left);
+	m_impl->renderAt(right_pose, right);
+	const double brightening = autoExposure(left, m_impl->render_scale);
+	recordImage(left, brightening, m_impl->render_scale, noise_seed * 2 + 1);
+	recordImage(right, brightening, m_impl->render_scale, noise_seed * 2 + 2);
+}
+
+}  // namespace placerec::sim

@@ -1,0 +1,252 @@
+/* Multi-sensor place recognition (placerec). */
+#include "Textures.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace placerec::sim
+{
+namespace
+{
+cv::Scalar bgr(const Rgb& c, double f = 1.0)
+{
+	return cv::Scalar(std::min(255.0, c[2] * f), std::min(255.0, c[1] * f), std::min(255.0, c[0] * f));
+}
+
+/** Adds smooth blotches (stains, weathering) and fine grain. */
+void weather(cv::Mat& img, cv::RNG& rng, double blotch, double grain)
+{
+	cv::Mat low(std::max(2, img.rows / 24), std::max(2, img.cols / 24), CV_32F);
+	rng.fill(low, cv::RNG::NORMAL, 0.0, blotch);
+	cv::Mat up;
+	cv::resize(low, up, img.size(), 0, 0, cv::INTER_CUBIC);
+	cv::Mat fine(img.size(), CV_32F);
+	rng.fill(fine, cv::RNG::NORMAL, 0.0, grain);
+	cv::Mat delta = up + fine;
+	cv::Mat f;
+	img.convertTo(f, CV_32FC3);
+	std::vector<cv::Mat> ch;
+	cv::split(f, ch);
+	for (auto& c : ch) c += delta;
+	cv::merge(ch, f);
+	f.convertTo(img, CV_8UC3);
+}
+
+/** Random marks standing for the letters of a sign. */
+void lettering(cv::Mat& img, cv::Rect box, const cv::Scalar& ink, cv::RNG& rng)
+{
+	const int h = std::max(3, int(box.height * 0.6));
+	int x = box.x + rng.uniform(2, std::max(3, box.width / 8));
+	const int y = box.y + (box.height - h) / 2;
+	while (x + h / 2 < box.x + box.width - 2)
+	{
+		const int w = std::max(2, int(h * rng.uniform(0.4, 0.8)));
+		switch (rng.uniform(0, 4))
+		{
+			case 0: cv::rectangle(img, {x, y}, {x + w, y + h}, ink, std::max(1, h / 6)); break;
+			case 1: cv::ellipse(img, {x + w / 2, y + h / 2}, {w / 2, h / 2}, 0, 0, 360, ink, std::max(1, h / 6)); break;
+			case 2: cv::line(img, {x, y + h}, {x + w / 2, y}, ink, std::max(1, h / 6)); cv::line(img, {x + w / 2, y}, {x + w, y + h}, ink, std::max(1, h / 6)); break;
+			default: cv::line(img, {x, y}, {x, y + h}, ink, std::max(1, h / 5)); cv::line(img, {x, y + h / 2}, {x + w, y + h / 2}, ink, std::max(1, h / 6)); break;
+		}
+		x += w + std::max(1, h / 4) + (rng.uniform(0, 6) == 0 ? h / 2 : 0);
+	}
+}
+
+void window(cv::Mat& img, cv::Rect r, const FacadeStyle& style, cv::RNG& rng, double ppm)
+{
+	const cv::Scalar frame = rng.uniform(0, 3) == 0 ? cv::Scalar(40, 40, 40) : cv::Scalar(235, 235, 230);
+	// Glass: dark, reflecting a bit of sky, some with curtains or blinds.
+	const int sky = rng.uniform(0, 60);
+	cv::rectangle(img, r, cv::Scalar(70 + sky, 55 + sky / 2, 40 + sky / 3), cv::FILLED);
+	if (rng.uniform(0, 3) == 0)
+	{
+		const int drop = int(r.height * rng.uniform(0.2, 0.9));
+		const cv::Scalar curtain(rng.uniform(120, 230), rng.uniform(120, 230), rng.uniform(120, 230));
+		cv::rectangle(img, {r.x, r.y}, {r.x + r.width, r.y + drop}, curtain, cv::FILLED);
+		for (int y = r.y + 2; y < r.y + drop; y += std::max(2, int(ppm * 0.12)))
+			cv::line(img, {r.x, y}, {r.x + r.width, y}, curtain * 0.8, 1);
+	}
+	const int bar = std::max(1, int(ppm * 0.07));
+	cv::rectangle(img, r, frame, bar);
+	if (style.window_width_m > 1.1) cv::line(img, {r.x + r.width / 2, r.y}, {r.x + r.width / 2, r.y + r.height}, frame, bar);
+	if (rng.uniform(0, 2) == 0) cv::line(img, {r.x, r.y + r.height / 3}, {r.x + r.width, r.y + r.height / 3}, frame, bar);
+	// Sill.
+	cv::rectangle(img, {r.x - bar * 2, r.y + r.height}, {r.x + r.width + bar * 2, r.y + r.height + bar * 2},
+				  cv::Scalar(200, 200, 195), cv::FILLED);
+}
+}  // namespace
+
+cv::Mat facadeTexture(const FacadeStyle& style, const double walls[4], double height_m, double px_per_m)
+{
+	const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
+	const int W = std::max(8, int(perimeter * px_per_m)), H = std::max(8, int(height_m * px_per_m));
+	cv::Mat img(H, W, CV_8UC3, bgr(style.wall));
+	cv::RNG rng(style.seed | 1);
+	const double ppm = px_per_m;
+	if (style.brick)
+	{
+		// Mortar courses every 0.3 m (several bricks: the texture's scale).
+		for (double y = 0; y < height_m; y += 0.3)
+			cv::line(img, {0, int(y * ppm)}, {W, int(y * ppm)}, bgr(style.wall, 0.8), 1);
+	}
+	weather(img, rng, style.brick ? 14.0 : 9.0, 6.0);
+
+	double x0 = 0;
+	const int floors = std::max(1, int(height_m / style.floor_height_m));
+	for (int wall = 0; wall < 4; wall++)
+	{
+		const double len = walls[wall];
+		const int slots = std::max(1, int((len - 1.0) / style.window_spacing_m));
+		const double margin = (len - (slots - 1) * style.window_spacing_m) / 2;
+		// Ground floor: a shop front with its sign, or a door among windows.
+		const bool shop = style.shop_front && wall % 2 == 0;
+		if (shop)
+		{
+			const cv::Scalar sign_colour(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255));
+			const cv::Rect band(int((x0 + 0.5) * ppm), int((height_m - style.floor_height_m + 0.1) * ppm),
+								int((len - 1.0) * ppm), int(0.7 * ppm));
+			cv::rectangle(img, band, sign_colour, cv::FILLED);
+			lettering(img, band, cv::mean(sign_colour)[0] > 128 ? cv::Scalar(20, 20, 20) : cv::Scalar(240, 240, 240), rng);
+			for (double x = 0.8; x < len - 1.6; x += rng.uniform(2.0, 3.5))
+			{
+				const double w = std::min(len - 0.8 - x, rng.uniform(1.5, 3.0));
+				window(img, cv::Rect(int((x0 + x) * ppm), int((height_m - 2.5) * ppm), int(w * ppm), int(1.9 * ppm)), style, rng, ppm);
+			}
+		}
+		else
+		{
+			const int door = rng.uniform(0, slots);
+			for (int s = 0; s < slots; s++)
+			{
+				const double cx = x0 + margin + s * style.window_spacing_m;
+				if (s == door)
+				{
+					const cv::Rect d(int((cx - 0.5) * ppm), int((height_m - 2.2) * ppm), int(1.0 * ppm), int(2.2 * ppm));
+					cv::rectangle(img, d, cv::Scalar(rng.uniform(20, 120), rng.uniform(20, 90), rng.uniform(20, 90)), cv::FILLED);
+					cv::rectangle(img, d, cv::Scalar(30, 30, 30), std::max(1, int(ppm * 0.06)));
+					cv::circle(img, {d.x + d.width * 4 / 5, d.y + d.height / 2}, std::max(1, int(ppm * 0.05)), cv::Scalar(40, 200, 220), cv::FILLED);
+					continue;
+				}
+				window(img, cv::Rect(int((cx - style.window_width_m / 2) * ppm),
+									 int((height_m - style.floor_height_m + 0.9) * ppm),
+									 int(style.window_width_m * ppm), int(std::min(1.4, style.window_height_m) * ppm)), style, rng, ppm);
+			}
+		}
+		// Upper floors; now and then a balcony, a blind or a missing window.
+		for (int f = 1; f < floors; f++)
+		{
+			const double top = height_m - (f + 1) * style.floor_height_m;
+			for (int s = 0; s < slots; s++)
+			{
+				if (rng.uniform(0, 14) == 0) continue;
+				const double cx = x0 + margin + s * style.window_spacing_m;
+				const cv::Rect r(int((cx - style.window_width_m / 2) * ppm),
+								 int((top + (style.floor_height_m - style.window_height_m) / 2) * ppm),
+								 int(style.window_width_m * ppm), int(style.window_height_m * ppm));
+				window(img, r, style, rng, ppm);
+				if (rng.uniform(0, 9) == 0)
+					cv::rectangle(img, {r.x - int(0.3 * ppm), r.y + r.height}, {r.x + r.width + int(0.3 * ppm), r.y + r.height + int(0.25 * ppm)},
+								  cv::Scalar(90, 90, 95), cv::FILLED);
+			}
+			// Floor band.
+			if (!style.brick && rng.uniform(0, 2) == 0)
+				cv::line(img, {int(x0 * ppm), int((top + style.floor_height_m) * ppm)}, {int((x0 + len) * ppm), int((top + style.floor_height_m) * ppm)},
+						 bgr(style.wall, 0.75), std::max(1, int(ppm * 0.15)));
+		}
+		// Downpipes and corner edges.
+		cv::line(img, {int((x0 + len - 0.2) * ppm), 0}, {int((x0 + len - 0.2) * ppm), H}, cv::Scalar(70, 70, 75), std::max(1, int(ppm * 0.1)));
+		cv::line(img, {int(x0 * ppm), 0}, {int(x0 * ppm), H}, bgr(style.wall, 0.6), std::max(1, int(ppm * 0.1)));
+		x0 += len;
+	}
+	return img;
+}
+
+cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
+{
+	const double ppm = 16;
+	const int W = int(length_m * ppm), H = int(width_m * ppm);
+	cv::RNG rng(seed | 1);
+	cv::Mat img(H, W, CV_8UC3, gravel ? cv::Scalar(120, 140, 150) : cv::Scalar(72, 72, 75));
+	weather(img, rng, gravel ? 10.0 : 5.0, gravel ? 14.0 : 6.0);
+	if (gravel)
+	{
+		// Wheel tracks, and grass creeping in at the edges.
+		for (double y : {0.3, 0.7})
+			cv::line(img, {0, int(H * y)}, {W, int(H * y)}, cv::Scalar(105, 122, 132), int(0.5 * ppm));
+		for (int k = 0; k < W / 6; k++)
+		{
+			const int x = rng.uniform(0, W), edge = rng.uniform(0, 2) ? rng.uniform(0, int(0.4 * ppm)) : H - rng.uniform(1, int(0.4 * ppm));
+			cv::circle(img, {x, edge}, rng.uniform(1, 4), cv::Scalar(50, 110, 80), cv::FILLED);
+		}
+		return img;
+	}
+	// Dashed centre line (3 m of 9), solid edge lines.
+	for (double x = 0; x < length_m; x += 9)
+		cv::rectangle(img, {int(x * ppm), H / 2 - 1}, {int((x + 3) * ppm), H / 2 + 2}, cv::Scalar(225, 225, 225), cv::FILLED);
+	cv::line(img, {0, int(0.3 * ppm)}, {W, int(0.3 * ppm)}, cv::Scalar(215, 215, 215), 2);
+	cv::line(img, {0, H - int(0.3 * ppm)}, {W, H - int(0.3 * ppm)}, cv::Scalar(215, 215, 215), 2);
+	for (int k = 0; k < 3; k++)	 // patches and cracks
+	{
+		const cv::Point p(rng.uniform(0, W), rng.uniform(0, H));
+		cv::line(img, p, p + cv::Point(rng.uniform(-40, 40), rng.uniform(-20, 20)), cv::Scalar(50, 50, 52), 1);
+	}
+	return img;
+}
+
+cv::Mat grassTexture(uint64_t seed)
+{
+	cv::RNG rng(seed | 1);
+	cv::Mat img(256, 256, CV_8UC3, cv::Scalar(60, 130, 110));
+	weather(img, rng, 12.0, 16.0);
+	for (int k = 0; k < 900; k++)
+	{
+		const cv::Point p(rng.uniform(0, 256), rng.uniform(0, 256));
+		const int g = rng.uniform(0, 3);
+		const cv::Scalar c = g == 0 ? cv::Scalar(70, 160, 170) : g == 1 ? cv::Scalar(40, 100, 60) : cv::Scalar(90, 170, 140);
+		cv::line(img, p, p + cv::Point(rng.uniform(-3, 4), -rng.uniform(2, 8)), c, 1);
+	}
+	return img;
+}
+
+cv::Mat skyTexture(const Daylight& light, uint64_t seed)
+{
+	const int W = 2048, H = 512;
+	cv::Mat img(H, W, CV_8UC3);
+	for (int y = 0; y < H; y++)
+	{
+		// Row 0 is the top of the strip (zenith side).
+		const double t = double(y) / (H - 1);
+		const cv::Scalar c(255 * (light.sky_zenith[2] + (light.sky_horizon[2] - light.sky_zenith[2]) * t),
+						   255 * (light.sky_zenith[1] + (light.sky_horizon[1] - light.sky_zenith[1]) * t),
+						   255 * (light.sky_zenith[0] + (light.sky_horizon[0] - light.sky_zenith[0]) * t));
+		img.row(y).setTo(c);
+	}
+	// Clouds: clusters of soft ellipses, lit like the sky around them.
+	cv::RNG rng(seed | 1);
+	cv::Mat clouds(H, W, CV_8UC1, cv::Scalar(0));
+	for (int k = 0; k < 70; k++)
+	{
+		const cv::Point c(rng.uniform(60, W - 60), rng.uniform(20, H * 3 / 4));
+		for (int b = 0; b < 8; b++)
+			cv::ellipse(clouds, c + cv::Point(rng.uniform(-50, 50), rng.uniform(-10, 10)),
+						{rng.uniform(8, 40), rng.uniform(4, 14)}, 0, 0, 360, cv::Scalar(rng.uniform(120, 255)), cv::FILLED);
+	}
+	cv::GaussianBlur(clouds, clouds, {0, 0}, 2.0);
+	// Clouds reflect the sun and the sky: white at noon, the colour of the
+	// dusk sky after sunset.
+	double cloud[3];
+	for (int ch = 0; ch < 3; ch++)
+		cloud[ch] = 255 * std::min(1.0, 1.7 * light.ambient[2 - ch] + 0.9 * light.sun[2 - ch] + 0.6 * light.sky_horizon[2 - ch]);
+	for (int y = 0; y < H; y++)
+		for (int x = 0; x < W; x++)
+		{
+			const double a = clouds.at<uint8_t>(y, x) / 255.0;
+			auto& p = img.at<cv::Vec3b>(y, x);
+			for (int ch = 0; ch < 3; ch++) p[ch] = cv::saturate_cast<uint8_t>(p[ch] * (1 - a) + cloud[ch] * a);
+		}
+	return img;
+}
+
+}  // namespace placerec::sim

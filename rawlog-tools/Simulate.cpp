@@ -1,0 +1,112 @@
+/* Multi-sensor place recognition (placerec). */
+// placerec-rawlog simulate: multi-sensor drives with exact ground truth.
+#include <placerec/app/CommandLine.h>
+#include <placerec/app/ProgressBar.h>
+#include <placerec/sim/DriveSimulator.h>
+
+#include <cstdio>
+#include <ostream>
+#include <stdexcept>
+
+#include "RawlogTool.h"
+
+namespace placerec::rawlog_tool
+{
+namespace
+{
+sim::DriveOptions parse(const CommandLine& cl)
+{
+	sim::DriveOptions o;
+	try
+	{
+		o.profile = sim::parseProfile(cl.required("profile"));
+	}
+	catch (const std::invalid_argument& e)
+	{
+		throw UsageError(std::string("--profile: ") + e.what());
+	}
+	const std::string seed = cl.required("seed");
+	try
+	{
+		size_t used = 0;
+		o.seed = std::stoull(seed, &used);
+		if (used != seed.size()) throw std::invalid_argument(seed);
+	}
+	catch (const std::exception&)
+	{
+		throw UsageError("--seed must be a non-negative integer (got '" + seed + "')");
+	}
+	o.out_dir = cl.required("out");
+	o.route_length_m = cl.getDouble("length", o.route_length_m);
+	o.rate_hz = cl.getDouble("rate", o.rate_hz);
+	o.speed_mps = cl.getDouble("speed", o.speed_mps);
+	const double max_frames = cl.getDouble("max-frames", 0);
+	if (max_frames < 0) throw UsageError("--max-frames must be 0 (whole route) or positive");
+	o.max_frames = size_t(max_frames);
+	o.hour = cl.getDouble("hour", o.hour);
+	if (cl.has("hours"))
+	{
+		if (o.profile != sim::Profile::Lighting) throw UsageError("--hours is for --profile lighting (use --hour)");
+		for (const std::string& h : splitList(cl.get("hours")))
+		{
+			try
+			{
+				o.hours.push_back(std::stod(h));
+			}
+			catch (const std::exception&)
+			{
+				throw UsageError("--hours: '" + h + "' is not a number");
+			}
+		}
+	}
+	const std::string lidar = cl.get("lidar", "hdl64e");
+	o.with_lidar = lidar != "none";
+	if (o.with_lidar) o.lidar.model = lidar;
+	o.lidar_format = cl.get("lidar-format", o.lidar_format);
+	o.lidar.azimuth_resolution_deg = cl.getDouble("azimuth-resolution", o.lidar.azimuth_resolution_deg);
+	o.lidar.max_range_m = cl.getDouble("max-range", o.lidar.max_range_m);
+	const std::string camera = cl.get("camera", "on");
+	if (camera != "on" && camera != "off") throw UsageError("--camera must be on or off");
+	o.with_camera = camera == "on";
+	if (cl.has("image-size"))
+	{
+		const std::string s = cl.get("image-size");
+		int w = 0, h = 0;
+		char x = 0, extra = 0;
+		if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x')
+			throw UsageError("--image-size must look like 640x480 (got '" + s + "')");
+		o.camera.width = w;
+		o.camera.height = h;
+	}
+	o.image_format = cl.get("image-format", o.image_format);
+	return o;
+}
+}  // namespace
+
+int simulate(const std::vector<std::string>& args, std::ostream& out)
+{
+	const CommandLine cl(args,
+						 {"profile", "seed", "out", "length", "rate", "speed", "max-frames", "hour", "hours", "lidar",
+						  "lidar-format", "azimuth-resolution", "max-range", "camera", "image-size", "image-format"},
+						 {});
+	const sim::DriveOptions options = parse(cl);
+	try
+	{
+		sim::validateDriveOptions(options);
+	}
+	catch (const std::invalid_argument& e)
+	{
+		throw UsageError(e.what());
+	}
+	ProgressBar progress("simulate");
+	const sim::SimulationResult result =
+		sim::simulateDrives(options, [&](double f, const std::string& d) { progress.update(f, d); });
+	progress.finish();
+	out << "route: " << int(result.route_length_m) << " m, " << int(result.route_duration_s) << " s\n";
+	for (const auto& r : result.runs)
+		out << "wrote " << r.rawlog << ": " << r.frames << " frames; ground truth " << r.ground_truth << "\n";
+	out << "wrote " << result.world_json << "\n";
+	return 0;
+}
+
+}  // namespace placerec::rawlog_tool
