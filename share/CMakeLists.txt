@@ -1,6 +1,8 @@
 # Lays out build/share/placerec like an installed prefix's share/placerec:
-# the default configuration, and the sample drive the README's first command
-# runs on, imported at build time from the KITTI scans in tests/data.
+# the default configuration; the sample drive the README's first command
+# runs on (sample/urban: simulated at build time, lidar + stereo + odometry +
+# GPS + ground truth); and sample/kitti00_4frames.rawlog, imported at build
+# time from the real KITTI scans in tests/data.
 set(PLACEREC_SHARE_OUT ${CMAKE_BINARY_DIR}/share/placerec)
 set(SAMPLE_RAWLOG ${PLACEREC_SHARE_OUT}/sample/kitti00_4frames.rawlog)
 set(KITTI_DIR ${PROJECT_SOURCE_DIR}/tests/data/kitti00)
@@ -23,8 +25,22 @@ add_custom_command(
           ${KITTI_DIR}/poses/00.txt
   COMMENT "Importing the sample drive (KITTI 00, 4 frames)")
 
+# The simulated sample: the whole urban route at its shortest (1.3 km: two
+# loops, one driven again in reverse, one again the same way), 0.9 frames
+# a second, HDL-64E at 0.5 degrees, JPEG stereo pairs; under 30 MB.
+set(SIM_SAMPLE_DIR ${PLACEREC_SHARE_OUT}/sample/urban)
+add_custom_command(
+  OUTPUT ${SIM_SAMPLE_DIR}/drive.rawlog
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_SAMPLE_DIR}
+  COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile urban --seed 1
+          --length 1360 --rate 0.9 --speed 10 --azimuth-resolution 0.5
+          --image-format jpg --out ${SIM_SAMPLE_DIR}
+  DEPENDS placerec-rawlog
+  COMMENT "Simulating the sample drive (urban, about 170 frames)")
+
 add_custom_target(placerec_share ALL DEPENDS
-  ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${SAMPLE_RAWLOG})
+  ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${SAMPLE_RAWLOG}
+  ${SIM_SAMPLE_DIR}/drive.rawlog)
 
 install(FILES ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
   DESTINATION ${CMAKE_INSTALL_DATADIR}/placerec/config-ini)

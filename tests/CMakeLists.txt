@@ -15,7 +15,8 @@ set(PLACEREC_TEST_DEFINITIONS
   PLACEREC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   PLACEREC_PLUGIN_PATH="$<TARGET_FILE:placerec_mrpt_plugin>"
   MRPT_DATASETS_DIR="${MRPT_DATASETS_DIR}"
-  PLACEREC_SAMPLE_RAWLOG="${CMAKE_BINARY_DIR}/share/placerec/sample/kitti00_4frames.rawlog")
+  PLACEREC_SAMPLE_RAWLOG="${CMAKE_BINARY_DIR}/share/placerec/sample/kitti00_4frames.rawlog"
+  PLACEREC_SIM_SAMPLE_RAWLOG="${CMAKE_BINARY_DIR}/share/placerec/sample/urban/drive.rawlog")
 
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
@@ -42,6 +43,7 @@ add_executable(placerec_unittests
   unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
   e2e/RawlogTools_e2e.cpp
+  e2e/Simulate_e2e.cpp
   e2e/TrainApp_e2e.cpp
   TestData.cpp
 )
@@ -81,6 +83,10 @@ if(PLACEREC_BUILD_BENCHMARKS)
   target_include_directories(placerec_bench_features PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(placerec_bench_features PRIVATE ${PLACEREC_TEST_DEFINITIONS})
   target_link_libraries(placerec_bench_features PRIVATE placerec benchmark::benchmark opencv_imgcodecs opencv_imgproc)
+  add_executable(placerec_bench_simulator bench/SimulatorBench.cpp TestData.cpp)
+  target_include_directories(placerec_bench_simulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(placerec_bench_simulator PRIVATE ${PLACEREC_TEST_DEFINITIONS})
+  target_link_libraries(placerec_bench_simulator PRIVATE placerec_sim benchmark::benchmark opencv_core)
   add_executable(placerec_bench_fabmap bench/FabMapBench.cpp)
   target_include_directories(placerec_bench_fabmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(placerec_bench_fabmap PRIVATE placerec benchmark::benchmark)

@@ -24,7 +24,7 @@ namespace placerec
 {
 namespace fs = std::filesystem;
 
-std::string defaultSampleRawlog() { return shareDirectory() + "/sample/kitti00_4frames.rawlog"; }
+std::string defaultSampleRawlog() { return shareDirectory() + "/sample/urban/drive.rawlog"; }
 
 namespace
 {
@@ -35,7 +35,8 @@ const char* kUsage =
 	"  --rawlog        drive to process (default: the bundled sample drive)\n"
 	"  --config        INI configuration (default: share/placerec/config-ini/placerec.ini)\n"
 	"  --out           run folder to write (default: placerec-run)\n"
-	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt if present)\n"
+	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt, else\n"
+	"                  ground_truth.txt beside the rawlog, if present)\n"
 	"  --fabmap-video, --fabmap-lidar  FAB-MAP model of a stream (placerec-train fabmap): runs\n"
 	"                  FAB-MAP over the rawlog's appearance records, writes candidates.csv\n"
 	"  --vocabulary-video, --vocabulary-lidar  a stream's vocabulary (placerec-train vocabulary):\n"
@@ -76,8 +77,15 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 		throw UsageError("--vocabulary-lidar needs --fabmap-lidar (the lidar FAB-MAP model)");
 	if (m_ground_truth.empty())
 	{
-		const std::string beside = rawlogStem(m_rawlog) + "_ground_truth.txt";
-		if (mrpt::system::fileExists(beside)) m_ground_truth = beside;
+		// import-* name it after the rawlog; simulate writes one drive per
+		// folder, its truth beside it.
+		const std::string named = rawlogStem(m_rawlog) + "_ground_truth.txt";
+		const std::string in_folder =
+			(std::filesystem::path(m_rawlog).parent_path() / "ground_truth.txt").string();
+		if (mrpt::system::fileExists(named))
+			m_ground_truth = named;
+		else if (mrpt::system::fileExists(in_folder))
+			m_ground_truth = in_folder;
 	}
 
 	const auto cfg = openAppConfig(m_config);

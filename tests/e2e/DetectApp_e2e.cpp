@@ -20,11 +20,25 @@ namespace
 size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
 }  // namespace
 
-TEST(DetectApp, RunsOnTheBundledSampleAndWritesTheRunFolder)
+TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 {
 	TempDir dir;
 	std::string out;
 	ASSERT_EQ(runCommand(binPath("placerec-detect") + " --out " + dir.file("run"), out), 0) << out;
+	EXPECT_EQ(defaultSampleRawlog(), std::string(PLACEREC_SIM_SAMPLE_RAWLOG));
+	EXPECT_NE(out.find("frames            170 (lidar+stereo 170, lidar only 0"), std::string::npos) << out;
+	EXPECT_NE(out.find("ground truth for 170 frames"), std::string::npos) << out;
+	const std::string csv = readFile(dir.file("run/frames.csv"));
+	EXPECT_EQ(lines(csv), 171u);
+	EXPECT_NE(csv.find("\n0,1782043200.000000,"), std::string::npos) << csv.substr(0, 300);
+	EXPECT_NE(readFile(dir.file("run/run.json")).find("sample/urban/drive.rawlog"), std::string::npos);
+}
+
+TEST(DetectApp, RunsOnTheKittiSampleAndWritesTheRunFolder)
+{
+	TempDir dir;
+	std::string out;
+	ASSERT_EQ(runCommand(binPath("placerec-detect") + " --rawlog " + PLACEREC_SAMPLE_RAWLOG + " --out " + dir.file("run"), out), 0) << out;
 	EXPECT_NE(out.find("frames            4 (lidar+stereo 0, lidar only 4"), std::string::npos) << out;
 	EXPECT_NE(out.find("100%"), std::string::npos) << "progress shows on the terminal: " << out;
 
@@ -65,12 +79,12 @@ TEST(DetectApp, AFailedRunLeavesEarlierResultsIntact)
 	TempDir dir;
 	DetectApp good;
 	std::ostringstream o;
-	ASSERT_TRUE(good.initialize({"--out", dir.file("run"), "--quiet"}, o));
+	ASSERT_TRUE(good.initialize({"--rawlog", PLACEREC_SAMPLE_RAWLOG, "--out", dir.file("run"), "--quiet"}, o));
 	ASSERT_EQ(good.run(o), 0);
 	const std::string before = readFile(dir.file("run/frames.csv"));
 
 	// A truncated copy of the sample drive fails part way through.
-	const std::string sample = readFile(defaultSampleRawlog());
+	const std::string sample = readFile(PLACEREC_SAMPLE_RAWLOG);
 	writeFile(dir.file("cut.rawlog"), sample.substr(0, sample.size() * 2 / 3));
 	DetectApp bad;
 	ASSERT_TRUE(bad.initialize({"--rawlog", dir.file("cut.rawlog"), "--out", dir.file("run"), "--quiet"}, o));

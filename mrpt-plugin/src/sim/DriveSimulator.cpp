@@ -198,7 +198,7 @@ mrpt::obs::CObservationStereoImages::Ptr stereoObservation(
 	std::snprintf(stem, sizeof stem, "STEREO_%06zu", frame);
 	const std::string ext = o.image_format == "jpg" ? ".jpg" : ".png";
 	const std::string lname = std::string(stem) + "_left" + ext, rname = std::string(stem) + "_right" + ext;
-	const std::vector<int> params = o.image_format == "jpg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 92}
+	const std::vector<int> params = o.image_format == "jpg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 85}
 															: std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 3};
 	for (const auto& [name, img] : {std::pair{lname, &left}, std::pair{rname, &right}})
 		if (!cv::imwrite((fs::path(images_dir) / name).string(), *img, params))

@@ -32,7 +32,7 @@ struct DriveOptions
 
 	bool with_camera = true;
 	StereoRigOptions camera;
-	/** "png" (lossless) or "jpg" (quality 92, a tenth of the size). */
+	/** "png" (lossless) or "jpg" (quality 85, about a seventh of the size). */
 	std::string image_format = "png";
 
 	/** Time of day of the urban and rural drives. */
