@@ -13,3 +13,4 @@ endfunction()
 
 placerec_add_app(detect DetectApp detect/FabMapStage.cpp)
 placerec_add_app(train TrainApp)
+placerec_add_app(match MatchApp)

@@ -37,6 +37,7 @@ set(PLACEREC_SOURCES
   src/io/StereoAdaptor.cpp
   src/io/TumFile.cpp
   src/obs/CObservationAppearance.cpp
+  src/verify/GeometricVerifier.cpp
 )
 
 add_library(placerec SHARED ${PLACEREC_SOURCES})

@@ -28,6 +28,7 @@ add_executable(placerec_unittests
   unit/FabMap_unittest.cpp
   unit/FabMapModel_unittest.cpp
   unit/FrameGrouper_unittest.cpp
+  unit/GeometricVerifier_unittest.cpp
   unit/KittiFiles_unittest.cpp
   unit/LidarAdaptor_unittest.cpp
   unit/MotionAdaptor_unittest.cpp
@@ -50,9 +51,9 @@ add_executable(placerec_unittests
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_sim placerec_rawlog_tool placerec_detect_app placerec_train_app mrpt::vision
+  placerec placerec_sim placerec_rawlog_tool placerec_detect_app placerec_train_app placerec_match_app mrpt::vision
   opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
-add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec_share placerec_mrpt_plugin)
+add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec-match placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
 
 # The plugin test links MRPT only, not the project's library: the classes it

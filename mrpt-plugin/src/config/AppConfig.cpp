@@ -12,6 +12,7 @@
 #include <placerec/fabmap/FabMapTrainingOptions.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
+#include <placerec/verify/VerificationOptions.h>
 
 #include <algorithm>
 
@@ -23,7 +24,7 @@ const std::vector<std::string>& projectConfigSections()
 		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
 		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
 		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection, SiftOptions::kSection,
-		QuantisationOptions::kSection};
+		QuantisationOptions::kSection,	VerificationOptions::kSection};
 	return sections;
 }
 

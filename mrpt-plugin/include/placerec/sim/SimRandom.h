@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/core/SplitMix64.h>
+
 #include <cmath>
 #include <cstdint>
 #include <string_view>
@@ -17,7 +19,7 @@ namespace placerec::sim
 class SimRandom
 {
    public:
-	explicit SimRandom(uint64_t seed) : m_state(seed) {}
+	explicit SimRandom(uint64_t seed) : m_gen{seed} {}
 
 	/** A stream for one purpose, independent of the others of the seed. */
 	static SimRandom stream(uint64_t seed, std::string_view purpose, uint64_t index = 0)
@@ -31,13 +33,7 @@ class SimRandom
 		return r;
 	}
 
-	uint64_t next()
-	{
-		uint64_t z = (m_state += 0x9E3779B97F4A7C15ull);
-		z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-		z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-		return z ^ (z >> 31);
-	}
+	uint64_t next() { return m_gen.next(); }
 	/** Uniform in [0, 1). */
 	double uniform() { return (next() >> 11) * (1.0 / 9007199254740992.0); }
 	double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
@@ -61,7 +57,7 @@ class SimRandom
 	}
 
    private:
-	uint64_t m_state;
+	SplitMix64 m_gen;
 	double m_spare = 0;
 	bool m_has_spare = false;
 };

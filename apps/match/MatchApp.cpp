@@ -1,0 +1,179 @@
+/* Multi-sensor place recognition (placerec). */
+#include "MatchApp.h"
+
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/app/CommandLine.h>
+#include <placerec/app/ShareDirectory.h>
+#include <placerec/config/AppConfig.h>
+#include <placerec/features/SiftExtractor.h>
+#include <placerec/features/StereoMatcher.h>
+#include <placerec/features/VdLsdExtractor.h>
+#include <placerec/io/CloudFiles.h>
+#include <placerec/io/InputError.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace placerec
+{
+namespace
+{
+const char* kUsage =
+	"usage: placerec-match (--clouds QUERY MATCH | --rawlog DRIVE.rawlog --frames Q,M) [--config FILE.ini]\n"
+	"  verifies one pair of frames geometrically and says why they match or not\n"
+	"  --clouds   two point-cloud files (KITTI .bin, .pcd, .ply): the lidar stream\n"
+	"  --rawlog   a drive, with --frames the two frame indices (as placerec-detect numbers them)\n"
+	"  --config   INI configuration (default: share/placerec/config-ini/placerec.ini)\n";
+
+size_t parseIndex(const std::string& s)
+{
+	size_t used = 0;
+	unsigned long v = 0;
+	try
+	{
+		v = std::stoul(s, &used);
+	}
+	catch (const std::exception&)
+	{
+		used = 0;
+	}
+	if (used == 0 || used != s.size()) throw UsageError("--frames: '" + s + "' is not a frame index");
+	return size_t(v);
+}
+}  // namespace
+
+bool MatchApp::initialize(const std::vector<std::string>& args, std::ostream& out)
+{
+	*this = MatchApp();
+	const CommandLine cl(args, {"rawlog", "frames", "config"}, {"help", "clouds"});
+	if (cl.has("help"))
+	{
+		out << kUsage;
+		return false;
+	}
+	if (cl.has("clouds"))
+	{
+		m_clouds = cl.positional();
+		if (m_clouds.size() != 2) throw UsageError("--clouds takes two point-cloud files");
+		if (cl.has("rawlog")) throw UsageError("give --clouds or --rawlog, not both");
+	}
+	else
+	{
+		if (!cl.positional().empty()) throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
+		m_rawlog = cl.required("rawlog");
+		const auto frames = splitList(cl.required("frames"));
+		if (frames.size() != 2) throw UsageError("--frames takes two indices, QUERY,MATCH");
+		m_query = parseIndex(frames[0]);
+		m_match = parseIndex(frames[1]);
+	}
+	m_config = cl.get("config", defaultConfigPath());
+	const auto cfg = openAppConfig(m_config);
+	m_reading.grouping.load(*cfg);
+	m_reading.lidar.load(*cfg);
+	m_reading.stereo.load(*cfg);
+	m_reading.gps.load(*cfg);
+	m_vdlsd.load(*cfg);
+	m_sift.load(*cfg);
+	m_verification.load(*cfg);
+	return true;
+}
+
+LocatedFeatures MatchApp::lidarFeatures(const LidarCloud& cloud) const
+{
+	const VdLsdFeatures f = VdLsdExtractor(m_vdlsd).extract(cloud.points_sensor);
+	LocatedFeatures out;
+	out.descriptors = f.descriptors;
+	// Salient points into the vehicle frame, where T_match_query lives.
+	const mrpt::poses::CPose3D sensor(cloud.sensor_pose_on_vehicle);
+	for (const auto& p : f.positions)
+	{
+		double x, y, z;
+		sensor.composePoint(p.x(), p.y(), p.z(), x, y, z);
+		out.positions.emplace_back(float(x), float(y), float(z));
+	}
+	return out;
+}
+
+std::optional<LocatedFeatures> MatchApp::videoFeatures(const StereoPair& pair) const
+{
+	const SiftExtractor sift(m_sift);
+	const SiftFeatures left = sift.extract(pair.left), right = sift.extract(pair.right);
+	const auto points = matchStereo(pair, left, right, m_sift);
+	LocatedFeatures out;
+	out.descriptors.resize(Eigen::Index(points.size()), left.descriptors.cols());
+	for (size_t k = 0; k < points.size(); k++)
+	{
+		out.descriptors.row(Eigen::Index(k)) = left.descriptors.row(Eigen::Index(points[k].left_index));
+		out.positions.push_back(points[k].point_vehicle);
+	}
+	return out;
+}
+
+void MatchApp::report(std::ostream& out, const StreamResult& s) const
+{
+	const auto& r = s.result;
+	const auto& p = r.T_match_query;
+	char line[256];
+	out << s.stream << ": " << (r.accepted ? "ACCEPTED" : "rejected") << " (" << r.reason << ")\n";
+	std::snprintf(line, sizeof line, "  features %zu / %zu, ratio-test matches %zu, inliers %zu, residual %.3f m\n",
+				  s.query_features, s.match_features, r.matches, r.inliers, r.residual_m);
+	out << line;
+	if (r.inliers >= 3)
+	{
+		std::snprintf(line, sizeof line,
+					  "  T_match_query: x %.3f y %.3f z %.3f m, roll %.2f pitch %.2f yaw %.2f deg\n", p.x, p.y, p.z,
+					  p.roll * 180 / M_PI, p.pitch * 180 / M_PI, p.yaw * 180 / M_PI);
+		out << line;
+	}
+}
+
+int MatchApp::run(std::ostream& out)
+{
+	m_results.clear();
+	const GeometricVerifier verifier(m_verification);
+	auto verifyPair = [&](const std::string& stream, const LocatedFeatures& q, const LocatedFeatures& m)
+	{
+		m_results.push_back({stream, q.size(), m.size(), verifier.verify(q, m)});
+		report(out, m_results.back());
+	};
+	if (!m_clouds.empty())
+	{
+		const LidarCloud q = readCloudFile(m_clouds[0]), m = readCloudFile(m_clouds[1]);
+		for (const auto* c : {&q, &m})
+			if (c->empty()) throw InputError(c == &q ? m_clouds[0] : m_clouds[1], "point cloud holds no points");
+		out << "query " << m_clouds[0] << ", match " << m_clouds[1] << "\n";
+		verifyPair("lidar", lidarFeatures(q), lidarFeatures(m));
+		return 0;
+	}
+
+	std::optional<SensorFrame> query, match;
+	DriveReader reader(m_rawlog, m_reading);
+	const DriveSummary summary = reader.read([&](SensorFrame& f)
+	{
+		if (f.index == m_query) query = f;
+		if (f.index == m_match) match = f;
+	});
+	for (const auto& [index, frame] : {std::pair{m_query, &query}, std::pair{m_match, &match}})
+		if (!*frame)
+			throw InputError(m_rawlog, "has no frame " + std::to_string(index) + " (it has " +
+										   std::to_string(summary.frames) + " frames)");
+	out << "query frame " << m_query << " (t " << std::to_string(query->timestamp_s) << "), match frame " << m_match
+		<< " (t " << std::to_string(match->timestamp_s) << ") of " << m_rawlog << "\n";
+	bool any = false;
+	if (query->lidar && match->lidar)
+	{
+		verifyPair("lidar", lidarFeatures(*query->lidar), lidarFeatures(*match->lidar));
+		any = true;
+	}
+	if (query->stereo && match->stereo)
+	{
+		verifyPair("video", *videoFeatures(*query->stereo), *videoFeatures(*match->stereo));
+		any = true;
+	}
+	if (!any) throw InputError(m_rawlog, "frames " + std::to_string(m_query) + " and " + std::to_string(m_match) +
+											 " share no sensor stream");
+	return 0;
+}
+
+}  // namespace placerec

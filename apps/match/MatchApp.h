@@ -1,0 +1,54 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/features/SiftOptions.h>
+#include <placerec/features/VdLsdOptions.h>
+#include <placerec/io/DriveReader.h>
+#include <placerec/verify/GeometricVerifier.h>
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace placerec
+{
+/** placerec-match: verifies one pair of frames and says why they do or do
+ * not match, for a user asking why a loop was (not) found:
+ * - `--clouds QUERY MATCH`: two point-cloud files (KITTI .bin, PCD, PLY),
+ *   lidar stream, the clouds' frame taken as the vehicle's;
+ * - `--rawlog R --frames Q,M`: two frames of a rawlog by index (as
+ *   placerec-detect numbers them), each stream the frames carry.
+ * Prints, per stream, matches, inliers, residual, the decision and its
+ * reason, and T_match_query. */
+class MatchApp
+{
+   public:
+	bool initialize(const std::vector<std::string>& args, std::ostream& out);
+	int run(std::ostream& out);
+
+	/** The per-stream results of the last run(), for tests. */
+	struct StreamResult
+	{
+		std::string stream;
+		size_t query_features = 0, match_features = 0;
+		VerificationResult result;
+	};
+	const std::vector<StreamResult>& results() const { return m_results; }
+
+   private:
+	LocatedFeatures lidarFeatures(const LidarCloud& cloud) const;
+	std::optional<LocatedFeatures> videoFeatures(const StereoPair& pair) const;
+	void report(std::ostream& out, const StreamResult& r) const;
+
+	std::vector<std::string> m_clouds;
+	std::string m_rawlog, m_config;
+	size_t m_query = 0, m_match = 0;
+	DriveReaderOptions m_reading;
+	VdLsdOptions m_vdlsd;
+	SiftOptions m_sift;
+	VerificationOptions m_verification;
+	std::vector<StreamResult> m_results;
+};
+
+}  // namespace placerec

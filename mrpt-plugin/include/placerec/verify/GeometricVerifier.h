@@ -1,0 +1,71 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <mrpt/math/CMatrixFixed.h>
+#include <mrpt/math/TPose3D.h>
+#include <placerec/verify/VerificationOptions.h>
+
+#include <string>
+#include <vector>
+
+namespace placerec
+{
+/** A frame's features as verification needs them: one descriptor per row
+ * and the feature's 3-D position in the vehicle frame (stereo-triangulated
+ * SIFT, or a VD-LSD salient point). */
+struct LocatedFeatures
+{
+	Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> descriptors;
+	std::vector<Eigen::Vector3f> positions;
+
+	size_t size() const { return positions.size(); }
+};
+
+/** The outcome of verifying a tentative loop between a query frame and a
+ * matched frame. */
+struct VerificationResult
+{
+	bool accepted = false;
+	/** Why: "accepted", or the first gate that failed. */
+	std::string reason;
+	/** The query's vehicle frame in the match's vehicle frame. */
+	mrpt::math::TPose3D T_match_query;
+	size_t matches = 0, inliers = 0;
+	/** RMS distance of the inliers after the least-squares fit, metres. */
+	double residual_m = 0;
+	/** Of T_match_query, in MRPT's order (x, y, z, yaw, pitch, roll): the
+	 * Gauss-Newton information of the inliers' point-to-point residuals,
+	 * scaled by their measured variance. */
+	mrpt::math::CMatrixDouble66 information;
+};
+
+/** Feature matches between two frames: mutual nearest neighbours in
+ * descriptor space passing Lowe's ratio test. Pairs (query, match). */
+std::vector<std::pair<size_t, size_t>> matchDescriptors(
+	const LocatedFeatures& query, const LocatedFeatures& match, double ratio, bool mutual);
+
+/** The rigid transform T minimising sum |T q_i - m_i|^2 (Horn / Umeyama,
+ * closed form, no scale). Needs three or more non-collinear pairs. */
+Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& query, const std::vector<Eigen::Vector3d>& match);
+
+/** Verifies a tentative loop (the paper's section III-B): ratio-test
+ * matches, RANSAC over three-match rigid hypotheses scored by their
+ * supporting matches, a least-squares fit on the best one's inliers
+ * (iterated while the inlier set grows), then the gates: enough inliers,
+ * a plausible translation, roll and pitch. Deterministic for a seed. */
+class GeometricVerifier
+{
+   public:
+	explicit GeometricVerifier(VerificationOptions options) : m_opts(std::move(options)) {}
+
+	VerificationResult verify(const LocatedFeatures& query, const LocatedFeatures& match) const;
+
+	const VerificationOptions& options() const { return m_opts; }
+
+   private:
+	VerificationOptions m_opts;
+};
+
+}  // namespace placerec

@@ -1,0 +1,49 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/config/OptionsBase.h>
+
+namespace placerec
+{
+/** Geometric verification of a tentative loop (the paper's section III-B)
+ * and the ground-vehicle gates that reject implausible transforms. */
+struct VerificationOptions : public OptionsBase<VerificationOptions>
+{
+	static constexpr const char* kSection = "verification";
+
+	/** Lowe's ratio test: a match is kept when its distance is below this
+	 * fraction of the second-best one. */
+	double ratio = 0.9;
+	/** Matches must also be mutual best matches. */
+	bool mutual = true;
+	int ransac_iterations = 2000;
+	/** A match supports a hypothesis when its point lands this close. */
+	double inlier_threshold_m = 0.5;
+	/** Fewer inliers: no loop. */
+	int min_inliers = 12;
+	/** ... nor when the inliers are under this fraction of the matches. */
+	double min_inlier_ratio = 0.1;
+	/** Gates: a ground vehicle revisiting a place is near the earlier pose
+	 * and level with it. */
+	double max_translation_m = 15.0;
+	double max_roll_deg = 10.0, max_pitch_deg = 10.0;
+	/** Seed of RANSAC's sampling (results are reproducible). */
+	int seed = 1;
+
+	template <class V>
+	void visitFields(V& v)
+	{
+		v.real("ratio", ratio, 0.1, 1.0, "best / second-best distance");
+		v.flag("mutual", mutual, "keep mutual best matches only");
+		v.integer("ransac_iterations", ransac_iterations, 1, 10000000, "hypotheses");
+		v.real("inlier_threshold_m", inlier_threshold_m, 0.001, 100.0, "metres");
+		v.integer("min_inliers", min_inliers, 3, 1000000, "matches");
+		v.real("min_inlier_ratio", min_inlier_ratio, 0.0, 1.0, "of the matches");
+		v.real("max_translation_m", max_translation_m, 0.0, 1000.0, "metres");
+		v.real("max_roll_deg", max_roll_deg, 0.0, 180.0, "degrees");
+		v.real("max_pitch_deg", max_pitch_deg, 0.0, 90.0, "degrees");
+		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
+	}
+};
+
+}  // namespace placerec

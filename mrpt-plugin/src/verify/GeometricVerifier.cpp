@@ -1,0 +1,212 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/core/SplitMix64.h>
+#include <placerec/verify/GeometricVerifier.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace placerec
+{
+std::vector<std::pair<size_t, size_t>> matchDescriptors(
+	const LocatedFeatures& q, const LocatedFeatures& m, double ratio, bool mutual)
+{
+	std::vector<std::pair<size_t, size_t>> out;
+	const Eigen::Index nq = q.descriptors.rows(), nm = m.descriptors.rows();
+	if (nq == 0 || nm < 2) return out;
+	// Squared distances through one product: |a|^2 + |b|^2 - 2 a.b.
+	const Eigen::VectorXf qn = q.descriptors.rowwise().squaredNorm();
+	const Eigen::VectorXf mn = m.descriptors.rowwise().squaredNorm();
+	Eigen::MatrixXf d = -2.0f * (q.descriptors * m.descriptors.transpose());
+	d.colwise() += qn;
+	d.rowwise() += mn.transpose();
+	std::vector<Eigen::Index> best_of_match(size_t(nm), -1);
+	if (mutual)
+		for (Eigen::Index j = 0; j < nm; j++) d.col(j).minCoeff(&best_of_match[size_t(j)]);
+	const float r2 = float(ratio * ratio);
+	for (Eigen::Index i = 0; i < nq; i++)
+	{
+		float best = std::numeric_limits<float>::infinity(), second = best;
+		Eigen::Index arg = -1;
+		for (Eigen::Index j = 0; j < nm; j++)
+		{
+			const float v = std::max(0.0f, d(i, j));
+			if (v < best)
+			{
+				second = best;
+				best = v;
+				arg = j;
+			}
+			else if (v < second)
+				second = v;
+		}
+		if (arg < 0 || !(best < r2 * second)) continue;
+		if (mutual && best_of_match[size_t(arg)] != i) continue;
+		out.emplace_back(size_t(i), size_t(arg));
+	}
+	return out;
+}
+
+Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& q, const std::vector<Eigen::Vector3d>& m)
+{
+	const size_t n = q.size();
+	Eigen::Vector3d cq = Eigen::Vector3d::Zero(), cm = Eigen::Vector3d::Zero();
+	for (size_t i = 0; i < n; i++)
+	{
+		cq += q[i];
+		cm += m[i];
+	}
+	cq /= double(n);
+	cm /= double(n);
+	Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+	for (size_t i = 0; i < n; i++) H += (q[i] - cq) * (m[i] - cm).transpose();
+	const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+	Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+	// A reflection is the best orthogonal fit of degenerate or mirrored
+	// sets; flip the weakest axis to stay a rotation.
+	if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
+	const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = R;
+	T.translation() = cm - R * cq;
+	return T;
+}
+
+namespace
+{
+mrpt::math::TPose3D toPose(const Eigen::Isometry3d& T)
+{
+	mrpt::math::CMatrixDouble44 M;
+	for (int r = 0; r < 4; r++)
+		for (int c = 0; c < 4; c++) M(r, c) = T.matrix()(r, c);
+	return mrpt::poses::CPose3D(M).asTPose();
+}
+
+/** The information of the pose from point-to-point residuals: J^T J /
+ * sigma^2 with J = [I, -[T q]x] for a left perturbation (translation,
+ * rotation vector), reordered to MRPT's (x, y, z, yaw, pitch, roll). */
+mrpt::math::CMatrixDouble66 informationOf(const std::vector<Eigen::Vector3d>& moved, double variance)
+{
+	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+	for (const auto& p : moved)
+	{
+		Eigen::Matrix<double, 3, 6> J;
+		J.leftCols<3>().setIdentity();
+		J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+		A += J.transpose() * J;
+	}
+	A /= variance;
+	const int order[6] = {0, 1, 2, 5, 4, 3};  // yaw ~ rot z, pitch ~ rot y, roll ~ rot x
+	mrpt::math::CMatrixDouble66 I;
+	for (int r = 0; r < 6; r++)
+		for (int c = 0; c < 6; c++) I(r, c) = A(order[r], order[c]);
+	return I;
+}
+}  // namespace
+
+VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const LocatedFeatures& match) const
+{
+	VerificationResult res;
+	const auto pairs = matchDescriptors(query, match, m_opts.ratio, m_opts.mutual);
+	res.matches = pairs.size();
+	if (pairs.size() < 3 || pairs.size() < size_t(m_opts.min_inliers))
+	{
+		res.reason = "too few matches (" + std::to_string(pairs.size()) + ")";
+		return res;
+	}
+	std::vector<Eigen::Vector3d> q, m;
+	for (const auto& [i, j] : pairs)
+	{
+		q.push_back(query.positions[i].cast<double>());
+		m.push_back(match.positions[j].cast<double>());
+	}
+	const double thr2 = m_opts.inlier_threshold_m * m_opts.inlier_threshold_m;
+	auto inliersOf = [&](const Eigen::Isometry3d& T)
+	{
+		std::vector<size_t> in;
+		for (size_t k = 0; k < q.size(); k++)
+			if ((T * q[k] - m[k]).squaredNorm() < thr2) in.push_back(k);
+		return in;
+	};
+
+	// RANSAC: three distinct matches, spread out (a thin triangle fixes no
+	// rotation), give a hypothesis; the one most matches support wins.
+	SplitMix64 rng{uint64_t(m_opts.seed) * 0x2545F4914F6CDD1Dull + 1};
+	std::vector<size_t> best;
+	for (int it = 0; it < m_opts.ransac_iterations; it++)
+	{
+		const size_t a = rng.below(q.size()), b = rng.below(q.size()), c = rng.below(q.size());
+		if (a == b || b == c || a == c) continue;
+		const double area = (q[b] - q[a]).cross(q[c] - q[a]).norm();
+		if (area < 0.5) continue;
+		// Rigid motions keep distances: a cheap rejection of mismatches.
+		if (std::abs((q[b] - q[a]).norm() - (m[b] - m[a]).norm()) > 2 * m_opts.inlier_threshold_m ||
+			std::abs((q[c] - q[a]).norm() - (m[c] - m[a]).norm()) > 2 * m_opts.inlier_threshold_m)
+			continue;
+		const auto T = fitRigidTransform({q[a], q[b], q[c]}, {m[a], m[b], m[c]});
+		auto in = inliersOf(T);
+		if (in.size() > best.size()) best = std::move(in);
+	}
+	if (best.size() < 3)
+	{
+		res.reason = "no consistent rigid transform";
+		return res;
+	}
+	// Least squares on the inliers, re-scored until the set stops growing.
+	Eigen::Isometry3d T;
+	for (int round = 0; round < 5; round++)
+	{
+		std::vector<Eigen::Vector3d> qi, mi;
+		for (size_t k : best)
+		{
+			qi.push_back(q[k]);
+			mi.push_back(m[k]);
+		}
+		T = fitRigidTransform(qi, mi);
+		auto in = inliersOf(T);
+		if (in.size() <= best.size())
+		{
+			if (in.size() == best.size()) best = std::move(in);
+			break;
+		}
+		best = std::move(in);
+	}
+	res.inliers = best.size();
+	res.T_match_query = toPose(T);
+	double sum2 = 0;
+	std::vector<Eigen::Vector3d> moved;
+	for (size_t k : best)
+	{
+		moved.push_back(T * q[k]);
+		sum2 += (moved.back() - m[k]).squaredNorm();
+	}
+	res.residual_m = std::sqrt(sum2 / double(best.size()));
+	// Per-axis variance of the residuals, floored at 1 cm so that a perfect
+	// fit does not claim infinite certainty.
+	res.information = informationOf(moved, std::max(sum2 / (3.0 * double(best.size())), 1e-4));
+
+	const auto& p = res.T_match_query;
+	const double translation = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+	if (res.inliers < size_t(m_opts.min_inliers))
+		res.reason = "too few inliers (" + std::to_string(res.inliers) + " < " + std::to_string(m_opts.min_inliers) + ")";
+	else if (double(res.inliers) < m_opts.min_inlier_ratio * double(res.matches))
+		res.reason = "inlier ratio too low (" + std::to_string(res.inliers) + " of " + std::to_string(res.matches) + ")";
+	else if (translation > m_opts.max_translation_m)
+		res.reason = "translation too large (" + std::to_string(translation) + " m)";
+	else if (std::abs(p.roll) * 180 / M_PI > m_opts.max_roll_deg)
+		res.reason = "roll too large (" + std::to_string(p.roll * 180 / M_PI) + " deg)";
+	else if (std::abs(p.pitch) * 180 / M_PI > m_opts.max_pitch_deg)
+		res.reason = "pitch too large (" + std::to_string(p.pitch * 180 / M_PI) + " deg)";
+	else
+	{
+		res.accepted = true;
+		res.reason = "accepted";
+	}
+	return res;
+}
+
+}  // namespace placerec

@@ -1,0 +1,206 @@
+/* Multi-sensor place recognition (placerec). */
+// Geometric verification: the closed-form fit, RANSAC under outliers, the
+// gates, and the real KITTI scans through placerec-match.
+#include <gtest/gtest.h>
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/app/CommandLine.h>
+#include <placerec/io/InputError.h>
+#include <placerec/io/TumFile.h>
+#include <placerec/verify/GeometricVerifier.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <random>
+#include <sstream>
+
+#include "MatchApp.h"
+#include "TestData.h"
+
+using namespace placerec;
+
+namespace
+{
+Eigen::Isometry3d isometry(const mrpt::math::TPose3D& p)
+{
+	const auto M = mrpt::poses::CPose3D(p).getHomogeneousMatrixVal<mrpt::math::CMatrixDouble44>();
+	Eigen::Isometry3d T;
+	for (int r = 0; r < 4; r++)
+		for (int c = 0; c < 4; c++) T.matrix()(r, c) = M(r, c);
+	return T;
+}
+
+/** A scene of `n` features, and the same scene seen from a vehicle moved by
+ * T_match_query, with `outliers` of the match's features replaced by
+ * unrelated ones. */
+void makePair(const mrpt::math::TPose3D& T_match_query, size_t n, size_t outliers, double noise_m,
+			  LocatedFeatures& query, LocatedFeatures& match, unsigned seed = 3)
+{
+	std::mt19937 rng(seed);
+	std::uniform_real_distribution<float> pos(-20, 20), desc(0, 1);
+	std::normal_distribution<double> jitter(0, noise_m);
+	const Eigen::Isometry3d T = isometry(T_match_query);
+	query.descriptors.resize(Eigen::Index(n), 32);
+	match.descriptors.resize(Eigen::Index(n), 32);
+	query.positions.clear();
+	match.positions.clear();
+	for (size_t i = 0; i < n; i++)
+	{
+		const Eigen::Vector3f q(pos(rng), pos(rng), pos(rng) / 4);
+		for (int k = 0; k < 32; k++) query.descriptors(Eigen::Index(i), k) = desc(rng);
+		query.positions.push_back(q);
+		Eigen::Vector3d m = T * q.cast<double>();
+		match.descriptors.row(Eigen::Index(i)) = query.descriptors.row(Eigen::Index(i));
+		for (int k = 0; k < 32; k++) match.descriptors(Eigen::Index(i), k) += float(jitter(rng) * 0.1);
+		if (i < outliers) m = Eigen::Vector3d(pos(rng), pos(rng), pos(rng));  // a wrong match
+		match.positions.push_back((m + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng))).cast<float>());
+	}
+}
+
+double angleBetween(const mrpt::math::TPose3D& a, const mrpt::math::TPose3D& b)
+{
+	const Eigen::Isometry3d d = isometry(a).inverse() * isometry(b);
+	return Eigen::AngleAxisd(d.linear()).angle() * 180 / M_PI;
+}
+double distanceBetween(const mrpt::math::TPose3D& a, const mrpt::math::TPose3D& b)
+{
+	return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+}
+}  // namespace
+
+TEST(GeometricVerifier, ClosedFormFitRecoversAKnownMotion)
+{
+	const mrpt::math::TPose3D truth{3.0, -1.5, 0.4, 0.7, -0.05, 0.03};
+	LocatedFeatures q, m;
+	makePair(truth, 30, 0, 0.0, q, m);
+	std::vector<Eigen::Vector3d> a, b;
+	for (size_t i = 0; i < q.size(); i++)
+	{
+		a.push_back(q.positions[i].cast<double>());
+		b.push_back(m.positions[i].cast<double>());
+	}
+	const Eigen::Isometry3d T = fitRigidTransform(a, b);
+	EXPECT_TRUE(T.isApprox(isometry(truth), 1e-5));
+	EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-9);
+}
+
+TEST(GeometricVerifier, RansacFindsTheMotionAmongMostlyWrongMatches)
+{
+	const mrpt::math::TPose3D truth{4.0, 1.0, 0.1, 2.8, 0.02, -0.01};	// a reverse revisit
+	LocatedFeatures q, m;
+	makePair(truth, 200, 130, 0.03, q, m);	// 65% outliers
+	const GeometricVerifier v{VerificationOptions{}};
+	const VerificationResult r = v.verify(q, m);
+	ASSERT_TRUE(r.accepted) << r.reason;
+	EXPECT_EQ(r.reason, "accepted");
+	EXPECT_NEAR(double(r.inliers), 70.0, 3.0);
+	EXPECT_LT(distanceBetween(r.T_match_query, truth), 0.03);
+	EXPECT_LT(angleBetween(r.T_match_query, truth), 0.2);
+	EXPECT_NEAR(r.residual_m, 0.03 * std::sqrt(3.0), 0.02);
+	// The information matrix is symmetric and positive definite.
+	Eigen::Matrix<double, 6, 6> I;
+	for (int a = 0; a < 6; a++)
+		for (int b = 0; b < 6; b++) I(a, b) = r.information(a, b);
+	EXPECT_TRUE(I.isApprox(I.transpose()));
+	using Matrix6 = Eigen::Matrix<double, 6, 6>;
+	EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6>(I).eigenvalues().minCoeff(), 0.0);
+	// Reproducible for a seed.
+	const VerificationResult again = v.verify(q, m);
+	EXPECT_EQ(again.inliers, r.inliers);
+	EXPECT_EQ(again.T_match_query.x, r.T_match_query.x);
+}
+
+TEST(GeometricVerifier, GatesRejectWhatAGroundVehicleCannotDo)
+{
+	const GeometricVerifier v{VerificationOptions{}};
+	LocatedFeatures q, m;
+	makePair({2, 0, 0, 0.1, 0, 0.5}, 100, 20, 0.02, q, m);	// rolled 29 degrees
+	VerificationResult r = v.verify(q, m);
+	EXPECT_FALSE(r.accepted);
+	EXPECT_NE(r.reason.find("roll too large"), std::string::npos) << r.reason;
+	makePair({2, 0, 0, 0.1, 0.4, 0}, 100, 20, 0.02, q, m);
+	EXPECT_NE(v.verify(q, m).reason.find("pitch too large"), std::string::npos);
+	makePair({40, 0, 0, 0.1, 0, 0}, 100, 20, 0.02, q, m);
+	EXPECT_NE(v.verify(q, m).reason.find("translation too large"), std::string::npos);
+	makePair({1, 0, 0, 0.1, 0, 0}, 100, 94, 0.02, q, m);  // 6 true matches
+	r = v.verify(q, m);
+	EXPECT_FALSE(r.accepted);
+	// RANSAC may or may not draw three of the six: either way, no loop.
+	EXPECT_TRUE(r.reason.find("too few inliers") != std::string::npos ||
+				r.reason == "no consistent rigid transform")
+		<< r.reason;
+}
+
+TEST(GeometricVerifier, RatioTestDropsAmbiguousMatches)
+{
+	LocatedFeatures q, m;
+	makePair({1, 0, 0, 0, 0, 0}, 20, 0, 0.0, q, m);
+	EXPECT_EQ(matchDescriptors(q, m, 0.9, true).size(), 20u);
+	// Feature 0's descriptor twice in the match frame: no longer distinctive.
+	m.descriptors.row(1) = m.descriptors.row(0);
+	const auto pairs = matchDescriptors(q, m, 0.9, true);
+	for (const auto& [i, j] : pairs) EXPECT_NE(i, 0u);
+	EXPECT_EQ(pairs.size(), 18u);  // query 1 loses its own too: its best is ambiguous
+}
+
+namespace
+{
+/** Runs placerec-match on two of the shared KITTI scans. */
+MatchApp::StreamResult matchKitti(const std::string& query, const std::string& match)
+{
+	MatchApp app;
+	std::ostringstream out;
+	const std::string dir = test::dataPath("kitti00/velodyne/");
+	EXPECT_TRUE(app.initialize({"--clouds", dir + query + ".bin", dir + match + ".bin"}, out));
+	EXPECT_EQ(app.run(out), 0);
+	EXPECT_EQ(app.results().size(), 1u);
+	std::cout << out.str();
+	return app.results().front();
+}
+
+mrpt::math::TPose3D kittiTruth(size_t query_row, size_t match_row)
+{
+	// Ground truth in the Velodyne frame, as import-kitti wrote it (frames
+	// 94, 95, 198, 199 in that order).
+	const Trajectory gt = readTumTrajectory(
+		std::string(PLACEREC_BIN_DIR) + "/../share/placerec/sample/kitti00_4frames_ground_truth.txt");
+	const mrpt::poses::CPose3D q(gt.poses().at(query_row).pose), m(gt.poses().at(match_row).pose);
+	return (q - m).asTPose();
+}
+}  // namespace
+
+TEST(MatchApp, AcceptsConsecutiveKittiScansWithTheTrueMotion)
+{
+	for (const auto& [a, b, ra, rb] : {std::tuple{"000094", "000095", 0, 1}, std::tuple{"000198", "000199", 2, 3}})
+	{
+		const auto r = matchKitti(a, b).result;
+		ASSERT_TRUE(r.accepted) << a << " vs " << b << ": " << r.reason;
+		const auto truth = kittiTruth(size_t(ra), size_t(rb));
+		EXPECT_LT(distanceBetween(r.T_match_query, truth), 0.3) << a;
+		EXPECT_LT(angleBetween(r.T_match_query, truth), 1.5) << a;
+	}
+}
+
+TEST(MatchApp, RejectsKittiScansOfDifferentPlaces)
+{
+	const auto r = matchKitti("000094", "000198").result;
+	EXPECT_FALSE(r.accepted) << r.inliers << " inliers";
+}
+
+TEST(MatchApp, BadArgumentsAreUsageErrors)
+{
+	MatchApp app;
+	std::ostringstream out;
+	EXPECT_THROW(app.initialize({"--clouds", "a.bin"}, out), UsageError);
+	EXPECT_THROW(app.initialize({"--rawlog", "x.rawlog", "--frames", "1"}, out), UsageError);
+	EXPECT_THROW(app.initialize({"--rawlog", "x.rawlog", "--frames", "1,b"}, out), UsageError);
+	ASSERT_TRUE(app.initialize({"--rawlog", PLACEREC_SAMPLE_RAWLOG, "--frames", "0,9"}, out));
+	try
+	{
+		app.run(out);
+		FAIL() << "frame 9 of a 4-frame drive accepted";
+	}
+	catch (const InputError& e)
+	{
+		EXPECT_NE(std::string(e.what()).find("has no frame 9 (it has 4 frames)"), std::string::npos) << e.what();
+	}
+}
