@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <iostream>
 
 using namespace placerec;
 using namespace placerec::sim;
@@ -272,6 +273,7 @@ TEST(SimCamera, NoonImagesAreRichInSiftAndDuskImagesAreNot)
 		return total / n;
 	};
 	const double noon = meanKeypoints(12), night = meanKeypoints(21);
+	std::cout << "mean SIFT keypoints of 5 urban frames: noon " << noon << ", 21:00 " << night << "\n";
 	EXPECT_GE(noon, 500.0);
 	EXPECT_LT(night, noon / 3) << "noon " << noon << ", 21:00 " << night;
 }
