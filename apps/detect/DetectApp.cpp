@@ -89,10 +89,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	}
 
 	const auto cfg = openAppConfig(m_config);
-	m_options.grouping.load(*cfg);
-	m_options.lidar.load(*cfg);
-	m_options.stereo.load(*cfg);
-	m_options.gps.load(*cfg);
+	m_options.load(*cfg);
 	m_fabmap_options.load(*cfg);
 	m_vdlsd.load(*cfg);
 	m_sift.load(*cfg);

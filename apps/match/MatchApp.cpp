@@ -69,10 +69,7 @@ bool MatchApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	}
 	m_config = cl.get("config", defaultConfigPath());
 	const auto cfg = openAppConfig(m_config);
-	m_reading.grouping.load(*cfg);
-	m_reading.lidar.load(*cfg);
-	m_reading.stereo.load(*cfg);
-	m_reading.gps.load(*cfg);
+	m_reading.load(*cfg);
 	m_vdlsd.load(*cfg);
 	m_sift.load(*cfg);
 	m_verification.load(*cfg);

@@ -71,10 +71,7 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	m_vdlsd.load(*cfg);
 	m_sift.load(*cfg);
 	m_quantisation.load(*cfg);
-	m_reading.grouping.load(*cfg);
-	m_reading.lidar.load(*cfg);
-	m_reading.stereo.load(*cfg);
-	m_reading.gps.load(*cfg);
+	m_reading.load(*cfg);
 	return true;
 }
 

@@ -12,6 +12,14 @@
 
 namespace placerec
 {
+void DriveReaderOptions::load(const mrpt::config::CConfigFileBase& config)
+{
+	grouping.load(config);
+	lidar.load(config);
+	stereo.load(config);
+	gps.load(config);
+}
+
 namespace
 {
 bool labelMatches(const std::string& wanted, const std::string& label)

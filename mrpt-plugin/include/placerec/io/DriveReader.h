@@ -22,6 +22,9 @@ struct DriveReaderOptions
 	LidarReadingOptions lidar;
 	StereoReadingOptions stereo;
 	GpsOptions gps;
+
+	/** Loads every part from its section of a configuration. */
+	void load(const mrpt::config::CConfigFileBase& config);
 };
 
 /** One frame of a drive: a lidar sweep, a rectified stereo pair, or both
