@@ -90,17 +90,18 @@ int simulate(const std::vector<std::string>& args, std::ostream& out)
 						  "lidar-format", "azimuth-resolution", "max-range", "camera", "image-size", "image-format"},
 						 {});
 	const sim::DriveOptions options = parse(cl);
+	ProgressBar progress("simulate");
+	sim::SimulationResult result;
 	try
 	{
-		sim::validateDriveOptions(options);
+		// The options are checked before any work; their errors are usage
+		// errors.
+		result = sim::simulateDrives(options, [&](double f, const std::string& d) { progress.update(f, d); });
 	}
-	catch (const std::invalid_argument& e)
+	catch (const sim::DriveOptionsError& e)
 	{
 		throw UsageError(e.what());
 	}
-	ProgressBar progress("simulate");
-	const sim::SimulationResult result =
-		sim::simulateDrives(options, [&](double f, const std::string& d) { progress.update(f, d); });
 	progress.finish();
 	out << "route: " << int(result.route_length_m) << " m, " << int(result.route_duration_s) << " s\n";
 	for (const auto& r : result.runs)

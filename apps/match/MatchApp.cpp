@@ -92,7 +92,7 @@ LocatedFeatures MatchApp::lidarFeatures(const LidarCloud& cloud) const
 	return out;
 }
 
-std::optional<LocatedFeatures> MatchApp::videoFeatures(const StereoPair& pair) const
+LocatedFeatures MatchApp::videoFeatures(const StereoPair& pair) const
 {
 	const SiftExtractor sift(m_sift);
 	const SiftFeatures left = sift.extract(pair.left), right = sift.extract(pair.right);
@@ -165,7 +165,7 @@ int MatchApp::run(std::ostream& out)
 	}
 	if (query->stereo && match->stereo)
 	{
-		verifyPair("video", *videoFeatures(*query->stereo), *videoFeatures(*match->stereo));
+		verifyPair("video", videoFeatures(*query->stereo), videoFeatures(*match->stereo));
 		any = true;
 	}
 	if (!any) throw InputError(m_rawlog, "frames " + std::to_string(m_query) + " and " + std::to_string(m_match) +

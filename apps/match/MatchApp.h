@@ -38,7 +38,7 @@ class MatchApp
 
    private:
 	LocatedFeatures lidarFeatures(const LidarCloud& cloud) const;
-	std::optional<LocatedFeatures> videoFeatures(const StereoPair& pair) const;
+	LocatedFeatures videoFeatures(const StereoPair& pair) const;
 	void report(std::ostream& out, const StreamResult& r) const;
 
 	std::vector<std::string> m_clouds;

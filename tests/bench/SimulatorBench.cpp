@@ -69,7 +69,6 @@ static void BM_SimulateUrbanDrive40Frames(benchmark::State& state)
 	o.profile = Profile::Urban;
 	o.seed = 1;
 	o.out_dir = tmp.path();
-	o.max_frames = 40;
 	double setup = 0;
 	for (auto _ : state)
 	{

@@ -30,23 +30,11 @@ double headingDifference(double a, double b)
 }
 
 /** The decoded cloud of a simulated sweep, through the reader's own path
- * (CObservationRotatingScan and the beam table its lidarModel names). */
+ * (the CObservationRotatingScan the simulator writes, and the beam table its
+ * lidarModel names). */
 LidarCloud decode(const SimulatedSweep& s)
 {
-	auto obs = mrpt::obs::CObservationRotatingScan::Create();
-	obs->rowCount = s.image.rows;
-	obs->columnCount = uint16_t(s.image.columns);
-	obs->rangeImage.resize(s.image.rows, s.image.columns);
-	for (int r = 0; r < int(s.image.rows); r++)
-		for (int c = 0; c < int(s.image.columns); c++)
-			obs->rangeImage(r, c) = s.image.range[size_t(r) * s.image.columns + size_t(c)];
-	obs->rangeResolution = s.image.range_resolution_m;
-	obs->startAzimuth = s.image.start_azimuth_rad;
-	obs->azimuthSpan = s.image.azimuth_span_rad;
-	obs->lidarModel = s.lidar_model;
-	obs->minRange = 1.0;
-	obs->maxRange = 120;
-	obs->sensorPose = mrpt::poses::CPose3D(s.sensor_on_vehicle);
+	const auto obs = rotatingScanObservation(s, 1.0, 120.0);
 	LidarReadingOptions opts;
 	opts.max_range_m = 200;
 	auto cloud = lidarCloudFromObservation(*obs, opts);

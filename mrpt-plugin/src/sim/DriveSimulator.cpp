@@ -36,6 +36,8 @@ namespace
 /** 2026-06-21 00:00:00 UTC: every simulated drive happens on that day, so
  * timestamps (and files) do not depend on when the simulator ran. */
 constexpr double kDriveDay = 1782000000.0;
+/** The GPS antenna on the vehicle: on the roof, above the lidar mast. */
+constexpr double kAntennaHeightM = 2.2;
 
 double cruiseSpeed(const DriveOptions& o)
 {
@@ -117,7 +119,7 @@ class GpsModel
 		for (int k = 0; k < 3; k++) m_bias[k] = a * m_bias[k] + m_rng.normal(0, s * (k == 2 ? 2 : 1));
 		const mrpt::math::TPoint3D enu(truth.x + m_bias[0] + m_rng.normal(0, m_opts.gps_noise_m),
 									   truth.y + m_bias[1] + m_rng.normal(0, m_opts.gps_noise_m),
-									   truth.z + 2.2 + m_bias[2] + m_rng.normal(0, 2 * m_opts.gps_noise_m));
+									   truth.z + kAntennaHeightM + m_bias[2] + m_rng.normal(0, 2 * m_opts.gps_noise_m));
 		const mrpt::topography::TGeodeticCoords origin(m_opts.origin_latitude_deg, m_opts.origin_longitude_deg,
 													   m_opts.origin_height_m);
 		mrpt::topography::TGeocentricCoords ecef;
@@ -140,7 +142,7 @@ class GpsModel
 		auto obs = mrpt::obs::CObservationGPS::Create();
 		obs->sensorLabel = "GPS";
 		obs->timestamp = mrpt::Clock::fromDouble(t_abs);
-		obs->sensorPose = mrpt::poses::CPose3D(0, 0, 2.2, 0, 0, 0);
+		obs->sensorPose = mrpt::poses::CPose3D(0, 0, kAntennaHeightM, 0, 0, 0);
 		obs->setMsg(gga);
 		return obs;
 	}
@@ -163,28 +165,9 @@ mrpt::obs::CObservation::Ptr lidarObservation(const SimulatedSweep& sweep, const
 		cloud.lidar_model = sweep.lidar_model;
 		return pointCloudObservation(cloud);
 	}
-	auto obs = mrpt::obs::CObservationRotatingScan::Create();
+	auto obs = rotatingScanObservation(sweep, o.lidar.min_range_m, o.lidar.max_range_m);
 	obs->sensorLabel = "VELODYNE";
 	obs->timestamp = mrpt::Clock::fromDouble(t_abs);
-	obs->rowCount = sweep.image.rows;
-	obs->columnCount = uint16_t(sweep.image.columns);
-	obs->rangeImage.resize(sweep.image.rows, sweep.image.columns);
-	obs->intensityImage.resize(sweep.image.rows, sweep.image.columns);
-	for (int r = 0; r < int(sweep.image.rows); r++)
-		for (int c = 0; c < int(sweep.image.columns); c++)
-		{
-			const size_t i = size_t(r) * sweep.image.columns + size_t(c);
-			obs->rangeImage(r, c) = sweep.image.range[i];
-			obs->intensityImage(r, c) = sweep.image.intensity[i];
-		}
-	obs->rangeResolution = sweep.image.range_resolution_m;
-	obs->startAzimuth = sweep.image.start_azimuth_rad;
-	obs->azimuthSpan = sweep.image.azimuth_span_rad;
-	obs->sweepDuration = 0.1;
-	obs->lidarModel = sweep.lidar_model;
-	obs->minRange = o.lidar.min_range_m;
-	obs->maxRange = o.lidar.max_range_m;
-	obs->sensorPose = mrpt::poses::CPose3D(sweep.sensor_on_vehicle);
 	return obs;
 }
 
@@ -355,10 +338,10 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 		}
 		if (o.with_camera)
 		{
-			const double f = (o.camera.width / 2.0) / std::tan(o.camera.horizontal_fov_deg * M_PI / 360.0);
+			const mrpt::img::TCamera K = stereoIntrinsics(o.camera);
 			j << "    \"stereo\": {\"label\": \"STEREO\", \"size\": [" << o.camera.width << ", " << o.camera.height
-			  << "], \"fx\": " << num(f) << ", \"fy\": " << num(f) << ", \"cx\": " << num(o.camera.width / 2.0)
-			  << ", \"cy\": " << num(o.camera.height / 2.0) << ", \"baseline_m\": " << num(o.camera.baseline_m)
+			  << "], \"fx\": " << num(K.fx()) << ", \"fy\": " << num(K.fy()) << ", \"cx\": " << num(K.cx())
+			  << ", \"cy\": " << num(K.cy()) << ", \"baseline_m\": " << num(o.camera.baseline_m)
 			  << ", \"horizontal_fov_deg\": " << num(o.camera.horizontal_fov_deg) << ", \"mount\": ["
 			  << num(o.camera.mount_x_m) << ", " << num(o.camera.mount_y_m) << ", " << num(o.camera.mount_z_m) << "]},\n";
 		}
@@ -381,7 +364,7 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 
 void validateDriveOptions(const DriveOptions& o)
 {
-	auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+	auto fail = [](const std::string& what) { throw DriveOptionsError(what); };
 	if (o.out_dir.empty()) fail("no output folder given");
 	if (!(o.rate_hz > 0)) fail("frame rate must be positive (got " + num(o.rate_hz) + ")");
 	if (!(o.route_length_m > 0)) fail("route length must be positive");
@@ -390,7 +373,14 @@ void validateDriveOptions(const DriveOptions& o)
 	if (!o.with_lidar && !o.with_camera) fail("nothing to simulate: both lidar and camera are off");
 	if (o.with_lidar)
 	{
-		simulatedLidarModelName(o.lidar.model);	 // throws for unknown models
+		try
+		{
+			simulatedLidarModelName(o.lidar.model);
+		}
+		catch (const std::invalid_argument& e)
+		{
+			fail(e.what());
+		}
 		if (!(o.lidar.azimuth_resolution_deg > 0.01 && o.lidar.azimuth_resolution_deg <= 10))
 			fail("lidar azimuth resolution must be within (0.01, 10] degrees");
 		if (!(o.lidar.max_range_m > o.lidar.min_range_m && o.lidar.min_range_m >= 0))

@@ -63,8 +63,35 @@ bool hitsVehicle(const double mount[3], const double d[3])
 }
 }  // namespace
 
+mrpt::obs::CObservationRotatingScan::Ptr rotatingScanObservation(
+	const SimulatedSweep& sweep, double min_range_m, double max_range_m)
+{
+	const RangeImage& img = sweep.image;
+	auto obs = mrpt::obs::CObservationRotatingScan::Create();
+	obs->rowCount = img.rows;
+	obs->columnCount = uint16_t(img.columns);
+	obs->rangeImage.resize(img.rows, img.columns);
+	obs->intensityImage.resize(img.rows, img.columns);
+	for (int r = 0; r < int(img.rows); r++)
+		for (int c = 0; c < int(img.columns); c++)
+		{
+			const size_t i = size_t(r) * img.columns + size_t(c);
+			obs->rangeImage(r, c) = img.range[i];
+			obs->intensityImage(r, c) = img.intensity[i];
+		}
+	obs->rangeResolution = img.range_resolution_m;
+	obs->startAzimuth = img.start_azimuth_rad;
+	obs->azimuthSpan = img.azimuth_span_rad;
+	obs->sweepDuration = 0.1;
+	obs->lidarModel = sweep.lidar_model;
+	obs->minRange = min_range_m;
+	obs->maxRange = max_range_m;
+	obs->sensorPose = mrpt::poses::CPose3D(sweep.sensor_on_vehicle);
+	return obs;
+}
+
 LidarSimulator::LidarSimulator(const World& world, const LidarSimOptions& options)
-	: m_world(world), m_opts(options), m_caster(world)
+	: m_opts(options), m_caster(world)
 {
 	const auto table = simulatedBeamTable(simulatedLidarModelName(options.model));
 	m_beams = *table;

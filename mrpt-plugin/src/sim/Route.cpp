@@ -36,7 +36,7 @@ void Route::addLoop(const std::string& name, const std::string& note,
 	m_legs.push_back({name, note, 0, 0});
 	const std::array<double, 2> first{corners[0][0] * m_world.block_m, corners[0][1] * m_world.block_m};
 	const bool continues = !m_waypoints.empty() && m_waypoints.back() == first;
-	m_leg_marks.push_back(double(m_waypoints.size() - (continues ? 1 : 0)));
+	m_leg_marks.push_back(m_waypoints.size() - (continues ? 1 : 0));
 	for (const auto& c : corners)
 	{
 		const std::array<double, 2> p{c[0] * m_world.block_m, c[1] * m_world.block_m};
@@ -136,18 +136,18 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 		m_time[k] = m_time[k - 1] + (s - m_cumulative[k - 1]) / v;
 	}
 
-	// Leg spans in arc length: the lane index of each leg's first waypoint.
+	// Leg spans in arc length: from the corner of each leg's first
+	// waypoint to the next leg's.
+	auto arcOfWaypoint = [&](size_t wi)
+	{
+		if (wi == 0) return 0.0;
+		if (wi + 1 >= w.size()) return length();
+		return corner_at[wi - 1];
+	};
 	for (size_t l = 0; l < m_legs.size(); l++)
 	{
-		const size_t first = size_t(m_leg_marks[l]);
-		const size_t last = l + 1 < m_legs.size() ? size_t(m_leg_marks[l + 1]) : w.size() - 1;
-		auto arcOfWaypoint = [&](size_t wi)
-		{
-			if (wi == 0) return 0.0;
-			if (wi + 1 >= w.size()) return length();
-			return corner_at[wi - 1];
-		};
-		m_legs[l].start_m = arcOfWaypoint(first);
+		const size_t last = l + 1 < m_legs.size() ? m_leg_marks[l + 1] : w.size() - 1;
+		m_legs[l].start_m = arcOfWaypoint(m_leg_marks[l]);
 		m_legs[l].end_m = arcOfWaypoint(last);
 	}
 }
@@ -161,24 +161,23 @@ double Route::arcLengthAt(double t_s) const
 	return m_cumulative[k - 1] + f * (m_cumulative[k] - m_cumulative[k - 1]);
 }
 
+size_t Route::sampleAfter(double s) const
+{
+	const size_t k = size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), s) - m_cumulative.begin());
+	return std::clamp<size_t>(k, 1, m_points.size() - 1);
+}
+
 mrpt::math::TPose3D Route::poseAt(double t_s) const
 {
 	const double s = arcLengthAt(t_s);
-	size_t k = size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), s) - m_cumulative.begin());
-	k = std::clamp<size_t>(k, 1, m_points.size() - 1);
+	const size_t k = sampleAfter(s);
 	const double seg = m_cumulative[k] - m_cumulative[k - 1];
 	const double f = seg > 0 ? (s - m_cumulative[k - 1]) / seg : 0;
 	const double x = m_points[k - 1][0] + f * (m_points[k][0] - m_points[k - 1][0]);
 	const double y = m_points[k - 1][1] + f * (m_points[k][1] - m_points[k - 1][1]);
 	// Heading from a chord 2 m long centred here: smooth through corners.
-	auto at = [&](double sa)
-	{
-		sa = std::clamp(sa, 0.0, length());
-		size_t j = size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), sa) - m_cumulative.begin());
-		j = std::clamp<size_t>(j, 1, m_points.size() - 1);
-		return m_points[j];
-	};
-	const auto ahead = at(s + 1.0), behind = at(s - 1.0);
+	const auto& ahead = m_points[sampleAfter(s + 1.0)];
+	const auto& behind = m_points[sampleAfter(s - 1.0)];
 	const double yaw = std::atan2(ahead[1] - behind[1], ahead[0] - behind[0]);
 	const auto g = m_world.terrain.gradient(x, y);
 	const double forward = g[0] * std::cos(yaw) + g[1] * std::sin(yaw);

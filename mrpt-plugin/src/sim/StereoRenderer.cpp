@@ -125,7 +125,7 @@ void texturedQuad(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a
 
 mrpt::img::CImage toImage(const cv::Mat& bgr)
 {
-	return mrpt::img::CImage(bgr.clone(), mrpt::img::DEEP_COPY);
+	return mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY);
 }
 }  // namespace
 
@@ -344,15 +344,21 @@ struct StereoRenderer::Impl
 	}
 };
 
-StereoRenderer::StereoRenderer(const World& world, const Daylight& light, const StereoRigOptions& rig)
-	: m_impl(std::make_unique<Impl>(world, light, rig))
+mrpt::img::TCamera stereoIntrinsics(const StereoRigOptions& rig)
 {
-	auto& cam = m_impl->camera;
+	mrpt::img::TCamera cam;
 	cam.ncols = uint32_t(rig.width);
 	cam.nrows = uint32_t(rig.height);
 	const double f = (rig.width / 2.0) / std::tan(rig.horizontal_fov_deg * M_PI / 360.0);
 	cam.setIntrinsicParamsFromValues(f, f, rig.width / 2.0, rig.height / 2.0);
 	cam.dist.fill(0);
+	return cam;
+}
+
+StereoRenderer::StereoRenderer(const World& world, const Daylight& light, const StereoRigOptions& rig)
+	: m_impl(std::make_unique<Impl>(world, light, rig))
+{
+	m_impl->camera = stereoIntrinsics(rig);
 	m_impl->fbo = std::make_unique<mrpt::opengl::CFBORender>(unsigned(rig.width), unsigned(rig.height));
 	m_impl->build();
 }

@@ -86,6 +86,22 @@ double Terrain::maxHeight() const
 
 namespace
 {
+/** A road's axis: where a distance along it, and an offset to its left,
+ * put a thing beside the road. */
+struct RoadAxis
+{
+	explicit RoadAxis(const RoadSegment& s)
+		: x0(s.x0), y0(s.y0), length(std::hypot(s.x1 - s.x0, s.y1 - s.y0)),
+		  dx((s.x1 - s.x0) / length), dy((s.y1 - s.y0) / length)
+	{
+	}
+	double x(double t, double left) const { return x0 + dx * t - dy * left; }
+	double y(double t, double left) const { return y0 + dy * t + dx * left; }
+	double yaw() const { return std::atan2(dy, dx); }
+
+	double x0, y0, length, dx, dy;
+};
+
 /** Builds one world; member functions are the generation steps. */
 class WorldBuilder
 {
@@ -310,26 +326,28 @@ class WorldBuilder
 								 width / 2 - 0.08, 0.5, yaw, Material::CarGlass, {40, 50, 60}, -1});
 	}
 
+	/** Whether `t` metres along road `s` lies within `clearance` of an
+	 * intersection (roads start at the world's edge, a block before the
+	 * first intersection). */
+	bool nearIntersection(const RoadSegment& s, double t, double clearance) const
+	{
+		const double along = std::fmod(t + (s.x0 + s.y0 - m_world.min_x - m_world.min_y), m_world.block_m);
+		return along < clearance || along > m_world.block_m - clearance;
+	}
+
 	void parkedCars()
 	{
-		const World& w = m_world;
-		const size_t roads = w.roads.size();
-		for (size_t r = 0; r < roads; r++)
+		for (const RoadSegment& s : m_world.roads)
 		{
-			const RoadSegment s = w.roads[r];
-			const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
-			const double dx = (s.x1 - s.x0) / len, dy = (s.y1 - s.y0) / len;
-			const double yaw = std::atan2(dy, dx);
+			const RoadAxis axis(s);
 			for (int side : {-1, 1})
 			{
 				const double off = side * (s.width_m / 2 - 1.1);
-				for (double t = m_props.uniform(0, 6); t < len; t += m_props.uniform(5.5, 7.0))
+				for (double t = m_props.uniform(0, 6); t < axis.length; t += m_props.uniform(5.5, 7.0))
 				{
-					// Not at the intersections.
-					const double along = std::fmod(t + (s.x0 + s.y0 - w.min_x - w.min_y), w.block_m);
-					if (along < 12 || along > w.block_m - 12) continue;
+					if (nearIntersection(s, t, 12)) continue;
 					if (!m_props.chance(0.35)) continue;
-					addCar(s.x0 + dx * t - dy * off, s.y0 + dy * t + dx * off, yaw);
+					addCar(axis.x(t, off), axis.y(t, off), axis.yaw());
 				}
 			}
 		}
@@ -367,7 +385,7 @@ class WorldBuilder
 					addTree(tx, ty, ground(tx, ty), 1.2);
 				}
 			}
-		for (const RoadSegment& s : std::vector<RoadSegment>(w.roads))
+		for (const RoadSegment& s : w.roads)
 			for (int side : {-1, 1})
 			{
 				if (m_props.chance(0.4)) fence(s, side * (s.width_m / 2 + 2.0));
@@ -378,47 +396,41 @@ class WorldBuilder
 
 	void fence(const RoadSegment& s, double off)
 	{
-		const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
-		const double dx = (s.x1 - s.x0) / len, dy = (s.y1 - s.y0) / len;
+		const RoadAxis axis(s);
 		const double spacing = 3.0;
-		for (double t = 0; t + spacing < len; t += spacing)
+		for (double t = 0; t + spacing < axis.length; t += spacing)
 		{
-			const double along = std::fmod(t + (s.x0 + s.y0 - m_world.min_x - m_world.min_y), m_world.block_m);
-			if (along < 8 || along > m_world.block_m - 8) continue;
-			const double px = s.x0 + dx * t - dy * off, py = s.y0 + dy * t + dx * off;
+			if (nearIntersection(s, t, 8)) continue;
+			const double px = axis.x(t, off), py = axis.y(t, off);
 			const double g = ground(px, py);
 			m_world.cylinders.push_back({px, py, g, g + 1.2, 0.06, Material::Fence, {120, 100, 80}});
-			const double mx = px + dx * spacing / 2, my = py + dy * spacing / 2;
-			m_world.boxes.push_back({mx, my, ground(mx, my) + 1.0, spacing / 2, 0.03, 0.1,
-									 std::atan2(dy, dx), Material::Fence, {130, 110, 85}, -1});
+			const double mx = px + axis.dx * spacing / 2, my = py + axis.dy * spacing / 2;
+			m_world.boxes.push_back({mx, my, ground(mx, my) + 1.0, spacing / 2, 0.03, 0.1, axis.yaw(),
+									 Material::Fence, {130, 110, 85}, -1});
 		}
 	}
 
 	void powerLine(const RoadSegment& s, double off)
 	{
-		const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
-		const double dx = (s.x1 - s.x0) / len, dy = (s.y1 - s.y0) / len;
-		for (double t = m_props.uniform(5, 40); t < len; t += m_props.uniform(45, 60))
+		const RoadAxis axis(s);
+		for (double t = m_props.uniform(5, 40); t < axis.length; t += m_props.uniform(45, 60))
 		{
-			const double px = s.x0 + dx * t - dy * off, py = s.y0 + dy * t + dx * off;
+			const double px = axis.x(t, off), py = axis.y(t, off);
 			const double g = ground(px, py);
 			m_world.cylinders.push_back({px, py, g, g + 9.0, 0.14, Material::Pole, {100, 80, 60}});
-			m_world.boxes.push_back({px, py, g + 8.2, 0.08, 1.1, 0.12, std::atan2(dy, dx), Material::Pole,
-									 {100, 80, 60}, -1});
+			m_world.boxes.push_back({px, py, g + 8.2, 0.08, 1.1, 0.12, axis.yaw(), Material::Pole, {100, 80, 60}, -1});
 		}
 	}
 
 	void shelterbelt(const RoadSegment& s, double off)
 	{
-		const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
-		const double dx = (s.x1 - s.x0) / len, dy = (s.y1 - s.y0) / len;
-		const double start = m_props.uniform(0, len * 0.7);
+		const RoadAxis axis(s);
+		const double start = m_props.uniform(0, axis.length * 0.7);
 		const double length = m_props.uniform(40, 120);
-		for (double t = start; t < std::min(len, start + length); t += m_props.uniform(5, 8))
+		for (double t = start; t < std::min(axis.length, start + length); t += m_props.uniform(5, 8))
 		{
-			const double px = s.x0 + dx * t - dy * off, py = s.y0 + dy * t + dx * off;
-			const double along = std::fmod(t + (s.x0 + s.y0 - m_world.min_x - m_world.min_y), m_world.block_m);
-			if (along < 15 || along > m_world.block_m - 15) continue;
+			const double px = axis.x(t, off), py = axis.y(t, off);
+			if (nearIntersection(s, t, 15)) continue;
 			addTree(px, py, ground(px, py), 1.5);
 		}
 	}

@@ -6,6 +6,7 @@
 #include <placerec/sim/World.h>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,17 @@ struct DriveOptions
 	double origin_latitude_deg = 50.2667, origin_longitude_deg = -111.1667, origin_height_m = 750;
 };
 
+/** An option the simulator cannot work with; the message says which and
+ * why. */
+class DriveOptionsError : public std::invalid_argument
+{
+   public:
+	using std::invalid_argument::invalid_argument;
+};
+
 /** Checks every option before any work starts: unknown profile or model,
- * non-positive rates, zero-beam lidars, unwritable output folder...
- * Throws std::invalid_argument saying what is wrong. Creates out_dir. */
+ * non-positive rates, unwritable output folder... Throws DriveOptionsError
+ * saying what is wrong. Creates out_dir. */
 void validateDriveOptions(const DriveOptions& options);
 
 /** One rawlog written: a drive at one time of day. */
@@ -75,7 +84,8 @@ struct SimulationResult
  * `ground_truth.txt` (TUM, T_world_vehicle), in `out_dir` for the urban and
  * rural profiles and in `out_dir/hour_HH/` for each hour of the lighting
  * profile; then `out_dir/world.json`. Each rawlog appears under its final
- * name only when complete. Same options, same bytes. */
+ * name only when complete. Same options, same bytes. Validates the options
+ * first (validateDriveOptions). */
 SimulationResult simulateDrives(
 	const DriveOptions& options,
 	const std::function<void(double fraction, const std::string& detail)>& progress = {});

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <mrpt/math/TPose3D.h>
+#include <mrpt/obs/CObservationRotatingScan.h>
 #include <placerec/core/BeamTable.h>
 #include <placerec/sim/RayCaster.h>
 
@@ -42,6 +43,12 @@ struct SimulatedSweep
 	mrpt::math::TPose3D sensor_on_vehicle;
 };
 
+/** A sweep as the CObservationRotatingScan a spinning lidar records: range
+ * and intensity images, the beam table's model name, the sensor pose and
+ * the range limits (label and timestamp left to the caller). */
+mrpt::obs::CObservationRotatingScan::Ptr rotatingScanObservation(
+	const SimulatedSweep& sweep, double min_range_m, double max_range_m);
+
 class LidarSimulator
 {
    public:
@@ -54,7 +61,6 @@ class LidarSimulator
 	uint32_t columns() const { return m_columns; }
 
    private:
-	const World& m_world;
 	LidarSimOptions m_opts;
 	RayCaster m_caster;
 	BeamTable m_beams;

@@ -42,12 +42,15 @@ class Route
 				 const std::vector<std::array<int, 2>>& corners);
 	void sample(double lane_offset_m, double corner_radius_m);
 	double arcLengthAt(double t_s) const;
+	/** The first dense sample beyond arc length s, within [1, samples). */
+	size_t sampleAfter(double s) const;
 
 	const World& m_world;
 	double m_speed;
 	std::vector<std::array<double, 2>> m_waypoints;
 	std::vector<RouteLeg> m_legs;
-	std::vector<double> m_leg_marks;
+	/** Index into m_waypoints of each leg's first waypoint. */
+	std::vector<size_t> m_leg_marks;
 	// Dense path: position, cumulative length, time at each sample.
 	std::vector<std::array<double, 2>> m_points;
 	std::vector<double> m_cumulative, m_time;

@@ -27,6 +27,11 @@ struct StereoRigOptions
 	double mount_x_m = 1.2, mount_y_m = 0.12, mount_z_m = 1.7;
 };
 
+/** The exact intrinsics of both cameras of a rig: fx = fy from the
+ * horizontal field of view, principal point at the image centre, no
+ * distortion. */
+mrpt::img::TCamera stereoIntrinsics(const StereoRigOptions& rig);
+
 /** Renders the left and right images of a World off-screen with MRPT's
  * CFBORender (EGL), lit by a Daylight, then passed through the camera model
  * (exposeImage). The scene is built once; rendering a frame only moves the
