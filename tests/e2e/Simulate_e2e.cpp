@@ -121,6 +121,16 @@ TEST(SimulateTool, LightingProfileWritesOneRunPerHourOverTheSameLoop)
 	EXPECT_NE(readFile(tmp.file("world.json")).find("hour_21/drive.rawlog"), std::string::npos);
 }
 
+TEST(SimulateTool, LightingRunsAtFractionalHoursGetTheirOwnFolders)
+{
+	TempDir tmp;
+	std::string out;
+	ASSERT_EQ(simulate("--profile lighting --seed 2 --hours 9.25,9.5 --max-frames 1 --camera off "
+					   "--lidar vlp16 --azimuth-resolution 2 --out " + tmp.path(), out), 0) << out;
+	EXPECT_TRUE(fs::exists(tmp.file("hour_09_15/drive.rawlog"))) << out;
+	EXPECT_TRUE(fs::exists(tmp.file("hour_09_30/drive.rawlog"))) << out;
+}
+
 TEST(SimulateTool, PointCloudFormatIsReadAsLidarFrames)
 {
 	TempDir tmp;

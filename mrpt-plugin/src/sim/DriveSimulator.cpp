@@ -57,8 +57,13 @@ std::vector<double> runHours(const DriveOptions& o)
 std::string runFolder(const DriveOptions& o, double hour)
 {
 	if (o.profile != Profile::Lighting) return o.out_dir;
+	// hour_09 for 09:00, hour_09_15 for 09:15: distinct times, distinct folders.
+	const long minutes = std::lround(hour * 60);
 	char name[32];
-	std::snprintf(name, sizeof name, "hour_%02d%s", int(hour), hour == std::floor(hour) ? "" : "_30");
+	if (minutes % 60 == 0)
+		std::snprintf(name, sizeof name, "hour_%02ld", minutes / 60);
+	else
+		std::snprintf(name, sizeof name, "hour_%02ld_%02ld", minutes / 60, minutes % 60);
 	return (fs::path(o.out_dir) / name).string();
 }
 

@@ -82,8 +82,8 @@ struct SimulationResult
 /** Generates the world, drives the route and writes, per run,
  * `drive.rawlog` (observations-only, gz; images in `drive_Images/`) and
  * `ground_truth.txt` (TUM, T_world_vehicle), in `out_dir` for the urban and
- * rural profiles and in `out_dir/hour_HH/` for each hour of the lighting
- * profile; then `out_dir/world.json`. Each rawlog appears under its final
+ * rural profiles and in `out_dir/hour_HH/` (`hour_HH_MM/` between hours)
+ * for each time of the lighting profile; then `out_dir/world.json`. Each rawlog appears under its final
  * name only when complete. Same options, same bytes. Validates the options
  * first (validateDriveOptions). */
 SimulationResult simulateDrives(
