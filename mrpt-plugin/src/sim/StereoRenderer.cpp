@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <cmath>
 
 #include "Textures.h"
@@ -228,6 +229,7 @@ struct StereoRenderer::Impl
 			size_t building;
 			int atlas;
 			cv::Rect rect;
+			std::array<double, 4> walls;  // lengths, metres, in texture order
 		};
 		std::vector<cv::Mat> atlases;
 		std::vector<Placed> placed;
@@ -236,10 +238,10 @@ struct StereoRenderer::Impl
 		{
 			const Building& b = world.buildings[i];
 			const Box& box = world.boxes[b.box];
-			const double walls[4] = {2 * box.half_x, 2 * box.half_y, 2 * box.half_x, 2 * box.half_y};
+			const std::array<double, 4> walls{2 * box.half_x, 2 * box.half_y, 2 * box.half_x, 2 * box.half_y};
 			const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
 			const double ppm = std::min(10.0, (atlas_size - 2 * gap) / perimeter);
-			const cv::Mat tex = facadeTexture(b.style, walls, box.height, ppm);
+			const cv::Mat tex = facadeTexture(b.style, walls.data(), box.height, ppm);
 			if (x + tex.cols > atlas_size)
 			{
 				x = 0;
@@ -253,7 +255,7 @@ struct StereoRenderer::Impl
 			}
 			const cv::Rect rect(x, y, tex.cols, tex.rows);
 			tex.copyTo(atlases.back()(rect));
-			placed.push_back({i, int(atlases.size()) - 1, rect});
+			placed.push_back({i, int(atlases.size()) - 1, rect, walls});
 			x += tex.cols + gap;
 			shelf = std::max(shelf, tex.rows);
 		}
@@ -269,7 +271,7 @@ struct StereoRenderer::Impl
 		{
 			const Box& box = world.boxes[world.buildings[p.building].box];
 			const cv::Mat& atlas = atlases[size_t(p.atlas)];
-			const double walls[4] = {2 * box.half_x, 2 * box.half_y, 2 * box.half_x, 2 * box.half_y};
+			const auto& walls = p.walls;
 			const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
 			const double c = std::cos(box.yaw), s = std::sin(box.yaw);
 			auto P = [&](double lx, double ly, double z)
