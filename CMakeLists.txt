@@ -23,6 +23,7 @@ find_package(mrpt-maps REQUIRED)
 find_package(mrpt-vision REQUIRED)
 find_package(mrpt-topography REQUIRED)
 find_package(mrpt-opengl REQUIRED)
+find_package(mrpt-graphslam REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 # PCL through pkg-config: Debian's PCLConfig.cmake drags in VTK, Qt and MPI

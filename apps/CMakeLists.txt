@@ -11,6 +11,8 @@ function(placerec_add_app name class)
   install(TARGETS placerec-${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
-placerec_add_app(detect DetectApp detect/FabMapStage.cpp)
+placerec_add_app(detect DetectApp detect/FabMapStage.cpp detect/LoopTables.cpp detect/DrivePoseGraph.cpp
+  detect/TrajectoryPlot.cpp)
+target_link_libraries(placerec_detect_app PUBLIC placerec_slam PRIVATE opencv_imgproc opencv_imgcodecs)
 placerec_add_app(train TrainApp)
 placerec_add_app(match MatchApp)

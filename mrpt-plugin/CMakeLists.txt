@@ -37,7 +37,11 @@ set(PLACEREC_SOURCES
   src/io/StereoAdaptor.cpp
   src/io/TumFile.cpp
   src/obs/CObservationAppearance.cpp
+  src/pipeline/LoopDetector.cpp
+  src/pipeline/ModelFiles.cpp
+  src/pipeline/TrajectoryError.cpp
   src/verify/GeometricVerifier.cpp
+  src/verify/ScanRegistration.cpp
 )
 
 add_library(placerec SHARED ${PLACEREC_SOURCES})
@@ -59,6 +63,18 @@ target_link_libraries(placerec PRIVATE OpenMP::OpenMP_CXX)
 target_link_libraries(placerec PRIVATE PkgConfig::PCL_IO)
 target_compile_options(placerec PRIVATE -Wall -Wextra)
 set_target_properties(placerec PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# The pose graph and MRPT graph-SLAM integration: its own library, so that
+# only the programs that build graphs link mrpt-graphslam (and, through it,
+# MRPT's GUI and OpenGL).
+add_library(placerec_slam SHARED
+  src/slam/PoseGraph.cpp
+)
+add_library(placerec::placerec_slam ALIAS placerec_slam)
+target_link_libraries(placerec_slam PUBLIC placerec mrpt::graphslam)
+target_compile_options(placerec_slam PRIVATE -Wall -Wextra)
+set_target_properties(placerec_slam PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # The drive simulator: its own library, so that only the programs that
@@ -89,7 +105,7 @@ set_target_properties(placerec_mrpt_plugin PROPERTIES
   INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
 
 # Exported CMake package: find_package(placerec) gives placerec::placerec.
-install(TARGETS placerec placerec_sim EXPORT placerecTargets
+install(TARGETS placerec placerec_sim placerec_slam EXPORT placerecTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS placerec_mrpt_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

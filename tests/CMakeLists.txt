@@ -30,11 +30,14 @@ add_executable(placerec_unittests
   unit/FrameGrouper_unittest.cpp
   unit/GeometricVerifier_unittest.cpp
   unit/KittiFiles_unittest.cpp
+  unit/LoopFusion_unittest.cpp
   unit/LidarAdaptor_unittest.cpp
   unit/MotionAdaptor_unittest.cpp
   unit/ObservationAppearance_unittest.cpp
   unit/Options_unittest.cpp
+  unit/PoseGraph_unittest.cpp
   unit/RawlogReader_unittest.cpp
+  unit/ScanRegistration_unittest.cpp
   unit/SiftStereo_unittest.cpp
   unit/Simulator_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
@@ -51,7 +54,7 @@ add_executable(placerec_unittests
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_sim placerec_rawlog_tool placerec_detect_app placerec_train_app placerec_match_app mrpt::vision
+  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_train_app placerec_match_app mrpt::vision
   opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
 add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec-match placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)

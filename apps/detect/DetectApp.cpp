@@ -1,12 +1,15 @@
 /* Multi-sensor place recognition (placerec). */
 #include "DetectApp.h"
 
+#include "DrivePoseGraph.h"
 #include "FabMapStage.h"
+#include "LoopTables.h"
+#include "TrajectoryPlot.h"
 
 #include <mrpt/core/format.h>
+#include <mrpt/poses/CPose3D.h>
 #include <mrpt/system/filesystem.h>
 #include <placerec/app/CommandLine.h>
-#include <placerec/bow/StreamWords.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
@@ -14,9 +17,12 @@
 #include <placerec/io/InputError.h>
 #include <placerec/io/RawlogWriter.h>
 #include <placerec/io/TumFile.h>
+#include <placerec/pipeline/ModelFiles.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <ostream>
 
@@ -25,26 +31,76 @@ namespace placerec
 namespace fs = std::filesystem;
 
 std::string defaultSampleRawlog() { return shareDirectory() + "/sample/urban/drive.rawlog"; }
+std::string defaultModelPath() { return shareDirectory() + "/model/model.ini"; }
 
 namespace
 {
 const char* kUsage =
-	"usage: placerec-detect [--rawlog FILE] [--config FILE.ini] [--out DIR]\n"
-	"                       [--ground-truth GT.txt] [--fabmap-video M.fabmap] [--fabmap-lidar M.fabmap]\n"
-	"                       [--vocabulary-video video.voc] [--vocabulary-lidar lidar.voc] [--quiet]\n"
+	"usage: placerec-detect [--rawlog FILE] [--config FILE.ini] [--model MODEL.ini] [--out DIR]\n"
+	"                       [--ground-truth GT.txt] [--quiet]\n"
+	"       placerec-detect ... [--fabmap-video M.fabmap [--vocabulary-video video.voc]]\n"
+	"                           [--fabmap-lidar M.fabmap [--vocabulary-lidar lidar.voc]]\n"
 	"  --rawlog        drive to process (default: the bundled sample drive)\n"
 	"  --config        INI configuration (default: share/placerec/config-ini/placerec.ini)\n"
+	"  --model         trained model manifest (placerec-train model; default: the bundled\n"
+	"                  model when no --fabmap-* is given)\n"
 	"  --out           run folder to write (default: placerec-run)\n"
 	"  --ground-truth  TUM trajectory of the vehicle (default: RAWLOG_ground_truth.txt, else\n"
 	"                  ground_truth.txt beside the rawlog, if present)\n"
-	"  --fabmap-video, --fabmap-lidar  FAB-MAP model of a stream (placerec-train fabmap): runs\n"
-	"                  FAB-MAP over the rawlog's appearance records, writes candidates.csv\n"
-	"  --vocabulary-video, --vocabulary-lidar  a stream's vocabulary (placerec-train vocabulary):\n"
-	"                  its appearance is computed from the frames (SIFT / VD-LSD words), not read\n";
+	"  --fabmap-X, --vocabulary-X  one stream's parts instead of a model; --fabmap-X alone runs\n"
+	"                  FAB-MAP over the rawlog's appearance records (candidates only)\n";
+
+constexpr size_t kWarningsShown = 10;
 
 std::string optionalNumber(const std::optional<double>& v, const char* fmt = "%.3f")
 {
 	return v ? mrpt::format(fmt, *v) : std::string();
+}
+
+/** The gate a rejection names, without its numbers ("too few inliers"). */
+std::string gateOf(const std::string& reason)
+{
+	const auto cut = reason.find(" (");
+	return cut == std::string::npos ? reason : reason.substr(0, cut);
+}
+
+void countLoopTruth(
+	StreamCounts& c, const Trajectory& gt, const std::vector<double>& times, size_t query, size_t match,
+	const mrpt::math::TPose3D& T)
+{
+	if (gt.empty()) return;
+	const LoopTruth truth = loopAgainstGroundTruth(gt, times.at(query), times.at(match), T);
+	if (!truth.known) return;
+	if (!truth.isTrue())
+	{
+		c.accepted_false++;
+		return;
+	}
+	c.accepted_true++;
+	c.max_translation_error_m = std::max(c.max_translation_error_m, truth.translation_error_m);
+	c.max_rotation_error_deg = std::max(c.max_rotation_error_deg, truth.rotation_error_deg);
+	const auto q = gt.interpolate(times.at(query), 1.0), m = gt.interpolate(times.at(match), 1.0);
+	if (std::abs(mrpt::math::wrapToPi(q->yaw - m->yaw)) > M_PI / 2) c.accepted_reverse++;
+}
+
+void writeCounts(std::ostream& o, const StreamCounts& c, bool with_truth)
+{
+	o << "{\"stream\": \"" << c.stream << "\", \"frames\": " << c.frames
+	  << ", \"frames_without_features\": " << c.frames_without_features << ", \"places\": " << c.places
+	  << ", \"tentative_loops\": " << c.tentative_loops << ", \"accepted\": " << c.accepted
+	  << ", \"rejected\": " << c.rejected << ", \"rejected_by\": {";
+	std::string sep;
+	for (const auto& [gate, n] : c.rejected_by) o << std::exchange(sep, ", ") << "\"" << jsonEscape(gate) << "\": " << n;
+	o << "}";
+	if (with_truth)
+		o << ", \"accepted_true\": " << c.accepted_true << ", \"accepted_false\": " << c.accepted_false
+		  << ", \"accepted_reverse\": " << c.accepted_reverse
+		  << mrpt::format(
+				 ", \"max_translation_error_m\": %.4f, \"max_rotation_error_deg\": %.4f", c.max_translation_error_m,
+				 c.max_rotation_error_deg);
+	o << mrpt::format(
+		", \"milliseconds\": {\"features\": %.1f, \"fabmap\": %.1f, \"verification\": %.1f}}", c.features_ms,
+		c.fabmap_ms, c.verification_ms);
 }
 }  // namespace
 
@@ -52,7 +108,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 {
 	const CommandLine cl(
 		args,
-		{"rawlog", "config", "out", "ground-truth", "fabmap-video", "fabmap-lidar", "vocabulary-video",
+		{"rawlog", "config", "out", "ground-truth", "model", "fabmap-video", "fabmap-lidar", "vocabulary-video",
 		 "vocabulary-lidar"},
 		{"help", "quiet"});
 	if (cl.has("help"))
@@ -67,6 +123,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_out_dir = cl.get("out", "placerec-run");
 	m_quiet = cl.has("quiet");
 	m_ground_truth = cl.get("ground-truth");
+	m_model = cl.get("model");
 	m_fabmap_video = cl.get("fabmap-video");
 	m_fabmap_lidar = cl.get("fabmap-lidar");
 	m_vocabulary_video = cl.get("vocabulary-video");
@@ -75,13 +132,15 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 		throw UsageError("--vocabulary-video needs --fabmap-video (the video FAB-MAP model)");
 	if (!m_vocabulary_lidar.empty() && m_fabmap_lidar.empty())
 		throw UsageError("--vocabulary-lidar needs --fabmap-lidar (the lidar FAB-MAP model)");
+	const bool parts = !m_fabmap_video.empty() || !m_fabmap_lidar.empty();
+	if (parts && !m_model.empty()) throw UsageError("give --model or --fabmap-* (a stream's parts), not both");
+	if (!parts && m_model.empty() && mrpt::system::fileExists(defaultModelPath())) m_model = defaultModelPath();
 	if (m_ground_truth.empty())
 	{
 		// import-* name it after the rawlog; simulate writes one drive per
 		// folder, its truth beside it.
 		const std::string named = rawlogStem(m_rawlog) + "_ground_truth.txt";
-		const std::string in_folder =
-			(std::filesystem::path(m_rawlog).parent_path() / "ground_truth.txt").string();
+		const std::string in_folder = (fs::path(m_rawlog).parent_path() / "ground_truth.txt").string();
 		if (mrpt::system::fileExists(named))
 			m_ground_truth = named;
 		else if (mrpt::system::fileExists(in_folder))
@@ -94,36 +153,74 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_vdlsd.load(*cfg);
 	m_sift.load(*cfg);
 	m_quantisation.load(*cfg);
+	m_verification.load(*cfg);
+	m_loop_options.load(*cfg);
+	m_graph_options.load(*cfg);
 	return true;
 }
 
-int DetectApp::run(std::ostream& out)
+int DetectApp::run(std::ostream& out) { return run(out, std::cerr); }
+
+int DetectApp::run(std::ostream& out, std::ostream& warnings)
 {
+	const auto t_start = std::chrono::steady_clock::now();
+	m_summary = DetectSummary();
+	m_summary.fusion = m_loop_options.fusion;
+
 	// Input is checked before anything is written.
 	if (!mrpt::system::fileExists(m_rawlog)) throw InputError(m_rawlog, "rawlog file does not exist");
 	Trajectory ground_truth;
 	if (!m_ground_truth.empty()) ground_truth = readTumTrajectory(m_ground_truth);
-	// Each stream with a FAB-MAP model; with a vocabulary too, its words are
-	// computed from the frames as they are read.
-	std::vector<FabMapStage::Stream> fabmap_streams;
-	std::vector<std::unique_ptr<StreamWords>> words;  // parallel to fabmap_streams
-	for (const auto& [name, model, vocabulary] :
+	std::vector<StreamModel> models;
+	if (!m_model.empty()) models = loadModel(m_model, m_vdlsd, m_sift, m_quantisation);
+	// A stream's parts: with its vocabulary it joins the loop detector,
+	// without it FAB-MAP reads the rawlog's appearance records.
+	std::vector<FabMapStage::Stream> record_streams;
+	for (const auto& [name, fabmap, vocabulary] :
 		 {std::tuple{"video", m_fabmap_video, m_vocabulary_video}, std::tuple{"lidar", m_fabmap_lidar, m_vocabulary_lidar}})
 	{
-		if (model.empty()) continue;
-		fabmap_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(model)), {}, {}});
-		words.emplace_back();
-		if (vocabulary.empty()) continue;
-		words.back() = loadStreamWords(name, vocabulary, m_vdlsd, m_sift, m_quantisation);
-		fabmap_streams.back().computed.emplace();
-		fabmap_streams.back().computed_vocabulary_id = words.back()->vocabulary().id();
+		if (fabmap.empty()) continue;
+		auto model = std::make_shared<FabMapModel>(loadFabMapModel(fabmap));
+		if (vocabulary.empty())
+		{
+			record_streams.push_back({name, model, {}, {}});
+			continue;
+		}
+		StreamModel sm{loadStreamWords(name, vocabulary, m_vdlsd, m_sift, m_quantisation), model};
+		const auto& voc = sm.words->vocabulary();
+		if (model->vocabulary_id != voc.id() || model->vocabularySize() != voc.size())
+			throw InputError(
+				fabmap, "FAB-MAP model is for vocabulary '" + model->vocabulary_id + "' (" +
+							std::to_string(model->vocabularySize()) + " words), not for " + vocabulary + " ('" + voc.id() +
+							"', " + std::to_string(voc.size()) + " words)");
+		models.push_back(std::move(sm));
 	}
+	std::optional<LoopDetector> detector;
+	if (!models.empty()) detector.emplace(models, m_fabmap_options, m_verification, m_loop_options);
 
-	fs::create_directories(m_out_dir);
+	// The run folder must be writable before hours of processing start.
+	{
+		std::error_code ec;
+		fs::create_directories(m_out_dir, ec);
+		const std::string probe = m_out_dir + "/.placerec-write-test";
+		std::ofstream(probe) << "x";
+		if (ec || !fs::exists(probe))
+			throw std::runtime_error(m_out_dir + ": output folder cannot be written" + (ec ? " (" + ec.message() + ")" : ""));
+		fs::remove(probe);
+	}
 	const std::string frames_path = m_out_dir + "/frames.csv";
 	AtomicOutputFile frames_file(frames_path);
 	std::ofstream csv(frames_file.temporaryPath());
 	if (!csv) throw std::runtime_error(frames_path + ": cannot open for writing");
+	std::optional<LoopsCsv> loops_csv;
+	std::optional<CandidatesCsv> candidates_csv;
+	if (detector)
+	{
+		loops_csv.emplace(m_out_dir + "/loops.csv");
+		candidates_csv.emplace(m_out_dir + "/candidates.csv");
+		for (const auto& s : detector->streams()) m_summary.streams.push_back(StreamCounts{s});
+	}
+	m_summary.fused.stream = "fused";
 
 	// Rows wait for the end of the drive: the odometry and ground-truth
 	// columns interpolate trajectories that are only complete then.
@@ -135,10 +232,27 @@ int DetectApp::run(std::ostream& out)
 		std::string model, image;
 	};
 	std::vector<Row> rows;
+	std::vector<double> frame_times;
+	std::vector<FusedLoop> fused_loops;
+	std::vector<std::pair<size_t, size_t>> rejected_loops;
+	std::vector<std::optional<mrpt::math::TPose3D>> registrations;
+	std::shared_ptr<const LocatedFeatures> previous_lidar;
+	const std::optional<size_t> lidar_stream = [&]() -> std::optional<size_t> {
+		if (detector)
+			for (size_t k = 0; k < detector->streams().size(); k++)
+				if (detector->streams()[k] == "lidar") return k;
+		return std::nullopt;
+	}();
+	const GeometricVerifier registration(m_verification);
+	size_t warned = 0;
+	auto warn = [&](const std::string& text) {
+		if (warned++ < kWarningsShown) warnings << "placerec-detect: warning: " << text << "\n";
+	};
 
 	DriveReader reader(m_rawlog, m_options);
-	ProgressBar progress("placerec-detect: reading " + fs::path(m_rawlog).filename().string());
-	const DriveSummary summary = reader.read(
+	reader.onBadObservation([&](const InputError& e) { warn(std::string(e.what()) + " (observation skipped)"); });
+	ProgressBar progress("placerec-detect: " + fs::path(m_rawlog).filename().string());
+	const DriveSummary drive = reader.read(
 		[&](SensorFrame& f) {
 			Row r{f.index, f.timestamp_s, 0, "", ""};
 			if (f.lidar)
@@ -146,18 +260,88 @@ int DetectApp::run(std::ostream& out)
 				r.points = f.lidar->size();
 				r.model = f.lidar->lidar_model;
 			}
-			if (f.stereo)
-				r.image = mrpt::format("%dx%d", f.stereo->left.cols, f.stereo->left.rows);
-			for (size_t k = 0; k < words.size(); k++)
-				if (words[k])
-					if (auto z = words[k]->appearance(f))
-						fabmap_streams[k].computed->push_back({f.index, f.timestamp_s, std::move(*z)});
+			if (f.stereo) r.image = mrpt::format("%dx%d", f.stereo->left.cols, f.stereo->left.rows);
 			rows.push_back(r);
+			frame_times.push_back(f.timestamp_s);
+			if (!detector) return;
+
+			const FrameResult result = detector->process(f);
+			loops_csv->add(result, frame_times);
+			candidates_csv->add(result, m_fabmap_options.loop_probability_threshold);
+			for (size_t k = 0; k < result.streams.size(); k++)
+			{
+				const auto& s = result.streams[k];
+				auto& c = m_summary.streams[k];
+				if (!s.has_sensor) continue;
+				c.frames++;
+				if (s.features == 0)
+				{
+					c.frames_without_features++;
+					warn(mrpt::format("frame %zu: the %s stream found no features (empty scan or blank image)",
+									  f.index, s.stream.c_str()));
+				}
+				c.features_ms += s.features_ms;
+				c.fabmap_ms += s.fabmap_ms;
+				c.verification_ms += s.verification_ms;
+				if (!s.loop) continue;
+				c.tentative_loops++;
+				const auto& v = s.loop->verification;
+				if (v.accepted)
+				{
+					c.accepted++;
+					countLoopTruth(c, ground_truth, frame_times, s.loop->query_frame, s.loop->match_frame, v.T_match_query);
+				}
+				else
+				{
+					c.rejected++;
+					c.rejected_by[gateOf(v.reason)]++;
+				}
+			}
+			if (result.fused)
+			{
+				fused_loops.push_back(*result.fused);
+				m_summary.fused.accepted++;
+				countLoopTruth(m_summary.fused, ground_truth, frame_times, result.fused->query_frame,
+							   result.fused->match_frame, result.fused->T_match_query);
+			}
+			else
+				for (const auto& s : result.streams)
+					if (s.loop && !s.loop->verification.accepted)
+					{
+						rejected_loops.emplace_back(s.loop->query_frame, s.loop->match_frame);
+						break;
+					}
+			// Without odometry, consecutive scans registered by the
+			// verifier chain the pose graph (only while none has been seen).
+			if (lidar_stream && reader.odometryRecordsRead() == 0)
+			{
+				const auto& current = result.streams[*lidar_stream].located;
+				registrations.resize(f.index + 1);
+				if (current && previous_lidar)
+				{
+					const VerificationResult v = registration.verify(*current, *previous_lidar);
+					if (v.accepted) registrations[f.index] = v.T_match_query;
+				}
+				previous_lidar = current;
+			}
 		},
 		[&](double fraction) {
-			if (!m_quiet) progress.update(fraction, std::to_string(rows.size()) + " frames");
+			if (!m_quiet)
+				progress.update(
+					fraction, mrpt::format("%zu frames, %zu loops", rows.size(), m_summary.fused.accepted));
 		});
-	if (!m_quiet) progress.finish(std::to_string(rows.size()) + " frames");
+	if (!m_quiet) progress.finish(mrpt::format("%zu frames, %zu loops", rows.size(), m_summary.fused.accepted));
+	m_summary.drive = drive;
+	if (warned > kWarningsShown)
+		warnings << "placerec-detect: " << warned - kWarningsShown << " more warnings (counted in report.json)\n";
+	if (detector)
+		for (size_t k = 0; k < m_summary.streams.size(); k++)
+		{
+			m_summary.streams[k].places = detector->places(k);
+			if (m_summary.streams[k].frames == 0)
+				warnings << "placerec-detect: the rawlog has no " << (m_summary.streams[k].stream == "video" ? "stereo images" : "lidar scans")
+						 << ": the " << m_summary.streams[k].stream << " stream did not run\n";
+		}
 
 	csv << "frame,timestamp_s,lidar_points,lidar_model,stereo_image,odom_x,odom_y,odom_z,gt_x,gt_y,gt_z\n";
 	size_t with_gt = 0;
@@ -177,15 +361,67 @@ int DetectApp::run(std::ostream& out)
 	csv.close();
 	if (!csv) throw std::runtime_error(frames_path + ": write failed");
 
-	// The FAB-MAP stage runs before frames.csv is committed: if it fails,
-	// the run folder keeps the previous run's files untouched.
-	std::vector<FabMapStreamSummary> fabmap;
-	if (!fabmap_streams.empty())
+	// FAB-MAP over appearance records runs before frames.csv is committed:
+	// if it fails, the run folder keeps the previous run's files untouched.
+	std::vector<FabMapStreamSummary> record_fabmap;
+	if (!record_streams.empty())
 	{
-		std::vector<double> frame_times;
-		for (const auto& r : rows) frame_times.push_back(r.t);
-		const FabMapStage stage(fabmap_streams, m_fabmap_options, m_options.grouping.max_time_difference_s);
-		fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
+		const FabMapStage stage(record_streams, m_fabmap_options, m_options.grouping.max_time_difference_s);
+		record_fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
+	}
+
+	// The pose graph: odometry (or registration) chain plus accepted loops.
+	DrivePoseGraph graph = buildDrivePoseGraph(frame_times, reader.odometry(), registrations, fused_loops, m_graph_options);
+	m_summary.chain_source = graph.chain_source;
+	m_summary.graph_nodes = graph.graph.nodes();
+	m_summary.graph_edges = graph.graph.edges();
+	m_summary.loop_edges = graph.loop_edges;
+	PoseGraphOptimisation optimisation;
+	Trajectory optimised;
+	const bool has_graph = graph.graph.nodes() >= 2;
+	if (has_graph)
+	{
+		graph.graph.save(m_out_dir + "/graph_odometry.graph");
+		const Trajectory before = graph.graph.trajectory();
+		writeTumTrajectory(m_out_dir + "/trajectory_odometry.txt", before);
+		optimisation = graph.graph.optimise();
+		graph.graph.save(m_out_dir + "/graph_optimized.graph");
+		optimised = graph.graph.trajectory();
+		writeTumTrajectory(m_out_dir + "/trajectory_optimized.txt", optimised);
+		if (!ground_truth.empty())
+		{
+			m_summary.error_odometry = absoluteTrajectoryError(before, ground_truth);
+			m_summary.error_optimised = absoluteTrajectoryError(optimised, ground_truth);
+		}
+	}
+	else
+		for (const char* name : {"graph_odometry.graph", "graph_optimized.graph", "trajectory_odometry.txt",
+								 "trajectory_optimized.txt"})
+			fs::remove(m_out_dir + "/" + name);
+
+	if (detector)
+	{
+		TrajectoryPlotData plot;
+		plot.title = fs::path(m_rawlog).filename().string() + ": " + std::to_string(fused_loops.size()) +
+					 " loops accepted (" + m_loop_options.fusion + "), " + std::to_string(rejected_loops.size()) +
+					 " rejected by verification" + (ground_truth.empty() ? "" : "; ground truth");
+		const Trajectory& where = !ground_truth.empty() ? ground_truth : optimised;
+		for (double t : frame_times)
+		{
+			const auto p = where.interpolate(t, 1.0);
+			plot.positions.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d(p->x, p->y)) : std::nullopt);
+		}
+		for (const auto& l : fused_loops) plot.accepted.emplace_back(l.query_frame, l.match_frame);
+		plot.rejected = rejected_loops;
+		writeTrajectoryPlot(m_out_dir + "/trajectory.png", plot);
+		loops_csv->commit();
+		candidates_csv->commit();
+	}
+	else
+	{
+		fs::remove(m_out_dir + "/loops.csv");
+		fs::remove(m_out_dir + "/trajectory.png");
+		if (record_fabmap.empty()) fs::remove(m_out_dir + "/candidates.csv");
 	}
 	frames_file.commit();
 
@@ -197,52 +433,100 @@ int DetectApp::run(std::ostream& out)
 	};
 	writeOrRemove("odometry.txt", reader.odometry());
 	writeOrRemove("gps_enu.txt", reader.gpsTrack());
-	if (fabmap.empty()) fs::remove(m_out_dir + "/candidates.csv");
+	fs::remove(m_out_dir + "/run.json");  // the report's name before it had loops
+	m_summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
 	auto abs = [](const std::string& p) { return p.empty() ? p : fs::absolute(p).lexically_normal().string(); };
-	writeTextFileAtomically(m_out_dir + "/run.json", [&](std::ostream& o) {
+	const bool with_truth = !ground_truth.empty();
+	writeTextFileAtomically(m_out_dir + "/report.json", [&](std::ostream& o) {
 		o << "{\n"
 		  << "  \"tool\": \"placerec-detect\",\n"
 		  << "  \"rawlog\": \"" << jsonEscape(abs(m_rawlog)) << "\",\n"
 		  << "  \"config\": \"" << jsonEscape(abs(m_config)) << "\",\n"
+		  << "  \"model\": \"" << jsonEscape(abs(m_model)) << "\",\n"
 		  << "  \"ground_truth\": \"" << jsonEscape(abs(m_ground_truth)) << "\",\n"
-		  << "  \"frames\": " << summary.frames << ",\n"
-		  << "  \"frames_with_lidar_and_stereo\": " << summary.frames_with_both << ",\n"
-		  << "  \"lidar_only_frames\": " << summary.lidar_only_frames << ",\n"
-		  << "  \"stereo_only_frames\": " << summary.camera_only_frames << ",\n"
+		  << "  \"frames\": " << drive.frames << ",\n"
+		  << "  \"frames_with_lidar_and_stereo\": " << drive.frames_with_both << ",\n"
+		  << "  \"lidar_only_frames\": " << drive.lidar_only_frames << ",\n"
+		  << "  \"stereo_only_frames\": " << drive.camera_only_frames << ",\n"
+		  << "  \"bad_observations_skipped\": " << drive.bad_observations << ",\n"
+		  << "  \"frames_skipped\": " << drive.skipped_frames << ",\n"
 		  << "  \"frames_with_ground_truth\": " << with_gt << ",\n"
-		  << "  \"odometry_records\": " << summary.odometry_records << ",\n"
-		  << "  \"gps_fixes\": " << summary.gps_fixes << ",\n"
-		  << "  \"ignored_records\": " << summary.ignored_records << ",\n"
-		  << "  \"fabmap\": [";
-		for (size_t i = 0; i < fabmap.size(); i++)
-			o << (i ? ", " : "") << "{\"stream\": \"" << fabmap[i].stream << "\", \"queries\": " << fabmap[i].queries
-			  << ", \"places\": " << fabmap[i].places << ", \"tentative_loops\": " << fabmap[i].tentative_loops
-			  << ", \"unmatched_records\": " << fabmap[i].unmatched_records << "}";
+		  << "  \"odometry_records\": " << drive.odometry_records << ",\n"
+		  << "  \"gps_fixes\": " << drive.gps_fixes << ",\n"
+		  << "  \"ignored_records\": " << drive.ignored_records << ",\n"
+		  << "  \"fusion\": \"" << m_loop_options.fusion << "\",\n"
+		  << "  \"streams\": [";
+		for (size_t i = 0; i < m_summary.streams.size(); i++)
+		{
+			o << (i ? ",\n    " : "\n    ");
+			writeCounts(o, m_summary.streams[i], with_truth);
+		}
+		o << "],\n  \"fused\": ";
+		writeCounts(o, m_summary.fused, with_truth);
+		o << ",\n  \"fabmap\": [";
+		for (size_t i = 0; i < record_fabmap.size(); i++)
+			o << (i ? ", " : "") << "{\"stream\": \"" << record_fabmap[i].stream << "\", \"queries\": " << record_fabmap[i].queries
+			  << ", \"places\": " << record_fabmap[i].places << ", \"tentative_loops\": " << record_fabmap[i].tentative_loops
+			  << ", \"unmatched_records\": " << record_fabmap[i].unmatched_records << "}";
 		o << "],\n"
-		  << mrpt::format("  \"first_frame_s\": %.6f,\n  \"last_frame_s\": %.6f\n", summary.first_frame_s, summary.last_frame_s)
+		  << "  \"pose_graph\": {\"chain\": \"" << graph.chain_source << "\", \"nodes\": " << graph.graph.nodes()
+		  << ", \"edges\": " << graph.graph.edges() << ", \"loop_edges\": " << graph.loop_edges
+		  << ", \"bridged_edges\": " << graph.bridged_edges
+		  << mrpt::format(", \"iterations\": %zu, \"squared_error_before\": %.6g, \"squared_error_after\": %.6g, "
+						  "\"milliseconds\": %.1f}",
+						  optimisation.iterations, optimisation.initial_squared_error,
+						  optimisation.final_squared_error, optimisation.milliseconds);
+		for (const auto& [name, e] : {std::pair{"trajectory_error_odometry", m_summary.error_odometry},
+									  std::pair{"trajectory_error_optimized", m_summary.error_optimised}})
+			if (e)
+				o << ",\n  \"" << name << "\": "
+				  << mrpt::format("{\"poses\": %zu, \"rmse_m\": %.4f, \"max_m\": %.4f}", e->poses, e->rmse_m, e->max_m);
+		o << mrpt::format(",\n  \"seconds\": %.3f,\n  \"frames_per_second\": %.3f,\n", m_summary.seconds,
+						  m_summary.seconds > 0 ? double(drive.frames) / m_summary.seconds : 0.0)
+		  << mrpt::format("  \"first_frame_s\": %.6f,\n  \"last_frame_s\": %.6f\n", drive.first_frame_s, drive.last_frame_s)
 		  << "}\n";
 	});
 
 	out << "placerec-detect: " << m_rawlog << "\n"
 		<< mrpt::format("  frames            %zu (lidar+stereo %zu, lidar only %zu, stereo only %zu)\n",
-						summary.frames, summary.frames_with_both, summary.lidar_only_frames,
-						summary.camera_only_frames)
-		<< mrpt::format("  time span         %.3f s\n", summary.last_frame_s - summary.first_frame_s)
+						drive.frames, drive.frames_with_both, drive.lidar_only_frames, drive.camera_only_frames)
+		<< mrpt::format("  time span         %.3f s\n", drive.last_frame_s - drive.first_frame_s)
 		<< mrpt::format("  odometry records  %zu, GPS fixes %zu, ground truth for %zu frames\n",
-						summary.odometry_records, summary.gps_fixes, with_gt);
-	for (const auto& f : fabmap)
+						drive.odometry_records, drive.gps_fixes, with_gt);
+	if (drive.bad_observations || drive.skipped_frames)
+		out << mrpt::format("  skipped           %zu bad observations, %zu frames\n", drive.bad_observations,
+							drive.skipped_frames);
+	for (const auto& f : record_fabmap)
 		out << mrpt::format(
 			"  FAB-MAP %-6s     %zu queries, %zu places, %zu tentative loops (p >= %.2f)%s\n", f.stream.c_str(),
 			f.queries, f.places, f.tentative_loops, m_fabmap_options.loop_probability_threshold,
 			f.unmatched_records ? mrpt::format(", %zu records matched no frame", f.unmatched_records).c_str() : "");
-	out << "  frame  time_s      lidar_points  model   stereo\n";
-	const size_t shown = std::min<size_t>(rows.size(), 10);
-	for (size_t i = 0; i < shown; i++)
-		out << mrpt::format("  %5zu  %-10.3f  %12zu  %-6s  %s\n", rows[i].index, rows[i].t, rows[i].points,
-							rows[i].model.c_str(), rows[i].image.empty() ? "-" : rows[i].image.c_str());
-	if (rows.size() > shown) out << "  ... (" << rows.size() - shown << " more in frames.csv)\n";
-	out << "  wrote " << m_out_dir << "/{frames.csv," << (fabmap.empty() ? "" : "candidates.csv,") << "run.json}\n";
+	if (detector)
+	{
+		out << "  stream  frames  places  tentative  accepted  rejected" << (with_truth ? "  true  false" : "") << "\n";
+		auto line = [&](const StreamCounts& c) {
+			out << mrpt::format("  %-6s  %6zu  %6zu  %9zu  %8zu  %8zu", c.stream.c_str(), c.frames, c.places,
+								c.tentative_loops, c.accepted, c.rejected)
+				<< (with_truth ? mrpt::format("  %4zu  %5zu", c.accepted_true, c.accepted_false) : "") << "\n";
+		};
+		for (const auto& c : m_summary.streams) line(c);
+		line(m_summary.fused);
+	}
+	if (has_graph)
+	{
+		out << mrpt::format("  pose graph        %zu nodes (%s), %zu loop edges; optimised in %zu iterations\n",
+							graph.graph.nodes(), graph.chain_source.c_str(), graph.loop_edges, optimisation.iterations);
+		if (m_summary.error_odometry)
+			out << mrpt::format("  trajectory error  %.3f m before loop closure, %.3f m after (RMS, %zu poses)\n",
+								m_summary.error_odometry->rmse_m, m_summary.error_optimised->rmse_m,
+								m_summary.error_optimised->poses);
+	}
+	out << mrpt::format("  %.1f s, %.2f frames/s\n", m_summary.seconds,
+						m_summary.seconds > 0 ? double(drive.frames) / m_summary.seconds : 0.0)
+		<< "  wrote " << m_out_dir << "/{frames.csv,"
+		<< (detector ? "loops.csv,candidates.csv,trajectory.png," : record_fabmap.empty() ? "" : "candidates.csv,")
+		<< (has_graph ? "graph_*.graph,trajectory_*.txt," : "") << "report.json}\n";
 	return 0;
 }
 

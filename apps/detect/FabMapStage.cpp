@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "FabMapStage.h"
 
+#include "LoopTables.h"
+
 #include <mrpt/core/format.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/io/AtomicFile.h>
@@ -41,16 +43,6 @@ long nearestFrame(const std::vector<double>& times, double t, double max_dt)
 	return best;
 }
 
-const char* updateName(PlaceUpdate u)
-{
-	switch (u)
-	{
-		case PlaceUpdate::AddedNewPlace: return "added";
-		case PlaceUpdate::MergedIntoPlace: return "merged";
-		case PlaceUpdate::SkippedAsRepeat: return "repeat";
-	}
-	return "?";
-}
 }  // namespace
 
 FabMapStage::FabMapStage(std::vector<Stream> streams, FabMapOptions options, double max_time_difference_s)
@@ -128,7 +120,7 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 				const auto loop = step.query.tentativeLoop(m_options.loop_probability_threshold);
 				if (loop) sum.tentative_loops++;
 				const std::string head = mrpt::format(
-					"%s,%ld,%.6f,%s,%u,%.9g,", stream.name.c_str(), frame, r.t, updateName(step.update), step.place,
+					"%s,%ld,%.6f,%s,%u,%.9g,", stream.name.c_str(), frame, r.t, placeUpdateName(step.update), step.place,
 					step.query.new_place_probability);
 				if (step.query.candidates.empty()) csv << head << "0,,,,,0\n";
 				for (size_t k = 0; k < step.query.candidates.size(); k++)

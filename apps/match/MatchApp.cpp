@@ -5,9 +5,7 @@
 #include <placerec/app/CommandLine.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
-#include <placerec/features/SiftExtractor.h>
-#include <placerec/features/StereoMatcher.h>
-#include <placerec/features/VdLsdExtractor.h>
+#include <placerec/bow/StreamWords.h>
 #include <placerec/io/CloudFiles.h>
 #include <placerec/io/InputError.h>
 
@@ -76,35 +74,9 @@ bool MatchApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	return true;
 }
 
-LocatedFeatures MatchApp::lidarFeatures(const LidarCloud& cloud) const
+LocatedFeatures MatchApp::located(const std::string& stream, const SensorFrame& frame) const
 {
-	const VdLsdFeatures f = VdLsdExtractor(m_vdlsd).extract(cloud.points_sensor);
-	LocatedFeatures out;
-	out.descriptors = f.descriptors;
-	// Salient points into the vehicle frame, where T_match_query lives.
-	const mrpt::poses::CPose3D sensor(cloud.sensor_pose_on_vehicle);
-	for (const auto& p : f.positions)
-	{
-		double x, y, z;
-		sensor.composePoint(p.x(), p.y(), p.z(), x, y, z);
-		out.positions.emplace_back(float(x), float(y), float(z));
-	}
-	return out;
-}
-
-LocatedFeatures MatchApp::videoFeatures(const StereoPair& pair) const
-{
-	const SiftExtractor sift(m_sift);
-	const SiftFeatures left = sift.extract(pair.left), right = sift.extract(pair.right);
-	const auto points = matchStereo(pair, left, right, m_sift);
-	LocatedFeatures out;
-	out.descriptors.resize(Eigen::Index(points.size()), left.descriptors.cols());
-	for (size_t k = 0; k < points.size(); k++)
-	{
-		out.descriptors.row(Eigen::Index(k)) = left.descriptors.row(Eigen::Index(points[k].left_index));
-		out.positions.push_back(points[k].point_vehicle);
-	}
-	return out;
+	return makeStreamFeatures(stream, m_vdlsd, m_sift)->extract(frame).value().located;
 }
 
 void MatchApp::report(std::ostream& out, const StreamResult& s) const
@@ -136,11 +108,13 @@ int MatchApp::run(std::ostream& out)
 	};
 	if (!m_clouds.empty())
 	{
-		const LidarCloud q = readCloudFile(m_clouds[0]), m = readCloudFile(m_clouds[1]);
+		SensorFrame q, m;
+		q.lidar = readCloudFile(m_clouds[0]);
+		m.lidar = readCloudFile(m_clouds[1]);
 		for (const auto* c : {&q, &m})
-			if (c->empty()) throw InputError(c == &q ? m_clouds[0] : m_clouds[1], "point cloud holds no points");
+			if (c->lidar->empty()) throw InputError(c == &q ? m_clouds[0] : m_clouds[1], "point cloud holds no points");
 		out << "query " << m_clouds[0] << ", match " << m_clouds[1] << "\n";
-		verifyPair("lidar", lidarFeatures(q), lidarFeatures(m));
+		verifyPair("lidar", located("lidar", q), located("lidar", m));
 		return 0;
 	}
 
@@ -160,12 +134,12 @@ int MatchApp::run(std::ostream& out)
 	bool any = false;
 	if (query->lidar && match->lidar)
 	{
-		verifyPair("lidar", lidarFeatures(*query->lidar), lidarFeatures(*match->lidar));
+		verifyPair("lidar", located("lidar", *query), located("lidar", *match));
 		any = true;
 	}
 	if (query->stereo && match->stereo)
 	{
-		verifyPair("video", videoFeatures(*query->stereo), videoFeatures(*match->stereo));
+		verifyPair("video", located("video", *query), located("video", *match));
 		any = true;
 	}
 	if (!any) throw InputError(m_rawlog, "frames " + std::to_string(m_query) + " and " + std::to_string(m_match) +

@@ -37,8 +37,8 @@ class MatchApp
 	const std::vector<StreamResult>& results() const { return m_results; }
 
    private:
-	LocatedFeatures lidarFeatures(const LidarCloud& cloud) const;
-	LocatedFeatures videoFeatures(const StereoPair& pair) const;
+	/** The stream's located features of a frame (it has the sensor). */
+	LocatedFeatures located(const std::string& stream, const SensorFrame& frame) const;
 	void report(std::ostream& out, const StreamResult& r) const;
 
 	std::vector<std::string> m_clouds;

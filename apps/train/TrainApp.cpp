@@ -12,7 +12,10 @@
 #include <placerec/io/RawlogReader.h>
 #include <placerec/obs/CObservationAppearance.h>
 
+#include <placerec/pipeline/ModelFiles.h>
+
 #include <chrono>
+#include <filesystem>
 #include <ostream>
 
 namespace placerec
@@ -25,11 +28,15 @@ const char* kUsage =
 	"       placerec-train fabmap --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...]\n"
 	"                      --stream video|lidar --out MODEL.fabmap [--vocabulary STREAM.voc]\n"
 	"                      [--config FILE.ini] [--quiet]\n"
+	"       placerec-train model --rawlog TRAIN.rawlog [--rawlog MORE.rawlog ...] --out DIR\n"
+	"                      [--streams video,lidar] [--config FILE.ini] [--quiet]\n"
 	"  vocabulary: k-means of the stream's descriptors: VD-LSD of the scans ([vdlsd]) or SIFT\n"
 	"              of the left images ([sift]); [vocabulary_training].\n"
 	"  fabmap: Chow-Liu tree and new-place samples ([fabmap_training]) from appearance\n"
 	"          vectors: the frames quantised with --vocabulary, else the rawlogs'\n"
 	"          CObservationAppearance records.\n"
+	"  model: both stages for each stream, into DIR/STREAM.voc and DIR/STREAM.fabmap, and\n"
+	"         the manifest DIR/model.ini that placerec-detect --model takes.\n"
 	"  --config  INI configuration (default: the shipped placerec.ini)\n";
 }  // namespace
 
@@ -41,8 +48,8 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 		return false;
 	}
 	m_stage = args[0];
-	if (m_stage != "fabmap" && m_stage != "vocabulary")
-		throw UsageError("unknown training stage '" + m_stage + "' (vocabulary, fabmap)");
+	if (m_stage != "fabmap" && m_stage != "vocabulary" && m_stage != "model")
+		throw UsageError("unknown training stage '" + m_stage + "' (vocabulary, fabmap, model)");
 	std::vector<std::string> rest(args.begin() + 1, args.end());
 	// --rawlog may repeat: collect every occurrence before parsing the rest.
 	std::vector<std::string> others;
@@ -56,14 +63,26 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 		else
 			others.push_back(rest[i]);
 	}
-	const CommandLine cl(others, {"stream", "out", "config", "vocabulary"}, {"quiet"});
+	const CommandLine cl(others, {"stream", "streams", "out", "config", "vocabulary"}, {"quiet"});
 	if (m_rawlogs.empty()) throw UsageError("missing required option --rawlog");
-	m_stream = cl.required("stream");
-	if (m_stream != "video" && m_stream != "lidar") throw UsageError("--stream must be video or lidar");
+	if (m_stage == "model")
+	{
+		if (cl.has("stream")) throw UsageError("the model stage takes --streams");
+		m_streams = splitList(cl.get("streams", "video,lidar"));
+		if (m_streams.empty()) throw UsageError("--streams lists no stream");
+		for (const auto& s : m_streams)
+			if (s != "video" && s != "lidar") throw UsageError("--streams: '" + s + "' is not video or lidar");
+	}
+	else
+	{
+		if (cl.has("streams")) throw UsageError("--streams is for the model stage; give --stream");
+		m_stream = cl.required("stream");
+		if (m_stream != "video" && m_stream != "lidar") throw UsageError("--stream must be video or lidar");
+	}
 	m_out = cl.required("out");
 	m_quiet = cl.has("quiet");
 	m_vocabulary = cl.get("vocabulary");
-	if (m_stage == "vocabulary" && !m_vocabulary.empty()) throw UsageError("--vocabulary is for the fabmap stage");
+	if (m_stage != "fabmap" && !m_vocabulary.empty()) throw UsageError("--vocabulary is for the fabmap stage");
 	m_config = cl.get("config", defaultConfigPath());
 	const auto cfg = openAppConfig(m_config);
 	m_options.load(*cfg);
@@ -75,7 +94,39 @@ bool TrainApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	return true;
 }
 
-int TrainApp::run(std::ostream& out) { return m_stage == "vocabulary" ? runVocabulary(out) : runFabMap(out); }
+int TrainApp::run(std::ostream& out)
+{
+	if (m_stage == "model") return runModel(out);
+	return m_stage == "vocabulary" ? runVocabulary(out) : runFabMap(out);
+}
+
+int TrainApp::runModel(std::ostream& out)
+{
+	namespace fs = std::filesystem;
+	const std::string dir = m_out;
+	fs::create_directories(dir);
+	ModelManifest manifest;
+	for (const auto& stream : m_streams)
+	{
+		m_stream = stream;
+		// The vocabulary stage's descriptors are quantised for FAB-MAP, so the
+		// frames are read and their features extracted once.
+		std::vector<DescriptorMatrix> per_frame;
+		m_out = dir + "/" + stream + ".voc";
+		const Vocabulary vocabulary = trainVocabulary(out, per_frame);
+		const StreamWords words(makeStreamFeatures(stream, m_vdlsd, m_sift), vocabulary, m_quantisation);
+		std::vector<WordIds> training;
+		for (size_t i = 0; i < per_frame.size(); i += size_t(m_options.subsample_every))
+			training.push_back(words.words(per_frame[i]));
+		m_out = dir + "/" + stream + ".fabmap";
+		writeModel(out, training, per_frame.size(), vocabulary.size(), vocabulary.id());
+		manifest.streams[stream] = {stream + ".voc", stream + ".fabmap"};
+	}
+	m_out = dir;
+	writeModelManifest(dir + "/model.ini", manifest);
+	out << "  wrote " << dir << "/model.ini\n";
+	return 0;
+}
 
 void TrainApp::forEachTrainingFrame(size_t every, const std::function<void(const SensorFrame&)>& f) const
 {
@@ -99,8 +150,14 @@ void TrainApp::forEachTrainingFrame(size_t every, const std::function<void(const
 
 int TrainApp::runVocabulary(std::ostream& out)
 {
-	const auto features = makeStreamFeatures(m_stream, m_vdlsd, m_sift);
 	std::vector<DescriptorMatrix> per_frame;
+	trainVocabulary(out, per_frame);
+	return 0;
+}
+
+Vocabulary TrainApp::trainVocabulary(std::ostream& out, std::vector<DescriptorMatrix>& per_frame) const
+{
+	const auto features = makeStreamFeatures(m_stream, m_vdlsd, m_sift);
 	size_t rows = 0, frames = 0;
 	forEachTrainingFrame(size_t(m_vocabulary_options.subsample_every), [&](const SensorFrame& frame) {
 		per_frame.push_back(*features->descriptors(frame));
@@ -129,7 +186,7 @@ int TrainApp::runVocabulary(std::ostream& out)
 		"placerec-train: %s vocabulary of %u words from %zu descriptors of %zu frames; k-means in %.2f s\n",
 		m_stream.c_str(), vocab.size(), k, frames, seconds)
 		<< "  wrote " << m_out << " (" << vocab.id() << ")\n";
-	return 0;
+	return vocab;
 }
 
 int TrainApp::runFabMap(std::ostream& out)

@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/bow/Vocabulary.h>
 #include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/fabmap/AppearanceVector.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
@@ -23,6 +24,7 @@ namespace placerec
  *   samples) from appearance vectors: computed from the frames with
  *   `--vocabulary`, or taken from the rawlogs' CObservationAppearance
  *   records without it.
+ * - `model`: both, for each stream, and the manifest placerec-detect loads.
  * Bad input (no training data, a record of another vocabulary or with a
  * word outside it) is an InputError naming the rawlog. */
 class TrainApp
@@ -34,6 +36,10 @@ class TrainApp
 
    private:
 	int runVocabulary(std::ostream& out);
+	/** The stream's vocabulary from the training frames, saved to m_out;
+	 * `per_frame` receives the descriptors of each frame used. */
+	Vocabulary trainVocabulary(std::ostream& out, std::vector<DescriptorMatrix>& per_frame) const;
+	int runModel(std::ostream& out);
 	int runFabMap(std::ostream& out);
 	int writeModel(
 		std::ostream& out, const std::vector<WordIds>& training, size_t seen, uint32_t vocabulary_size,
@@ -44,6 +50,7 @@ class TrainApp
 	std::string m_stage;
 	std::vector<std::string> m_rawlogs;
 	std::string m_stream, m_out, m_config, m_vocabulary;
+	std::vector<std::string> m_streams;	 ///< the model stage's
 	bool m_quiet = false;
 	DriveReaderOptions m_reading;
 	VdLsdOptions m_vdlsd;

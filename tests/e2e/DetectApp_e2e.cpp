@@ -31,7 +31,7 @@ TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 	const std::string csv = readFile(dir.file("run/frames.csv"));
 	EXPECT_EQ(lines(csv), 171u);
 	EXPECT_NE(csv.find("\n0,1782043200.000000,"), std::string::npos) << csv.substr(0, 300);
-	EXPECT_NE(readFile(dir.file("run/run.json")).find("sample/urban/drive.rawlog"), std::string::npos);
+	EXPECT_NE(readFile(dir.file("run/report.json")).find("sample/urban/drive.rawlog"), std::string::npos);
 }
 
 TEST(DetectApp, RunsOnTheKittiSampleAndWritesTheRunFolder)
@@ -47,7 +47,7 @@ TEST(DetectApp, RunsOnTheKittiSampleAndWritesTheRunFolder)
 	EXPECT_NE(csv.find("\n0,9.745342,121618,"), std::string::npos) << csv;
 	EXPECT_NE(csv.find("\n3,20.630960,122914,"), std::string::npos) << csv;
 	EXPECT_NE(csv.find(",89.887,-52.680,4.118"), std::string::npos) << "ground truth of frame 199: " << csv;
-	const std::string json = readFile(dir.file("run/run.json"));
+	const std::string json = readFile(dir.file("run/report.json"));
 	EXPECT_NE(json.find("\"frames\": 4"), std::string::npos) << json;
 	EXPECT_NE(json.find("\"frames_with_ground_truth\": 4"), std::string::npos) << json;
 	EXPECT_NE(json.find("kitti00_4frames.rawlog"), std::string::npos) << json;

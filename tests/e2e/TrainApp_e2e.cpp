@@ -199,7 +199,7 @@ TEST(DetectWithFabMap, WritesEveryCandidateAndFindsTheRevisits)
 	}
 	EXPECT_EQ(right, loops.size()) << "every tentative loop is at the right place";
 	EXPECT_GE(loops.size(), 18u) << "revisits found";
-	EXPECT_NE(readFile(dir.file("run/run.json")).find("\"stream\": \"video\", \"queries\": 50"), std::string::npos);
+	EXPECT_NE(readFile(dir.file("run/report.json")).find("\"stream\": \"video\", \"queries\": 50"), std::string::npos);
 
 	// A model for another vocabulary is refused, and the run folder stays.
 	const std::string before = readFile(dir.file("run/candidates.csv"));
@@ -244,7 +244,7 @@ TEST(LidarStream, VocabularyFabMapAndDetectFromRawScans)
 			out),
 		0)
 		<< out;
-	EXPECT_NE(out.find("FAB-MAP lidar      4 queries, 4 places"), std::string::npos) << out;
+	EXPECT_NE(out.find("  lidar        4       4"), std::string::npos) << "4 frames, 4 places: " << out;
 	const std::string csv = readFile(dir.file("run/candidates.csv"));
 	for (int frame = 0; frame < 4; frame++)
 		EXPECT_NE(csv.find("\nlidar," + std::to_string(frame) + ","), std::string::npos) << csv;
@@ -263,7 +263,7 @@ TEST(LidarStream, VocabularyFabMapAndDetectFromRawScans)
 			out),
 		0)
 		<< out;
-	EXPECT_NE(out.find("FAB-MAP lidar      4 queries, 4 places"), std::string::npos) << out;
+	EXPECT_NE(out.find("  lidar        4       4"), std::string::npos) << out;
 
 	// A vocabulary other than the model's is refused.
 	writeFile(dir.file("u.ini"), "[vocabulary_training]\nwords = 30\n");
@@ -277,7 +277,7 @@ TEST(LidarStream, VocabularyFabMapAndDetectFromRawScans)
 				" --fabmap-lidar " + dir.file("l.fabmap") + " --out " + dir.file("run2") + cfg,
 			out),
 		1);
-	EXPECT_NE(out.find("but the FAB-MAP model is for 'vdlsd:"), std::string::npos) << out;
+	EXPECT_NE(out.find("FAB-MAP model is for vocabulary 'vdlsd:"), std::string::npos) << out;
 
 	EXPECT_EQ(train("vocabulary --rawlog " + sample + " --stream video --out " + dir.file("x.voc"), out), 1);
 	EXPECT_NE(out.find("no video frames with features"), std::string::npos) << "the sample has no images: " << out;
@@ -321,7 +321,7 @@ TEST(VideoStream, VocabularyFabMapAndDetectFromImages)
 			out),
 		0)
 		<< out;
-	EXPECT_NE(out.find("FAB-MAP video      4 queries, 4 places"), std::string::npos) << out;
+	EXPECT_NE(out.find("  video        4       4"), std::string::npos) << "4 frames, 4 places: " << out;
 	const std::string csv = readFile(dir.file("run/candidates.csv"));
 	EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1 + 1 + 2 + 3) << csv;
 	// A lidar vocabulary is no video vocabulary.

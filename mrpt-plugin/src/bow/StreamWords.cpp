@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
+#include <mrpt/poses/CPose3D.h>
 #include <placerec/bow/StreamWords.h>
 #include <placerec/features/SiftExtractor.h>
+#include <placerec/features/StereoMatcher.h>
 #include <placerec/features/VdLsdExtractor.h>
 
 #include <stdexcept>
@@ -21,6 +23,24 @@ class LidarFeatures : public StreamFeatures
 		if (!f.lidar) return std::nullopt;
 		return m_x.extract(f.lidar->points_sensor).descriptors;
 	}
+	std::optional<StreamFrameFeatures> extract(const SensorFrame& f) const override
+	{
+		if (!f.lidar) return std::nullopt;
+		VdLsdFeatures v = m_x.extract(f.lidar->points_sensor);
+		StreamFrameFeatures out;
+		out.located.descriptors = v.descriptors;
+		out.descriptors = std::move(v.descriptors);
+		// Salient points into the vehicle frame, where T_match_query lives.
+		const mrpt::poses::CPose3D sensor(f.lidar->sensor_pose_on_vehicle);
+		out.located.positions.reserve(v.positions.size());
+		for (const auto& p : v.positions)
+		{
+			double x, y, z;
+			sensor.composePoint(p.x(), p.y(), p.z(), x, y, z);
+			out.located.positions.emplace_back(float(x), float(y), float(z));
+		}
+		return out;
+	}
 
    private:
 	VdLsdExtractor m_x;
@@ -29,7 +49,7 @@ class LidarFeatures : public StreamFeatures
 class VideoFeatures : public StreamFeatures
 {
    public:
-	explicit VideoFeatures(const SiftOptions& o) : m_x(o) {}
+	explicit VideoFeatures(const SiftOptions& o) : m_options(o), m_x(o) {}
 	std::string stream() const override { return "video"; }
 	std::string descriptorKind() const override { return "sift"; }
 	int descriptorLength() const override { return 128; }
@@ -38,8 +58,25 @@ class VideoFeatures : public StreamFeatures
 		if (!f.stereo) return std::nullopt;
 		return m_x.extract(f.stereo->left).descriptors;
 	}
+	std::optional<StreamFrameFeatures> extract(const SensorFrame& f) const override
+	{
+		if (!f.stereo) return std::nullopt;
+		SiftFeatures left = m_x.extract(f.stereo->left);
+		const SiftFeatures right = m_x.extract(f.stereo->right);
+		const auto points = matchStereo(*f.stereo, left, right, m_options);
+		StreamFrameFeatures out;
+		out.located.descriptors.resize(Eigen::Index(points.size()), left.descriptors.cols());
+		for (size_t k = 0; k < points.size(); k++)
+		{
+			out.located.descriptors.row(Eigen::Index(k)) = left.descriptors.row(Eigen::Index(points[k].left_index));
+			out.located.positions.push_back(points[k].point_vehicle);
+		}
+		out.descriptors = std::move(left.descriptors);
+		return out;
+	}
 
    private:
+	SiftOptions m_options;
 	SiftExtractor m_x;
 };
 }  // namespace
@@ -70,7 +107,12 @@ std::optional<WordIds> StreamWords::appearance(const SensorFrame& frame) const
 {
 	const auto d = m_features->descriptors(frame);
 	if (!d) return std::nullopt;
-	return m_tree ? m_tree->appearance(*d) : m_vocabulary.appearance(*d);
+	return words(*d);
+}
+
+WordIds StreamWords::words(const DescriptorMatrix& descriptors) const
+{
+	return m_tree ? m_tree->appearance(descriptors) : m_vocabulary.appearance(descriptors);
 }
 
 std::unique_ptr<StreamWords> loadStreamWords(

@@ -12,6 +12,8 @@
 #include <placerec/fabmap/FabMapTrainingOptions.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
+#include <placerec/pipeline/LoopDetectionOptions.h>
+#include <placerec/slam/PoseGraphOptions.h>
 #include <placerec/verify/VerificationOptions.h>
 
 #include <algorithm>
@@ -24,7 +26,8 @@ const std::vector<std::string>& projectConfigSections()
 		FrameGroupingOptions::kSection, LidarReadingOptions::kSection, StereoReadingOptions::kSection,
 		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
 		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection, SiftOptions::kSection,
-		QuantisationOptions::kSection,	VerificationOptions::kSection};
+		QuantisationOptions::kSection,	VerificationOptions::kSection, LoopDetectionOptions::kSection,
+		PoseGraphOptions::kSection};
 	return sections;
 }
 

@@ -1,8 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
+#include "../core/PointKdTree.h"
+
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/app/CommandLine.h>
 
-#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -14,19 +15,8 @@ namespace placerec
 {
 namespace
 {
-/** nanoflann's view of a point vector. */
-struct CloudView
-{
-	const std::vector<Eigen::Vector3f>& pts;
-	size_t kdtree_get_point_count() const { return pts.size(); }
-	float kdtree_get_pt(size_t i, size_t d) const { return pts[i][int(d)]; }
-	template <class BBox>
-	bool kdtree_get_bbox(BBox&) const
-	{
-		return false;
-	}
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudView>, CloudView, 3, size_t>;
+using CloudView = PointCloudView;
+using KdTree = PointKdTree;
 
 /** Indices of the points within `radius` of `q`, sorted by index so that
  * sums over a neighbourhood do not depend on the tree's layout (a rigidly

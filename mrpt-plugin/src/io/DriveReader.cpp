@@ -37,6 +37,7 @@ DriveSummary DriveReader::read(
 	const std::function<void(SensorFrame&)>& on_frame,
 	const std::function<void(double)>& on_progress)
 {
+	m_odometry_records_read = 0;
 	RawlogReader reader(m_path);
 	FrameGrouper grouper(m_options.grouping.max_time_difference_s);
 	OdometryBuilder odometry;
@@ -59,17 +60,26 @@ DriveSummary DriveReader::read(
 				pending.erase(*s.lidar);
 				try
 				{
-					frame.lidar = lidarCloudFromObservation(*obs, m_options.lidar);
+					try
+					{
+						frame.lidar = lidarCloudFromObservation(*obs, m_options.lidar);
+					}
+					catch (const InputError&)
+					{
+						throw;
+					}
+					catch (const std::exception& e)
+					{
+						throw InputError(
+							m_path, "entry " + std::to_string(entry) + " ('" +
+										obs->sensorLabel + "'): " + e.what());
+					}
 				}
-				catch (const InputError&)
+				catch (const InputError& e)
 				{
-					throw;
-				}
-				catch (const std::exception& e)
-				{
-					throw InputError(
-						m_path, "entry " + std::to_string(entry) + " ('" +
-									obs->sensorLabel + "'): " + e.what());
+					if (!m_on_bad) throw;
+					summary.bad_observations++;
+					m_on_bad(e);
 				}
 			}
 			if (s.camera)
@@ -78,8 +88,22 @@ DriveSummary DriveReader::read(
 				pending.erase(*s.camera);
 				const auto& st =
 					dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*obs);
-				frame.stereo = stereoPairFromObservation(
-					st, m_options.stereo, m_path + " (entry " + std::to_string(entry) + ")");
+				try
+				{
+					frame.stereo = stereoPairFromObservation(
+						st, m_options.stereo, m_path + " (entry " + std::to_string(entry) + ")");
+				}
+				catch (const InputError& e)
+				{
+					if (!m_on_bad) throw;
+					summary.bad_observations++;
+					m_on_bad(e);
+				}
+			}
+			if (!frame.lidar && !frame.stereo)
+			{
+				summary.skipped_frames++;
+				continue;
 			}
 			if (frame.lidar && frame.stereo) summary.frames_with_both++;
 			else if (frame.lidar) summary.lidar_only_frames++;
@@ -96,7 +120,7 @@ DriveSummary DriveReader::read(
 	{
 		if (item.action)
 		{
-			if (odometry.add(*item.action)) summary.odometry_records++;
+			if (odometry.add(*item.action)) m_odometry_records_read = ++summary.odometry_records;
 			else summary.ignored_records++;
 			continue;
 		}
@@ -118,7 +142,7 @@ DriveSummary DriveReader::read(
 			emit(grouper.push(SensorKind::Camera, t, next_id++));
 		}
 		else if (odometry.add(obs))
-			summary.odometry_records++;
+			m_odometry_records_read = ++summary.odometry_records;
 		else if (gps.enu(obs))
 			summary.gps_fixes++;
 		else

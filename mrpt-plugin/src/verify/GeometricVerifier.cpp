@@ -78,13 +78,6 @@ Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& q, const
 
 namespace
 {
-mrpt::math::TPose3D toPose(const Eigen::Isometry3d& T)
-{
-	mrpt::math::CMatrixDouble44 M;
-	for (int r = 0; r < 4; r++)
-		for (int c = 0; c < 4; c++) M(r, c) = T.matrix()(r, c);
-	return mrpt::poses::CPose3D(M).asTPose();
-}
 
 /** The information of the pose from point-to-point residuals: J^T J /
  * sigma^2 with J = [I, -[T q]x] for a left perturbation (translation,
@@ -99,14 +92,35 @@ mrpt::math::CMatrixDouble66 informationOf(const std::vector<Eigen::Vector3d>& mo
 		J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
 		A += J.transpose() * J;
 	}
-	A /= variance;
+	return toMrptInformation(A / variance);
+}
+}  // namespace
+
+Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& p)
+{
+	const mrpt::poses::CPose3D c(p);
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = c.getRotationMatrix().asEigen();
+	T.translation() << c.x(), c.y(), c.z();
+	return T;
+}
+
+mrpt::math::TPose3D toTPose(const Eigen::Isometry3d& T)
+{
+	mrpt::math::CMatrixDouble44 M;
+	for (int r = 0; r < 4; r++)
+		for (int c = 0; c < 4; c++) M(r, c) = T.matrix()(r, c);
+	return mrpt::poses::CPose3D(M).asTPose();
+}
+
+mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>& A)
+{
 	const int order[6] = {0, 1, 2, 5, 4, 3};  // yaw ~ rot z, pitch ~ rot y, roll ~ rot x
 	mrpt::math::CMatrixDouble66 I;
 	for (int r = 0; r < 6; r++)
 		for (int c = 0; c < 6; c++) I(r, c) = A(order[r], order[c]);
 	return I;
 }
-}  // namespace
 
 VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const LocatedFeatures& match) const
 {
@@ -176,7 +190,7 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 		best = std::move(in);
 	}
 	res.inliers = best.size();
-	res.T_match_query = toPose(T);
+	res.T_match_query = toTPose(T);
 	double sum2 = 0;
 	std::vector<Eigen::Vector3d> moved;
 	for (size_t k : best)

@@ -4,6 +4,7 @@
 #include <placerec/bow/QuantisationOptions.h>
 #include <placerec/bow/Vocabulary.h>
 #include <placerec/bow/VocabularyTree.h>
+#include <placerec/features/LocatedFeatures.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
 #include <placerec/io/DriveReader.h>
@@ -14,6 +15,17 @@
 
 namespace placerec
 {
+/** A frame's features of one stream: every descriptor (they make its bag of
+ * words) and those with a 3-D position in the vehicle frame (they verify
+ * its loops). For the lidar stream both are the VD-LSD salient points; for
+ * the video stream, the left image's SIFT features and the subset matched
+ * in the right image and triangulated. */
+struct StreamFrameFeatures
+{
+	DescriptorMatrix descriptors;
+	LocatedFeatures located;
+};
+
 /** A sensor stream's features of a frame: VD-LSD of the lidar scan
  * ("lidar"), or SIFT of the left image ("video"). */
 class StreamFeatures
@@ -26,6 +38,9 @@ class StreamFeatures
 	virtual int descriptorLength() const = 0;
 	/** The frame's descriptors, or nullopt when it lacks the stream's sensor. */
 	virtual std::optional<DescriptorMatrix> descriptors(const SensorFrame& frame) const = 0;
+	/** Descriptors and located features (for the video stream this also
+	 * runs SIFT on the right image), or nullopt without the sensor. */
+	virtual std::optional<StreamFrameFeatures> extract(const SensorFrame& frame) const = 0;
 };
 
 /** Throws std::invalid_argument for a stream other than "video" or "lidar". */
@@ -44,6 +59,8 @@ class StreamWords
 		const QuantisationOptions& quantisation = QuantisationOptions{});
 
 	std::optional<WordIds> appearance(const SensorFrame& frame) const;
+	/** The appearance vector of descriptors of the stream's kind. */
+	WordIds words(const DescriptorMatrix& descriptors) const;
 	const Vocabulary& vocabulary() const { return m_vocabulary; }
 	const StreamFeatures& features() const { return *m_features; }
 

@@ -8,6 +8,7 @@
 #include <placerec/core/LidarCloud.h>
 #include <placerec/core/StereoPair.h>
 #include <placerec/core/Trajectory.h>
+#include <placerec/io/InputError.h>
 
 #include <functional>
 #include <optional>
@@ -45,6 +46,9 @@ struct DriveSummary
 	size_t frames = 0, frames_with_both = 0, lidar_only_frames = 0,
 		   camera_only_frames = 0;
 	double first_frame_s = 0, last_frame_s = 0;
+	/** With a bad-observation handler: observations dropped, and frames
+	 * skipped because nothing was left of them. */
+	size_t bad_observations = 0, skipped_frames = 0;
 };
 
 /** Reads a drive from a rawlog (RawlogReader): lidar and stereo
@@ -63,11 +67,21 @@ class DriveReader
 
 	const Trajectory& odometry() const { return m_odometry; }
 	const Trajectory& gpsTrack() const { return m_gps; }
+	/** Odometry records met so far (valid during read()). */
+	size_t odometryRecordsRead() const { return m_odometry_records_read; }
+
+	/** Set: a sensor observation that cannot be decoded (a missing or
+	 * corrupt image, a malformed scan) is handed to `handler` and dropped
+	 * from its frame, and a frame left with no sensor is skipped (frame
+	 * indices stay consecutive). Unset: the InputError is thrown. */
+	void onBadObservation(std::function<void(const InputError&)> handler) { m_on_bad = std::move(handler); }
 
    private:
 	std::string m_path;
 	DriveReaderOptions m_options;
 	Trajectory m_odometry, m_gps;
+	size_t m_odometry_records_read = 0;
+	std::function<void(const InputError&)> m_on_bad;
 };
 
 }  // namespace placerec

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <mrpt/math/CMatrixFixed.h>
 #include <mrpt/math/TPose3D.h>
+#include <placerec/features/LocatedFeatures.h>
 #include <placerec/verify/VerificationOptions.h>
 
 #include <string>
@@ -12,17 +13,6 @@
 
 namespace placerec
 {
-/** A frame's features as verification needs them: one descriptor per row
- * and the feature's 3-D position in the vehicle frame (stereo-triangulated
- * SIFT, or a VD-LSD salient point). */
-struct LocatedFeatures
-{
-	Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> descriptors;
-	std::vector<Eigen::Vector3f> positions;
-
-	size_t size() const { return positions.size(); }
-};
-
 /** The outcome of verifying a tentative loop between a query frame and a
  * matched frame. */
 struct VerificationResult
@@ -49,6 +39,15 @@ std::vector<std::pair<size_t, size_t>> matchDescriptors(
 /** The rigid transform T minimising sum |T q_i - m_i|^2 (Horn / Umeyama,
  * closed form, no scale). Needs three or more non-collinear pairs. */
 Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& query, const std::vector<Eigen::Vector3d>& match);
+
+/** Conversions between MRPT's poses and Eigen's rigid transforms. */
+Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& pose);
+mrpt::math::TPose3D toTPose(const Eigen::Isometry3d& T);
+
+/** A 6x6 information of a pose in (translation, rotation vector) order,
+ * reordered to MRPT's (x, y, z, yaw, pitch, roll) (small angles: yaw is the
+ * rotation about z, pitch about y, roll about x). */
+mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>& translation_rotation);
 
 /** Verifies a tentative loop (the paper's section III-B): ratio-test
  * matches, RANSAC over three-match rigid hypotheses scored by their

@@ -29,6 +29,16 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	double max_roll_deg = 10.0, max_pitch_deg = 10.0;
 	/** Seed of RANSAC's sampling (results are reproducible). */
 	int seed = 1;
+	/** Where both frames have a lidar scan, an accepted loop's transform is
+	 * refined by point-to-plane ICP of the two scans (thinned to voxels of
+	 * this size); the loop is rejected when the scans overlap less than
+	 * this fraction after it, or when ICP moves the transform further than
+	 * the two corrections below (the features and the scans disagree). */
+	bool scan_refinement = true;
+	double scan_voxel_m = 0.3;
+	double scan_min_overlap = 0.5;
+	double scan_max_correction_m = 2.0;
+	double scan_max_correction_deg = 5.0;
 
 	template <class V>
 	void visitFields(V& v)
@@ -43,6 +53,11 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("max_roll_deg", max_roll_deg, 0.0, 180.0, "degrees");
 		v.real("max_pitch_deg", max_pitch_deg, 0.0, 90.0, "degrees");
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
+		v.flag("scan_refinement", scan_refinement, "refine accepted loops by ICP of the scans");
+		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");
+		v.real("scan_min_overlap", scan_min_overlap, 0.0, 1.0, "fraction of the query scan");
+		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
+		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
 	}
 };
 

@@ -1,0 +1,58 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <placerec/pipeline/LoopDetector.h>
+
+#include <fstream>
+#include <string>
+
+namespace placerec
+{
+/** loops.csv, one row per tentative loop (a stream's, then the fused one):
+ *   query_frame,match_frame,query_time,match_time,stream,probability,
+ *   inliers,accepted,reason,x,y,z,roll_deg,pitch_deg,yaw_deg
+ * the pose being T_match_query (CPose3D's yaw, pitch, roll). Rows are
+ * flushed as loops are found into loops.csv.partial, renamed to loops.csv
+ * by commit(): an interrupted run leaves what it found in the .partial
+ * file and an earlier run's loops.csv untouched. */
+class LoopsCsv
+{
+   public:
+	/** Throws std::runtime_error naming the file when it cannot be created. */
+	explicit LoopsCsv(std::string path);
+	/** `time_of(frame)`: a frame's timestamp. */
+	void add(const FrameResult& frame, const std::vector<double>& frame_times);
+	void commit();
+
+   private:
+	void row(size_t query, size_t match, const std::vector<double>& times, const std::string& stream,
+			 double probability, size_t inliers, bool accepted, const std::string& reason,
+			 const mrpt::math::TPose3D& pose);
+
+	std::string m_path, m_partial;
+	std::ofstream m_out;
+};
+
+/** candidates.csv, one row per candidate of each query of each stream
+ * (rank 1 = best; a query with no candidate has one row of rank 0):
+ *   stream,frame,timestamp_s,update,place,new_place_probability,rank,
+ *   candidate_place,candidate_frame,probability,log_likelihood,tentative_loop
+ * (the format FabMapStage writes). Written under a temporary name. */
+class CandidatesCsv
+{
+   public:
+	explicit CandidatesCsv(std::string path);
+	~CandidatesCsv();
+	void add(const FrameResult& frame, double loop_threshold);
+	void commit();
+
+   private:
+	std::string m_path, m_tmp;
+	std::ofstream m_out;
+	bool m_committed = false;
+};
+
+/** "added", "merged" or "repeat". */
+const char* placeUpdateName(PlaceUpdate u);
+
+}  // namespace placerec

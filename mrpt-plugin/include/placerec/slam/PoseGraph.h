@@ -1,0 +1,72 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <mrpt/math/CMatrixFixed.h>
+#include <mrpt/math/TPose3D.h>
+#include <placerec/core/Trajectory.h>
+#include <placerec/slam/PoseGraphOptions.h>
+
+#include <memory>
+#include <string>
+
+namespace placerec
+{
+/** What an optimisation did. */
+struct PoseGraphOptimisation
+{
+	size_t iterations = 0;
+	double initial_squared_error = 0, final_squared_error = 0;
+	double milliseconds = 0;
+};
+
+/** A drive's 3-D pose graph: an mrpt::graphs::CNetworkOfPoses3DInf with a
+ * node per frame (node id = frame index, node pose T_world_vehicle), an
+ * odometry edge between consecutive frames and an edge per accepted loop.
+ * An edge i -> j holds T_i_j, pose j in frame i, with its 6x6 information
+ * in MRPT's order (x, y, z, yaw, pitch, roll): a loop's edge runs from the
+ * match frame to the query frame and holds T_match_query. The first node is
+ * the graph's root, held fixed by the optimiser. */
+class PoseGraph
+{
+   public:
+	explicit PoseGraph(PoseGraphOptions options = {});
+	~PoseGraph();
+	PoseGraph(PoseGraph&&) noexcept;
+	PoseGraph& operator=(PoseGraph&&) noexcept;
+
+	/** Adds frame `frame` at `pose` (its initial estimate). */
+	void addNode(size_t frame, double timestamp_s, const mrpt::math::TPose3D& pose);
+	/** An edge from odometry: T_from_to with the information the options'
+	 * odometry noise gives for the distance it spans. */
+	void addOdometryEdge(size_t from, size_t to, const mrpt::math::TPose3D& T_from_to);
+	/** An edge with its own information (a loop, or a registration). The
+	 * information is capped by the options' loop_min_sigma_*. */
+	void addLoopEdge(
+		size_t match, size_t query, const mrpt::math::TPose3D& T_match_query,
+		const mrpt::math::CMatrixDouble66& information);
+
+	bool hasNode(size_t frame) const;
+	size_t nodes() const;
+	size_t edges() const;
+	size_t loopEdges() const { return m_loop_edges; }
+
+	/** The squared error of every edge at the current node poses (the sum
+	 * of e^T I e). */
+	double squaredError() const;
+	/** Optimises the node poses with mrpt::graphslam::optimize_graph_spa_levmarq. */
+	PoseGraphOptimisation optimise();
+
+	/** The node poses in time order, as a trajectory. */
+	Trajectory trajectory() const;
+	/** MRPT's text graph format (VERTEX3 / EDGE3 lines, what `graph-slam
+	 * --3d` reads), written to a temporary name and renamed. */
+	void save(const std::string& path) const;
+
+   private:
+	struct Impl;
+	std::unique_ptr<Impl> m;
+	PoseGraphOptions m_options;
+	size_t m_loop_edges = 0;
+};
+
+}  // namespace placerec

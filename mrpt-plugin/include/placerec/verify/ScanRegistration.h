@@ -1,0 +1,49 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace placerec
+{
+struct ScanRegistrationParams
+{
+	int max_iterations = 30;
+	/** Pairs farther apart than this are not used (metres); the limit
+	 * shrinks to `final_distance_m` over the iterations, so a start a metre
+	 * off still converges and the end uses close pairs only. */
+	double start_distance_m = 1.5, final_distance_m = 0.4;
+	/** Neighbours for each match point's normal. */
+	int normal_neighbours = 8;
+};
+
+struct ScanRegistrationResult
+{
+	bool converged = false;
+	Eigen::Isometry3d T_match_query = Eigen::Isometry3d::Identity();
+	/** At the end: query points with a match point within final_distance_m,
+	 * as a fraction of the query points, and their RMS point-to-plane
+	 * distance. */
+	double overlap = 0, rms_m = 0;
+	size_t pairs = 0;
+	int iterations = 0;
+	/** J^T J of the last iteration's point-to-plane residuals, in
+	 * (translation, rotation vector) order: divided by the residual
+	 * variance it is the information of T_match_query. */
+	Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+/** Point-to-plane ICP (Chen and Medioni): aligns `query` to `match` (both
+ * in their vehicle frames, ideally voxel-thinned) from `initial`, each
+ * iteration pairing every query point with its nearest match point (k-d
+ * tree) and solving the linearised 6-DOF least squares of the distances to
+ * the match points' planes (normals from their neighbourhoods). Sliding
+ * along a plane costs nothing, which is why it converges where
+ * point-to-point ICP crawls on roads and walls. Deterministic. */
+ScanRegistrationResult registerScans(
+	const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
+	const Eigen::Isometry3d& initial, const ScanRegistrationParams& params = {});
+
+}  // namespace placerec

@@ -1,0 +1,101 @@
+/* Multi-sensor place recognition (placerec). */
+// Point-to-plane ICP: recovers a known transform of a synthetic street from
+// a start a metre and degrees off, and reports no overlap for unrelated
+// scans.
+#include <gtest/gtest.h>
+#include <placerec/core/SplitMix64.h>
+#include <placerec/verify/ScanRegistration.h>
+
+using namespace placerec;
+
+namespace
+{
+/** A street corner in the vehicle frame: road, two facades, a side wall
+ * and poles, sampled every 0.3 m with a few centimetres of noise. */
+std::vector<Eigen::Vector3f> street(uint64_t seed)
+{
+	SplitMix64 rng{seed};
+	auto noise = [&] { return float((double(rng.below(1000001)) / 1e6 - 0.5) * 0.04); };
+	std::vector<Eigen::Vector3f> pts;
+	for (float x = -25; x <= 25; x += 0.3f)
+		for (float y = -8; y <= 8; y += 0.3f) pts.emplace_back(x, y, -1.8f + noise());
+	for (float x = -25; x <= 25; x += 0.3f)
+		for (float z = -1.8f; z <= 8; z += 0.3f)
+		{
+			pts.emplace_back(x, 8 + noise(), z);
+			if (x < 5) pts.emplace_back(x, -8 + noise(), z);
+		}
+	for (float y = -8; y <= 8; y += 0.3f)
+		for (float z = -1.8f; z <= 4; z += 0.3f) pts.emplace_back(18 + noise(), y, z);
+	for (float px : {-12.0f, -3.0f, 9.0f})
+		for (float z = -1.8f; z <= 5; z += 0.3f)
+			for (int a = 0; a < 8; a++)
+				pts.emplace_back(px + 0.15f * std::cos(a * 0.785f), 6.5f + 0.15f * std::sin(a * 0.785f), z);
+	return pts;
+}
+
+Eigen::Isometry3d pose(double x, double y, double z, double yaw, double pitch, double roll)
+{
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+				  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+					 .toRotationMatrix();
+	T.translation() << x, y, z;
+	return T;
+}
+
+/** The scene as seen from `T_match_query`: points in the query's frame. */
+std::vector<Eigen::Vector3f> seenFrom(const std::vector<Eigen::Vector3f>& scene, const Eigen::Isometry3d& T_match_query)
+{
+	std::vector<Eigen::Vector3f> out;
+	const Eigen::Isometry3d inv = T_match_query.inverse();
+	for (const auto& p : scene) out.push_back((inv * p.cast<double>()).cast<float>());
+	return out;
+}
+
+double angleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180 / M_PI; }
+}  // namespace
+
+TEST(ScanRegistration, RecoversAKnownTransformFromAPoorStart)
+{
+	const auto match = street(1);
+	const Eigen::Isometry3d truth = pose(2.3, -0.6, 0.05, 0.12, 0.01, -0.015);
+	const auto query = seenFrom(street(2), truth);
+	const Eigen::Isometry3d start = truth * pose(0.8, 0.4, 0.1, 3 * M_PI / 180, 0, 0);
+	const ScanRegistrationResult r = registerScans(query, match, start);
+	ASSERT_TRUE(r.converged);
+	const Eigen::Isometry3d err = truth.inverse() * r.T_match_query;
+	EXPECT_LT(err.translation().norm(), 0.03) << err.translation().transpose();
+	EXPECT_LT(angleDeg(err.linear()), 0.1);
+	EXPECT_GT(r.overlap, 0.8);
+	EXPECT_LT(r.rms_m, 0.03);
+	EXPECT_GT(r.hessian.determinant(), 0) << "a street corner constrains all six axes";
+}
+
+TEST(ScanRegistration, HalfTurnIsRecoveredToo)
+{
+	// A revisit driven the other way: the start comes from the features.
+	const auto match = street(3);
+	const Eigen::Isometry3d truth = pose(1.0, 3.5, 0, M_PI - 0.05, 0, 0);
+	const auto query = seenFrom(street(4), truth);
+	const ScanRegistrationResult r = registerScans(query, match, truth * pose(-0.5, 0.3, 0, 0.03, 0, 0));
+	const Eigen::Isometry3d err = truth.inverse() * r.T_match_query;
+	EXPECT_LT(err.translation().norm(), 0.03);
+	EXPECT_LT(angleDeg(err.linear()), 0.1);
+}
+
+TEST(ScanRegistration, UnrelatedScansDoNotOverlap)
+{
+	const auto match = street(5);
+	// Another street: walls 14 m apart, a square of poles.
+	std::vector<Eigen::Vector3f> other;
+	for (float x = -20; x <= 20; x += 0.3f)
+		for (float z = 0; z <= 6; z += 0.3f)
+		{
+			other.emplace_back(x, 14, z);
+			other.emplace_back(x, 0, z + 0.1f * std::sin(x));
+		}
+	const ScanRegistrationResult r = registerScans(other, match, Eigen::Isometry3d::Identity());
+	EXPECT_LT(r.overlap, 0.5) << "overlap " << r.overlap;
+	EXPECT_FALSE(registerScans({}, match, Eigen::Isometry3d::Identity()).converged);
+}
