@@ -38,11 +38,43 @@ add_custom_command(
   DEPENDS placerec-rawlog
   COMMENT "Simulating the sample drive (urban, about 170 frames)")
 
+# The default model placerec-detect loads: both streams' vocabularies and
+# FAB-MAP models, trained at build time on two simulated drives of seeds
+# no test drives (urban seed 2, rural seed 3). The training drives stay in
+# the build tree; only the model is installed.
+set(SIM_TRAINING_DIR ${CMAKE_BINARY_DIR}/training)
+set(SIM_DRIVE_OPTIONS --rate 0.9 --speed 10 --azimuth-resolution 0.5 --image-format jpg)
+add_custom_command(
+  OUTPUT ${SIM_TRAINING_DIR}/urban2/drive.rawlog
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_TRAINING_DIR}/urban2
+  COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile urban --seed 2 --length 1360
+          ${SIM_DRIVE_OPTIONS} --out ${SIM_TRAINING_DIR}/urban2
+  DEPENDS placerec-rawlog
+  COMMENT "Simulating the urban training drive")
+add_custom_command(
+  OUTPUT ${SIM_TRAINING_DIR}/rural3/drive.rawlog
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_TRAINING_DIR}/rural3
+  COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile rural --seed 3 --length 2400
+          ${SIM_DRIVE_OPTIONS} --out ${SIM_TRAINING_DIR}/rural3
+  DEPENDS placerec-rawlog
+  COMMENT "Simulating the rural training drive")
+set(DEFAULT_MODEL ${PLACEREC_SHARE_OUT}/model/model.ini)
+add_custom_command(
+  OUTPUT ${DEFAULT_MODEL}
+  COMMAND $<TARGET_FILE:placerec-train> model
+          --rawlog ${SIM_TRAINING_DIR}/urban2/drive.rawlog
+          --rawlog ${SIM_TRAINING_DIR}/rural3/drive.rawlog
+          --config ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
+          --out ${PLACEREC_SHARE_OUT}/model --quiet
+  DEPENDS placerec-train ${SIM_TRAINING_DIR}/urban2/drive.rawlog
+          ${SIM_TRAINING_DIR}/rural3/drive.rawlog ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
+  COMMENT "Training the default model (about 90 s)")
+
 add_custom_target(placerec_share ALL DEPENDS
   ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${SAMPLE_RAWLOG}
-  ${SIM_SAMPLE_DIR}/drive.rawlog)
+  ${SIM_SAMPLE_DIR}/drive.rawlog ${DEFAULT_MODEL})
 
 install(FILES ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
   DESTINATION ${CMAKE_INSTALL_DATADIR}/placerec/config-ini)
-install(DIRECTORY ${PLACEREC_SHARE_OUT}/sample
+install(DIRECTORY ${PLACEREC_SHARE_OUT}/sample ${PLACEREC_SHARE_OUT}/model
   DESTINATION ${CMAKE_INSTALL_DATADIR}/placerec)

@@ -46,6 +46,7 @@ add_executable(placerec_unittests
   unit/Vocabulary_unittest.cpp
   unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
+  e2e/LoopDetection_e2e.cpp
   e2e/RawlogTools_e2e.cpp
   e2e/Simulate_e2e.cpp
   e2e/TrainApp_e2e.cpp

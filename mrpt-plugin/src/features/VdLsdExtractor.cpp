@@ -129,13 +129,14 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	const CloudView view{pts};
 	KdTree tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(16));
 	tree.buildIndex();
+	const float shape_radius = float(m_options.shape_radius_m);
 	const float radius = float(m_options.support_radius_m);
 
 	// The local shape of every point (neighbours need theirs too), on all
 	// cores; unoriented: only salient points need the sign rule. When the
-	// suppression radius is the support radius, the neighbour lists are
-	// kept for it instead of searching twice.
-	const bool keep_lists = m_options.nms_radius_m == m_options.support_radius_m;
+	// suppression radius is the shape radius, the neighbour lists are kept
+	// for it instead of searching twice.
+	const bool keep_lists = m_options.nms_radius_m == m_options.shape_radius_m;
 	std::vector<LocalShape> shapes(pts.size());
 	std::vector<std::vector<uint32_t>> lists(keep_lists ? pts.size() : 0);
 #pragma omp parallel
@@ -145,14 +146,11 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 #pragma omp for schedule(dynamic, 256)
 		for (size_t i = 0; i < pts.size(); i++)
 		{
-			radiusSearch(tree, pts[i], radius, hits_t, nb_t);
+			radiusSearch(tree, pts[i], shape_radius, hits_t, nb_t);
 			shapes[i] = localShapeOf(pts, nb_t, size_t(m_options.min_neighbours), false);
 			if (keep_lists) lists[i] = nb_t;
 		}
 	}
-	std::vector<std::pair<size_t, float>> hits;
-	std::vector<uint32_t> nb;
-
 	// Salient candidates, then non-maximum suppression (ties: lower index),
 	// on all cores.
 	std::vector<uint8_t> is_max(pts.size(), 0);
@@ -196,21 +194,33 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	// Descriptors: the joint histogram of the chosen properties.
 	const int bins = m_options.bins;
 	f.descriptors.setZero(Eigen::Index(kept.size()), Eigen::Index(m_length));
-	float props[22];
+	// The saliency ranking above used the shape radius; the descriptor's own
+	// frame comes from its support, oriented by the sign rule.
+	const bool support_is_shape = keep_lists && m_options.support_radius_m == m_options.shape_radius_m;
+	f.positions.resize(kept.size());
+	f.shapes.resize(kept.size());
+	f.saliency.resize(kept.size());
+#pragma omp parallel
+	{
+		std::vector<std::pair<size_t, float>> hits_t;
+		std::vector<uint32_t> nb_t;
+		float props[22];
+#pragma omp for schedule(dynamic, 8)
 	for (size_t k = 0; k < kept.size(); k++)
 	{
 		const uint32_t i = kept[k];
-		if (!keep_lists) radiusSearch(tree, pts[i], radius, hits, nb);
-		const std::vector<uint32_t>& around = keep_lists ? lists[i] : nb;
-		shapes[i] = localShapeOf(pts, around, size_t(m_options.min_neighbours), true);	// oriented
-		f.positions.push_back(pts[i]);
-		f.shapes.push_back(shapes[i]);
-		f.saliency.push_back(shapes[i].saliency());
+		if (!support_is_shape) radiusSearch(tree, pts[i], radius, hits_t, nb_t);
+		const std::vector<uint32_t>& around = support_is_shape ? lists[i] : nb_t;
+		const float saliency = shapes[i].saliency();
+		const LocalShape own = localShapeOf(pts, around, size_t(m_options.min_neighbours), true);	// oriented
+		f.positions[k] = pts[i];
+		f.shapes[k] = own;
+		f.saliency[k] = saliency;
 		float total = 0;
 		for (uint32_t j : around)
 		{
 			if (j == i || !shapes[j].valid) continue;
-			properties(pts[i], shapes[i], pts[j], shapes[j], radius, props);
+			properties(pts[i], own, pts[j], shapes[j], radius, props);
 			size_t bin = 0;
 			for (size_t m = m_properties.size(); m-- > 0;)
 			{
@@ -224,6 +234,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 			f.descriptors.row(Eigen::Index(k)) /= total;
 		else
 			f.descriptors.row(Eigen::Index(k)).setConstant(1.f / float(m_length));
+	}
 	}
 	return f;
 }

@@ -41,6 +41,12 @@ DriveSummary DriveReader::read(
 	RawlogReader reader(m_path);
 	FrameGrouper grouper(m_options.grouping.max_time_difference_s);
 	OdometryBuilder odometry;
+	m_odometry_live = &odometry.trajectory();
+	struct ForgetLiveOdometry
+	{
+		const Trajectory*& live;
+		~ForgetLiveOdometry() { live = nullptr; }
+	} forget{m_odometry_live};
 	GpsToEnu gps(m_options.gps);
 	DriveSummary summary;
 

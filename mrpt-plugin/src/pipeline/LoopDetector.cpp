@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <cstdio>
 #include <stdexcept>
@@ -95,8 +96,13 @@ struct LoopDetector::StreamState
 	/** The drive has shown this stream's sensor. */
 	bool seen_sensor = false;
 
-	StreamState(StreamModel m, const FabMapOptions& o)
-		: model(std::move(m)), fabmap(model.fabmap, o, FabMapVariant::InvertedIndex2)
+	/** The verification options with the stream's own inlier count. */
+	GeometricVerifier verifier;
+
+	StreamState(StreamModel m, const FabMapOptions& o, const VerificationOptions& v)
+		: model(std::move(m)),
+		  fabmap(model.fabmap, o, FabMapVariant::InvertedIndex2),
+		  verifier(v.forStream(model.stream()))
 	{
 	}
 };
@@ -118,7 +124,7 @@ LoopDetector::LoopDetector(
 				std::to_string(voc.size()) + " words)");
 		for (const auto& s : m_streams)
 			if (s->model.stream() == m.stream()) throw std::invalid_argument("stream '" + m.stream() + "' given twice");
-		m_streams.push_back(std::make_unique<StreamState>(std::move(m), fabmap));
+		m_streams.push_back(std::make_unique<StreamState>(std::move(m), fabmap, verification));
 	}
 }
 
@@ -163,7 +169,7 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 	loop.query_frame = frame.index;
 	loop.match_frame = s.place_frame.at(tentative->place);
 	loop.probability = tentative->probability;
-	loop.verification = m_verifier.verify(*r.located, *s.place_features.at(tentative->place));
+	loop.verification = s.verifier.verify(*r.located, *s.place_features.at(tentative->place));
 	r.loop = std::move(loop);
 	r.verification_ms = msSince(t0);
 	return r;
@@ -201,12 +207,57 @@ void LoopDetector::refineWithScans(StreamLoop& loop, const Cloud& query) const
 	// Floored at 2 cm, as the features' residuals are at 1 cm.
 	const double sigma = std::max(reg.rms_m, 0.02);
 	v.information = toMrptInformation(reg.hessian / (sigma * sigma));
-	v.reason = "accepted (scan-refined)";
+	std::snprintf(why, sizeof why, "accepted (scan-refined, overlap %.2f)", reg.overlap);
+	v.reason = why;
 	loop.scan_refined = true;
 }
 
-FrameResult LoopDetector::process(const SensorFrame& frame)
+void LoopDetector::checkAgainstOdometry(StreamLoop& loop) const
 {
+	if (m_options.odometry_gate_m <= 0 && m_options.odometry_gate_per_m <= 0) return;
+	if (loop.query_frame >= m_motion.size() || loop.match_frame >= m_motion.size()) return;
+	const auto& q = m_motion[loop.query_frame];
+	const auto& m = m_motion[loop.match_frame];
+	if (!q.known || !m.known) return;
+	const mrpt::poses::CPose3D predicted = mrpt::poses::CPose3D(q.pose) - mrpt::poses::CPose3D(m.pose);
+	const auto& T = loop.verification.T_match_query;
+	const double off = std::sqrt(
+		(predicted.x() - T.x) * (predicted.x() - T.x) + (predicted.y() - T.y) * (predicted.y() - T.y) +
+		(predicted.z() - T.z) * (predicted.z() - T.z));
+	const double allowed =
+		m_options.odometry_gate_m + m_options.odometry_gate_per_m * std::abs(q.distance_m - m.distance_m);
+	const mrpt::poses::CPose3D turn = mrpt::poses::CPose3D(T) - predicted;
+	const double turned_deg = Eigen::AngleAxisd(turn.getRotationMatrix().asEigen()).angle() * 180 / M_PI;
+	char why[160];
+	if (off > allowed)
+		std::snprintf(why, sizeof why, "odometry disagrees (%.1f m off, %.1f m allowed)", off, allowed);
+	else if (turned_deg > m_options.odometry_gate_deg)
+		std::snprintf(why, sizeof why, "odometry disagrees (turned %.0f deg from it, %.0f allowed)", turned_deg,
+					  m_options.odometry_gate_deg);
+	else
+		return;
+	loop.verification.accepted = false;
+	loop.verification.reason = why;
+}
+
+FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<mrpt::math::TPose3D>& odometry)
+{
+	FrameMotion motion;
+	if (odometry)
+	{
+		motion.known = true;
+		motion.pose = *odometry;
+		// Distance driven: along the odometry, from the last frame that had it.
+		for (auto it = m_motion.rbegin(); it != m_motion.rend(); ++it)
+			if (it->known)
+			{
+				motion.distance_m = it->distance_m + mrpt::poses::CPose3D(*odometry).distanceTo(mrpt::poses::CPose3D(it->pose));
+				break;
+			}
+	}
+	m_motion.resize(std::max(m_motion.size(), frame.index + 1));
+	m_motion[frame.index] = motion;
+
 	FrameResult out;
 	out.frame = frame.index;
 	out.timestamp_s = frame.timestamp_s;
@@ -244,6 +295,8 @@ FrameResult LoopDetector::process(const SensorFrame& frame)
 		for (const auto& s : out.streams)
 			if (s.has_sensor && s.step.update == PlaceUpdate::AddedNewPlace) m_place_clouds[frame.index] = cloud;
 	}
+	for (auto& s : out.streams)
+		if (s.loop && s.loop->verification.accepted) checkAgainstOdometry(*s.loop);
 
 	// Fusion among the streams the drive has shown so far: a rawlog with
 	// one sensor runs that stream alone.

@@ -151,6 +151,8 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	// rotation), give a hypothesis; the one most matches support wins.
 	SplitMix64 rng{uint64_t(m_opts.seed) * 0x2545F4914F6CDD1Dull + 1};
 	std::vector<size_t> best;
+	// Every hypothesis with support, to find the best rival afterwards.
+	std::vector<std::pair<std::vector<size_t>, Eigen::Isometry3d>> supported;
 	for (int it = 0; it < m_opts.ransac_iterations; it++)
 	{
 		const size_t a = rng.below(q.size()), b = rng.below(q.size()), c = rng.below(q.size());
@@ -163,12 +165,35 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 			continue;
 		const auto T = fitRigidTransform({q[a], q[b], q[c]}, {m[a], m[b], m[c]});
 		auto in = inliersOf(T);
-		if (in.size() > best.size()) best = std::move(in);
+		if (in.size() > best.size()) best = in;
+		if (in.size() >= 3) supported.emplace_back(std::move(in), T);
 	}
 	if (best.size() < 3)
 	{
 		res.reason = "no consistent rigid transform";
 		return res;
+	}
+	// The best rival: the most supported hypothesis far from the best one
+	// and supported by other matches (another pole of a fence, the next tree
+	// of an avenue). A noisy copy of the best one shares its inliers.
+	{
+		const auto& winner = *std::max_element(supported.begin(), supported.end(), [](const auto& a, const auto& b) {
+			return a.first.size() < b.first.size();
+		});
+		std::vector<char> in_winner(q.size(), 0);
+		for (size_t k : winner.first) in_winner[k] = 1;
+		for (const auto& [in, T] : supported)
+		{
+			const Eigen::Isometry3d d = winner.second.inverse() * T;
+			if (d.translation().norm() <= m_opts.rival_distance_m &&
+				Eigen::AngleAxisd(d.linear()).angle() <= m_opts.rival_angle_deg * M_PI / 180)
+				continue;
+			size_t shared = 0;
+			for (size_t k : in) shared += size_t(in_winner[k]);
+			if (3 * shared > in.size()) continue;
+			res.rival_inliers = std::max(res.rival_inliers, in.size());
+		}
+		res.ransac_inliers = winner.first.size();
 	}
 	// Least squares on the inliers, re-scored until the set stops growing.
 	Eigen::Isometry3d T;
@@ -207,6 +232,9 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	const double translation = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
 	if (res.inliers < size_t(m_opts.min_inliers))
 		res.reason = "too few inliers (" + std::to_string(res.inliers) + " < " + std::to_string(m_opts.min_inliers) + ")";
+	else if (double(res.rival_inliers) >= m_opts.max_rival_ratio * double(res.ransac_inliers))
+		res.reason = "ambiguous (a transform " + std::to_string(int(m_opts.rival_distance_m)) + "+ m away has " +
+					 std::to_string(res.rival_inliers) + " inliers, the best " + std::to_string(res.ransac_inliers) + ")";
 	else if (double(res.inliers) < m_opts.min_inlier_ratio * double(res.matches))
 		res.reason = "inlier ratio too low (" + std::to_string(res.inliers) + " of " + std::to_string(res.matches) + ")";
 	else if (translation > m_opts.max_translation_m)

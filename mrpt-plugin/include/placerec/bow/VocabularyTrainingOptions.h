@@ -10,7 +10,7 @@ struct VocabularyTrainingOptions : public OptionsBase<VocabularyTrainingOptions>
 {
 	static constexpr const char* kSection = "vocabulary_training";
 
-	int words = 1000;
+	int words = 3000;
 	int max_iterations = 20;
 	/** Lloyd stops when fewer than this share of descriptors change word. */
 	double tolerance = 0.001;

@@ -15,8 +15,16 @@ struct VdLsdOptions : public OptionsBase<VdLsdOptions>
 	 * so the cost and the descriptors do not depend on the range-dependent
 	 * density of a spinning lidar. */
 	double voxel_size_m = 0.2;
-	/** Neighbourhood of a point: the points within this radius. */
-	double support_radius_m = 1.0;
+	/** Every point's local shape (its principal component frame and
+	 * eigenvalues: its saliency, and what it contributes to a neighbour's
+	 * descriptor) comes from the points within this radius. */
+	double shape_radius_m = 1.0;
+	/** A salient point's descriptor histograms the neighbours within this
+	 * radius (and its own frame comes from them). Wider than the shape radius:
+	 * the context of a corner, not the corner alone, tells places apart (on
+	 * simulated streets 3 m found the right place about four times as often
+	 * as 1 m). */
+	double support_radius_m = 3.0;
 	/** Points with fewer neighbours have no local shape. */
 	int min_neighbours = 8;
 	/** The properties histogrammed, by name (VdLsdExtractor.h lists the 22),
@@ -27,10 +35,10 @@ struct VdLsdOptions : public OptionsBase<VdLsdOptions>
 	int bins = 2;
 	/** Saliency: a point is salient when its neighbourhood is not planar,
 	 * lambda3 / lambda2 >= this (planes and the ground give ~0). */
-	double min_saliency = 0.15;
+	double min_saliency = 0.08;
 	/** Non-maximum suppression: a salient point must have the highest
 	 * saliency within this radius. */
-	double nms_radius_m = 1.0;
+	double nms_radius_m = 0.5;
 	/** At most this many salient points a scan, the most salient first. */
 	int max_points = 1500;
 
@@ -38,6 +46,7 @@ struct VdLsdOptions : public OptionsBase<VdLsdOptions>
 	void visitFields(V& v)
 	{
 		v.real("voxel_size_m", voxel_size_m, 0.0, 10.0, "metres, 0: off");
+		v.real("shape_radius_m", shape_radius_m, 0.05, 20.0, "metres");
 		v.real("support_radius_m", support_radius_m, 0.05, 20.0, "metres");
 		v.integer("min_neighbours", min_neighbours, 3, 100000, "points");
 		v.text("properties", properties, "comma-separated property names");

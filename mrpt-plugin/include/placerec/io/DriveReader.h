@@ -69,6 +69,9 @@ class DriveReader
 	const Trajectory& gpsTrack() const { return m_gps; }
 	/** Odometry records met so far (valid during read()). */
 	size_t odometryRecordsRead() const { return m_odometry_records_read; }
+	/** During read(): the odometry read so far (it runs a little ahead of
+	 * the frame being handed over); after it, odometry(). */
+	const Trajectory& odometrySoFar() const { return m_odometry_live ? *m_odometry_live : m_odometry; }
 
 	/** Set: a sensor observation that cannot be decoded (a missing or
 	 * corrupt image, a malformed scan) is handed to `handler` and dropped
@@ -81,6 +84,7 @@ class DriveReader
 	DriveReaderOptions m_options;
 	Trajectory m_odometry, m_gps;
 	size_t m_odometry_records_read = 0;
+	const Trajectory* m_odometry_live = nullptr;
 	std::function<void(const InputError&)> m_on_bad;
 };
 

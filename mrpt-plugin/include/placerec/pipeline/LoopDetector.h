@@ -90,7 +90,8 @@ std::optional<FusedLoop> fuseStreamLoops(
  * streams run on two threads when LoopDetectionOptions::parallel_streams.
  * An accepted loop between frames with lidar scans is refined by ICP of
  * the two scans (VerificationOptions::scan_refinement), and rejected when
- * the scans do not agree.
+ * the scans do not agree, or when the odometry says the two frames cannot
+ * be that close (LoopDetectionOptions::odometry_gate_*).
  * Memory grows with the places only: a frame's located features and thinned
  * scan are kept when it becomes a new place. */
 class LoopDetector
@@ -103,7 +104,9 @@ class LoopDetector
 		const LoopDetectionOptions& options);
 	~LoopDetector();
 
-	FrameResult process(const SensorFrame& frame);
+	/** `odometry`: the frame's odometry pose, when the drive has odometry
+	 * (for the odometry gate). Frames come in index order. */
+	FrameResult process(const SensorFrame& frame, const std::optional<mrpt::math::TPose3D>& odometry = std::nullopt);
 
 	std::vector<std::string> streams() const;
 	const LoopDetectionOptions& options() const { return m_options; }
@@ -116,7 +119,17 @@ class LoopDetector
 	StreamFrameResult processStream(StreamState& s, const SensorFrame& frame) const;
 	/** VerificationOptions::scan_refinement of an accepted loop. */
 	void refineWithScans(StreamLoop& loop, const Cloud& query) const;
+	/** LoopDetectionOptions::odometry_gate_* of an accepted loop. */
+	void checkAgainstOdometry(StreamLoop& loop) const;
 
+	/** Each frame's odometry pose and the distance driven up to it. */
+	struct FrameMotion
+	{
+		bool known = false;
+		mrpt::math::TPose3D pose;
+		double distance_m = 0;
+	};
+	std::vector<FrameMotion> m_motion;
 	std::vector<std::unique_ptr<StreamState>> m_streams;
 	/** Thinned scans (vehicle frame) of the frames that created a place. */
 	std::map<size_t, std::shared_ptr<const Cloud>> m_place_clouds;

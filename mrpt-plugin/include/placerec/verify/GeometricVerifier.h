@@ -23,6 +23,11 @@ struct VerificationResult
 	/** The query's vehicle frame in the match's vehicle frame. */
 	mrpt::math::TPose3D T_match_query;
 	size_t matches = 0, inliers = 0;
+	/** RANSAC's support of the best hypothesis, and of the best rival: the
+	 * most supported hypothesis farther than rival_distance_m or
+	 * rival_angle_deg from it whose inliers are mostly (two thirds) other
+	 * matches than the best one's. */
+	size_t ransac_inliers = 0, rival_inliers = 0;
 	/** RMS distance of the inliers after the least-squares fit, metres. */
 	double residual_m = 0;
 	/** Of T_match_query, in MRPT's order (x, y, z, yaw, pitch, roll): the
@@ -53,7 +58,10 @@ mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>&
  * matches, RANSAC over three-match rigid hypotheses scored by their
  * supporting matches, a least-squares fit on the best one's inliers
  * (iterated while the inlier set grows), then the gates: enough inliers,
- * a plausible translation, roll and pitch. Deterministic for a seed. */
+ * a plausible translation, roll and pitch, and no rival: a periodic scene
+ * (fence posts, an avenue of trees, a row of identical windows) supports a
+ * transform shifted by one period almost as well as the right one, and
+ * then neither can be trusted. Deterministic for a seed. */
 class GeometricVerifier
 {
    public:

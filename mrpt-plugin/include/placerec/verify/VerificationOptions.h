@@ -21,12 +21,21 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	double inlier_threshold_m = 0.5;
 	/** Fewer inliers: no loop. */
 	int min_inliers = 12;
+	/** The lidar stream's loops need this many: salient points of fences,
+	 * poles and kerbs repeat along a road, and on simulated rural roads loops
+	 * one frame (12 m) off the truth reached 13 and 14 inliers. */
+	int min_inliers_lidar = 15;
 	/** ... nor when the inliers are under this fraction of the matches. */
 	double min_inlier_ratio = 0.1;
 	/** Gates: a ground vehicle revisiting a place is near the earlier pose
 	 * and level with it. */
 	double max_translation_m = 15.0;
 	double max_roll_deg = 10.0, max_pitch_deg = 10.0;
+	/** Ambiguity: rejected when a rival hypothesis (farther than these from
+	 * the best one) has this fraction of the best one's RANSAC support. */
+	double max_rival_ratio = 0.6;
+	double rival_distance_m = 2.0;
+	double rival_angle_deg = 10.0;
 	/** Seed of RANSAC's sampling (results are reproducible). */
 	int seed = 1;
 	/** Where both frames have a lidar scan, an accepted loop's transform is
@@ -40,6 +49,14 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	double scan_max_correction_m = 2.0;
 	double scan_max_correction_deg = 5.0;
 
+	/** These options as the stream uses them (its own min_inliers). */
+	VerificationOptions forStream(const std::string& stream) const
+	{
+		VerificationOptions o = *this;
+		if (stream == "lidar") o.min_inliers = min_inliers_lidar;
+		return o;
+	}
+
 	template <class V>
 	void visitFields(V& v)
 	{
@@ -48,10 +65,14 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.integer("ransac_iterations", ransac_iterations, 1, 10000000, "hypotheses");
 		v.real("inlier_threshold_m", inlier_threshold_m, 0.001, 100.0, "metres");
 		v.integer("min_inliers", min_inliers, 3, 1000000, "matches");
+		v.integer("min_inliers_lidar", min_inliers_lidar, 3, 1000000, "matches, lidar stream");
 		v.real("min_inlier_ratio", min_inlier_ratio, 0.0, 1.0, "of the matches");
 		v.real("max_translation_m", max_translation_m, 0.0, 1000.0, "metres");
 		v.real("max_roll_deg", max_roll_deg, 0.0, 180.0, "degrees");
 		v.real("max_pitch_deg", max_pitch_deg, 0.0, 90.0, "degrees");
+		v.real("max_rival_ratio", max_rival_ratio, 0.0, 10.0, "of the best support; above 1: off");
+		v.real("rival_distance_m", rival_distance_m, 0.0, 1000.0, "metres");
+		v.real("rival_angle_deg", rival_angle_deg, 0.0, 180.0, "degrees");
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
 		v.flag("scan_refinement", scan_refinement, "refine accepted loops by ICP of the scans");
 		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");

@@ -1,0 +1,218 @@
+/* Multi-sensor place recognition (placerec). */
+// The main job's acceptance: placerec-detect with the default model
+// (trained at build time on urban seed 2 and rural seed 3) on simulated
+// drives of seeds no other test uses, against their exact ground truth.
+#include <gtest/gtest.h>
+#include <mrpt/core/format.h>
+#include <placerec/io/InputError.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "DetectApp.h"
+#include "TestData.h"
+
+using namespace placerec;
+using namespace placerec::test;
+namespace fs = std::filesystem;
+
+namespace
+{
+const std::string kDriveOptions = " --rate 0.9 --speed 10 --azimuth-resolution 0.5 --image-format jpg";
+
+std::string simulate(const TempDir& dir, const std::string& name, const std::string& args)
+{
+	std::string out;
+	EXPECT_EQ(runCommand(binPath("placerec-rawlog") + " simulate " + args + " --out " + dir.file(name), out), 0) << out;
+	return dir.file(name + "/drive.rawlog");
+}
+
+DetectSummary detect(const std::vector<std::string>& args, std::string& printed)
+{
+	DetectApp app;
+	std::ostringstream out, warnings;
+	EXPECT_TRUE(app.initialize(args, out));
+	EXPECT_EQ(app.run(out, warnings), 0);
+	printed = out.str() + warnings.str();
+	return app.summary();
+}
+
+void print(const std::string& drive, const DetectSummary& s)
+{
+	for (const auto* c : {&s.streams[0], &s.streams[1], &s.fused})
+		std::cout << mrpt::format(
+			"%s %-6s tentative %3zu accepted %3zu (true %3zu, false %zu, reverse %zu), largest error of a true "
+			"loop %.3f m %.2f deg\n",
+			drive.c_str(), c->stream.c_str(), c->tentative_loops, c->accepted, c->accepted_true, c->accepted_false,
+			c->accepted_reverse, c->max_translation_error_m, c->max_rotation_error_deg);
+	std::cout << mrpt::format(
+		"%s trajectory error (RMS) %.3f m with odometry, %.3f m optimised; %.1f s\n", drive.c_str(),
+		s.error_odometry->rmse_m, s.error_optimised->rmse_m, s.seconds);
+}
+
+/** What every drive must show: no false loop from any stream or the
+ * fusion, OR at least as good as either stream, and a better trajectory. */
+void expectAcceptance(const DetectSummary& s)
+{
+	ASSERT_EQ(s.streams.size(), 2u);
+	EXPECT_EQ(s.streams[0].stream, "video");
+	EXPECT_EQ(s.fusion, "or");
+	for (const auto* c : {&s.streams[0], &s.streams[1], &s.fused})
+	{
+		EXPECT_EQ(c->accepted_false, 0u) << c->stream;
+		EXPECT_EQ(c->accepted_true, c->accepted) << c->stream << ": every accepted loop has ground truth";
+	}
+	EXPECT_GE(s.fused.accepted_true, std::max(s.streams[0].accepted_true, s.streams[1].accepted_true));
+	EXPECT_GE(s.fused.accepted_true, 5u);
+	ASSERT_TRUE(s.error_odometry && s.error_optimised);
+	EXPECT_LT(s.error_optimised->rmse_m, s.error_odometry->rmse_m);
+	EXPECT_EQ(s.loop_edges, s.fused.accepted) << "every accepted loop is an edge";
+}
+}  // namespace
+
+TEST(LoopDetectionAcceptance, UrbanDriveSeed11)
+{
+	TempDir dir;
+	const std::string rawlog = simulate(dir, "urban11", "--profile urban --seed 11 --length 1360" + kDriveOptions);
+	std::string printed;
+	const DetectSummary s = detect({"--rawlog", rawlog, "--out", dir.file("run"), "--quiet"}, printed);
+	print("urban seed 11", s);
+	expectAcceptance(s);
+	EXPECT_GE(s.streams[1].accepted_reverse, 1u) << "the lidar stream closes a loop driven the other way";
+	EXPECT_LT(s.fused.max_translation_error_m, 0.2) << "transforms refined by the scans";
+}
+
+TEST(LoopDetectionAcceptance, RuralDriveSeed12)
+{
+	TempDir dir;
+	const std::string rawlog = simulate(dir, "rural12", "--profile rural --seed 12 --length 2400" + kDriveOptions);
+	std::string printed;
+	const DetectSummary s = detect({"--rawlog", rawlog, "--out", dir.file("run"), "--quiet"}, printed);
+	print("rural seed 12", s);
+	expectAcceptance(s);
+}
+
+TEST(LoopDetection, RunFolderHoldsEveryOutputInItsFormat)
+{
+	TempDir dir;
+	const std::string rawlog = simulate(dir, "d", "--profile urban --seed 21 --length 400 --max-frames 60" + kDriveOptions);
+	std::string printed;
+	const DetectSummary s = detect({"--rawlog", rawlog, "--out", dir.file("run")}, printed);
+	const std::string loops = readFile(dir.file("run/loops.csv"));
+	EXPECT_EQ(loops.substr(0, loops.find('\n')),
+			  "query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,"
+			  "roll_deg,pitch_deg,yaw_deg");
+	EXPECT_FALSE(fs::exists(dir.file("run/loops.csv.partial")));
+	// Each row: 15 columns; the fused rows repeat an accepted stream loop.
+	std::istringstream rows(loops);
+	std::string line;
+	std::getline(rows, line);
+	size_t fused = 0;
+	while (std::getline(rows, line))
+	{
+		EXPECT_EQ(std::count(line.begin(), line.end(), ','), 14) << line;
+		fused += line.find(",fused,") != std::string::npos;
+	}
+	EXPECT_EQ(fused, s.fused.accepted);
+	for (const char* f : {"candidates.csv", "frames.csv", "trajectory.png", "trajectory_odometry.txt",
+						  "trajectory_optimized.txt", "odometry.txt", "gps_enu.txt"})
+		EXPECT_TRUE(fs::exists(dir.file(std::string("run/") + f))) << f;
+	const std::string png = readFile(dir.file("run/trajectory.png"));
+	EXPECT_EQ(png.substr(1, 3), "PNG");
+	const std::string report = readFile(dir.file("run/report.json"));
+	for (const char* key : {"\"streams\": [", "\"fused\": {", "\"pose_graph\": {\"chain\": \"odometry\"",
+							"\"trajectory_error_odometry\"", "\"trajectory_error_optimized\"", "\"milliseconds\""})
+		EXPECT_NE(report.find(key), std::string::npos) << key << "\n" << report;
+	// MRPT's own graph-slam reads both graphs.
+	for (const char* g : {"graph_odometry.graph", "graph_optimized.graph"})
+	{
+		std::string out;
+		ASSERT_EQ(runCommand("graph-slam --3d --info -i " + dir.file(std::string("run/") + g), out), 0) << out;
+		EXPECT_NE(out.find("Nodes count (in VERTEX2/3 entries) : " + std::to_string(s.graph_nodes)), std::string::npos)
+			<< out;
+		EXPECT_NE(out.find("Edge count                         : " + std::to_string(s.graph_edges)), std::string::npos)
+			<< out;
+	}
+}
+
+TEST(LoopDetection, BadFramesAreSkippedWithAWarningAndCounted)
+{
+	TempDir dir;
+	const std::string rawlog = simulate(dir, "d", "--profile urban --seed 22 --length 400 --max-frames 10" + kDriveOptions);
+	// One left image gone, another cut short.
+	std::vector<fs::path> images;
+	for (const auto& e : fs::directory_iterator(dir.file("d/drive_Images"))) images.push_back(e.path());
+	std::sort(images.begin(), images.end());
+	ASSERT_GE(images.size(), 8u);
+	fs::remove(images[2]);
+	const std::string bytes = readFile(images[5].string());
+	writeFile(images[5].string(), bytes.substr(0, 100));
+	std::string printed;
+	const DetectSummary s = detect({"--rawlog", rawlog, "--out", dir.file("run"), "--quiet"}, printed);
+	EXPECT_EQ(s.drive.bad_observations, 2u) << printed;
+	EXPECT_EQ(s.drive.frames, 10u) << "the frames keep their lidar scans";
+	EXPECT_EQ(s.streams[0].frames, 8u) << "the video stream ran on the others";
+	EXPECT_NE(printed.find("warning: "), std::string::npos) << printed;
+	EXPECT_NE(printed.find("observation skipped"), std::string::npos) << printed;
+	EXPECT_NE(readFile(dir.file("run/report.json")).find("\"bad_observations_skipped\": 2"), std::string::npos);
+}
+
+TEST(LoopDetection, ARawlogWithOneSensorRunsThatStreamAlone)
+{
+	TempDir dir;
+	std::string printed;
+	const DetectSummary s = detect({"--rawlog", PLACEREC_SAMPLE_RAWLOG, "--out", dir.file("run"), "--quiet"}, printed);
+	EXPECT_NE(printed.find("the rawlog has no stereo images: the video stream did not run"), std::string::npos)
+		<< printed;
+	EXPECT_EQ(s.streams[0].frames, 0u);
+	EXPECT_EQ(s.streams[1].frames, 4u);
+}
+
+TEST(LoopDetection, AModelForOtherDescriptorsIsRefused)
+{
+	TempDir dir;
+	const std::string model = fs::path(defaultModelPath()).parent_path().string();
+	// The video vocabulary given for the lidar stream.
+	writeFile(dir.file("swapped.ini"), "[model]\nformat = 1\nstreams = lidar\nlidar_vocabulary = " + model +
+										   "/video.voc\nlidar_fabmap = " + model + "/video.fabmap\n");
+	DetectApp app;
+	std::ostringstream out;
+	ASSERT_TRUE(app.initialize({"--model", dir.file("swapped.ini"), "--out", dir.file("run"), "--quiet"}, out));
+	const std::string msg = inputErrorMessage([&] { app.run(out); });
+	EXPECT_NE(msg.find("video.voc"), std::string::npos) << msg;
+	EXPECT_NE(msg.find("'sift' descriptors, expected 'vdlsd'"), std::string::npos) << msg;
+	EXPECT_FALSE(fs::exists(dir.file("run"))) << "refused before anything is written";
+
+	// VD-LSD configured otherwise than the model was trained.
+	writeFile(dir.file("bins.ini"), "[vdlsd]\nbins = 3\n");
+	DetectApp other;
+	ASSERT_TRUE(other.initialize({"--config", dir.file("bins.ini"), "--out", dir.file("run"), "--quiet"}, out));
+	const std::string msg2 = inputErrorMessage([&] { other.run(out); });
+	EXPECT_NE(msg2.find("lidar.voc"), std::string::npos) << msg2;
+
+	writeFile(dir.file("not-a-model.ini"), "[fabmap]\n");
+	DetectApp bad;
+	ASSERT_TRUE(bad.initialize({"--model", dir.file("not-a-model.ini"), "--quiet"}, out));
+	EXPECT_NE(inputErrorMessage([&] { bad.run(out); }).find("not a placerec model manifest"), std::string::npos);
+}
+
+TEST(LoopDetection, AnUnwritableOutputFolderFailsBeforeProcessing)
+{
+	TempDir dir;
+	writeFile(dir.file("file"), "x");
+	DetectApp app;
+	std::ostringstream out;
+	ASSERT_TRUE(app.initialize({"--out", dir.file("file/run"), "--quiet"}, out));
+	try
+	{
+		app.run(out);
+		FAIL() << "ran into an unwritable folder";
+	}
+	catch (const std::runtime_error& e)
+	{
+		EXPECT_NE(std::string(e.what()).find("output folder cannot be written"), std::string::npos) << e.what();
+		EXPECT_NE(std::string(e.what()).find(dir.file("file/run")), std::string::npos) << e.what();
+	}
+	EXPECT_EQ(app.summary().drive.frames, 0u) << "no frame was read";
+}
