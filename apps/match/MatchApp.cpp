@@ -6,6 +6,7 @@
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
 #include <placerec/bow/StreamWords.h>
+#include <placerec/verify/ScanRefinement.h>
 #include <placerec/io/CloudFiles.h>
 #include <placerec/io/InputError.h>
 
@@ -100,10 +101,17 @@ void MatchApp::report(std::ostream& out, const StreamResult& s) const
 int MatchApp::run(std::ostream& out)
 {
 	m_results.clear();
-	const GeometricVerifier verifier(m_verification);
-	auto verifyPair = [&](const std::string& stream, const LocatedFeatures& q, const LocatedFeatures& m)
+	// As placerec-detect does: the lidar stream's own inlier count, and an
+	// accepted loop between two scans refined by registering them.
+	auto verifyPair = [&](const std::string& stream, const SensorFrame& query, const SensorFrame& match)
 	{
-		m_results.push_back({stream, q.size(), m.size(), verifier.verify(q, m)});
+		const LocatedFeatures q = located(stream, query), m = located(stream, match);
+		VerificationResult r = GeometricVerifier(m_verification.forStream(stream)).verify(q, m);
+		if (r.accepted && m_verification.scan_refinement && query.lidar && match.lidar)
+			refineWithScanRegistration(
+				r, registrationCloud(*query.lidar, m_verification.scan_voxel_m),
+				registrationCloud(*match.lidar, m_verification.scan_voxel_m), m_verification);
+		m_results.push_back({stream, q.size(), m.size(), r});
 		report(out, m_results.back());
 	};
 	if (!m_clouds.empty())
@@ -114,7 +122,7 @@ int MatchApp::run(std::ostream& out)
 		for (const auto* c : {&q, &m})
 			if (c->lidar->empty()) throw InputError(c == &q ? m_clouds[0] : m_clouds[1], "point cloud holds no points");
 		out << "query " << m_clouds[0] << ", match " << m_clouds[1] << "\n";
-		verifyPair("lidar", located("lidar", q), located("lidar", m));
+		verifyPair("lidar", q, m);
 		return 0;
 	}
 
@@ -134,12 +142,12 @@ int MatchApp::run(std::ostream& out)
 	bool any = false;
 	if (query->lidar && match->lidar)
 	{
-		verifyPair("lidar", located("lidar", *query), located("lidar", *match));
+		verifyPair("lidar", *query, *match);
 		any = true;
 	}
 	if (query->stereo && match->stereo)
 	{
-		verifyPair("video", located("video", *query), located("video", *match));
+		verifyPair("video", *query, *match);
 		any = true;
 	}
 	if (!any) throw InputError(m_rawlog, "frames " + std::to_string(m_query) + " and " + std::to_string(m_match) +

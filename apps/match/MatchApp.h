@@ -20,7 +20,10 @@ namespace placerec
  * - `--rawlog R --frames Q,M`: two frames of a rawlog by index (as
  *   placerec-detect numbers them), each stream the frames carry.
  * Prints, per stream, matches, inliers, residual, the decision and its
- * reason, and T_match_query. */
+ * reason, and T_match_query. As in placerec-detect, the lidar stream needs
+ * its own inlier count and an accepted pair with two scans is refined by
+ * registering them ([verification] scan_refinement); the odometry gate,
+ * which needs the drive, is not applied. */
 class MatchApp
 {
    public:

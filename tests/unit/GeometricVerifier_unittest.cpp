@@ -2,6 +2,8 @@
 // Geometric verification: the closed-form fit, RANSAC under outliers, the
 // gates, and the real KITTI scans through placerec-match.
 #include <gtest/gtest.h>
+
+#include <iostream>
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/app/CommandLine.h>
 #include <placerec/io/InputError.h>
@@ -175,8 +177,15 @@ TEST(MatchApp, AcceptsConsecutiveKittiScansWithTheTrueMotion)
 		const auto r = matchKitti(a, b).result;
 		ASSERT_TRUE(r.accepted) << a << " vs " << b << ": " << r.reason;
 		const auto truth = kittiTruth(size_t(ra), size_t(rb));
+		std::cout << a << " vs " << b << ": " << r.reason << ", " << r.inliers << " inliers, off the ground truth by "
+				  << distanceBetween(r.T_match_query, truth) << " m, " << angleBetween(r.T_match_query, truth)
+				  << " deg\n";
 		EXPECT_LT(distanceBetween(r.T_match_query, truth), 0.3) << a;
 		EXPECT_LT(angleBetween(r.T_match_query, truth), 1.5) << a;
+		// Refined by registering the two scans, far better than asked.
+		EXPECT_NE(r.reason.find("scan-refined"), std::string::npos) << r.reason;
+		EXPECT_LT(distanceBetween(r.T_match_query, truth), 0.05) << a;
+		EXPECT_LT(angleBetween(r.T_match_query, truth), 0.2) << a;
 	}
 }
 

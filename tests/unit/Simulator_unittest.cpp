@@ -193,12 +193,14 @@ TEST(SimLidar, SweepIsReproducibleAndNoiseDependsOnTheSeed)
 	EXPECT_THROW(simulatedLidarModelName("hdl128"), std::invalid_argument);
 }
 
-TEST(SimCamera, StereoPairObeysTheBaselineAndFocalLength)
+namespace
+{
+void expectExactPinholeStereo(const StereoRigOptions& rig, double rows_tolerance_px = 1.0)
 {
 	const World w = urbanWorld();
-	StereoRenderer renderer(w, daylightAt(12), StereoRigOptions{});
+	StereoRenderer renderer(w, daylightAt(12), rig);
 	const mrpt::img::TCamera K = renderer.intrinsics();
-	EXPECT_NEAR(K.fx(), 320.0 / std::tan(22.5 * M_PI / 180), 1e-9);
+	EXPECT_NEAR(K.fx(), rig.width / 2.0 / std::tan(22.5 * M_PI / 180), 1e-9);
 	const mrpt::math::TPose3D vehicle{40, -1.8, 0, 0, 0, 0};
 	const mrpt::poses::CPose3D left = mrpt::poses::CPose3D(vehicle) + mrpt::poses::CPose3D(renderer.leftCameraOnVehicle());
 	// Markers at known depths, off the optical axis, seen by both cameras.
@@ -234,9 +236,26 @@ TEST(SimCamera, StereoPairObeysTheBaselineAndFocalLength)
 		// Pixel centres: OpenGL samples at +0.5, the moments count from 0.
 		EXPECT_NEAR(pl.x + 0.5, u, 1.0) << c.z;
 		EXPECT_NEAR(pl.y + 0.5, v, 1.0) << c.z;
-		EXPECT_NEAR(pl.y, pr.y, 1.0);
+		EXPECT_NEAR(pl.y, pr.y, rows_tolerance_px);
 		EXPECT_NEAR(pl.x - pr.x, K.fx() * 0.24 / c.z, 1.0) << "disparity at " << c.z << " m";
+		EXPECT_EQ(L1.cols, rig.width);
+		EXPECT_EQ(L1.rows, rig.height);
 	}
+}
+}  // namespace
+
+TEST(SimCamera, StereoPairObeysTheBaselineAndFocalLength) { expectExactPinholeStereo(StereoRigOptions{}); }
+
+TEST(SimCamera, KittiSizedPairsRenderExactlyToo)
+{
+	// 1241 columns: MRPT's frame buffer read-back overran rows whose width
+	// is not a multiple of 4; the renderer pads and crops.
+	StereoRigOptions kitti;
+	kitti.width = 1241;
+	kitti.height = 376;
+	// A marker covers 2.3 times the pixels at this focal length, and its
+	// centroid carries what each view's scene hides of it (seen: 1.07 px).
+	expectExactPinholeStereo(kitti, 1.5);
 }
 
 TEST(SimCamera, NoonImagesAreRichInSiftAndDuskImagesAreNot)

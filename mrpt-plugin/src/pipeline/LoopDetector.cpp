@@ -1,8 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/poses/CPose3D.h>
-#include <placerec/features/VdLsdExtractor.h>
 #include <placerec/pipeline/LoopDetector.h>
-#include <placerec/verify/ScanRegistration.h>
+#include <placerec/verify/ScanRefinement.h>
 
 #include <Eigen/Geometry>
 #include <chrono>
@@ -180,36 +179,8 @@ void LoopDetector::refineWithScans(StreamLoop& loop, const Cloud& query) const
 {
 	const auto it = m_place_clouds.find(loop.match_frame);
 	if (it == m_place_clouds.end()) return;
-	auto& v = loop.verification;
-	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
-	const ScanRegistrationResult reg = registerScans(query, *it->second, initial);
-	const auto& o = m_verifier.options();
-	loop.scan_overlap = reg.overlap;
-	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;
-	const double moved_m = correction.translation().norm();
-	const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;
-	char why[160];
-	if (!reg.converged || reg.overlap < o.scan_min_overlap)
-	{
-		std::snprintf(why, sizeof why, "scans do not overlap (%.2f after ICP)", reg.overlap);
-		v.accepted = false;
-		v.reason = why;
-		return;
-	}
-	if (moved_m > o.scan_max_correction_m || turned_deg > o.scan_max_correction_deg)
-	{
-		std::snprintf(why, sizeof why, "scans disagree with the features (ICP moved %.2f m, %.1f deg)", moved_m, turned_deg);
-		v.accepted = false;
-		v.reason = why;
-		return;
-	}
-	v.T_match_query = toTPose(reg.T_match_query);
-	// Floored at 2 cm, as the features' residuals are at 1 cm.
-	const double sigma = std::max(reg.rms_m, 0.02);
-	v.information = toMrptInformation(reg.hessian / (sigma * sigma));
-	std::snprintf(why, sizeof why, "accepted (scan-refined, overlap %.2f)", reg.overlap);
-	v.reason = why;
-	loop.scan_refined = true;
+	loop.scan_overlap = refineWithScanRegistration(loop.verification, query, *it->second, m_verifier.options());
+	loop.scan_refined = loop.verification.accepted;
 }
 
 void LoopDetector::checkAgainstOdometry(StreamLoop& loop) const
@@ -280,16 +251,7 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 	std::shared_ptr<const Cloud> cloud;
 	if (vo.scan_refinement && frame.lidar)
 	{
-		const mrpt::poses::CPose3D sensor(frame.lidar->sensor_pose_on_vehicle);
-		Cloud vehicle;
-		vehicle.reserve(frame.lidar->points_sensor.size());
-		for (const auto& p : frame.lidar->points_sensor)
-		{
-			double x, y, z;
-			sensor.composePoint(p.x(), p.y(), p.z(), x, y, z);
-			vehicle.emplace_back(float(x), float(y), float(z));
-		}
-		cloud = std::make_shared<const Cloud>(voxelThin(vehicle, vo.scan_voxel_m));
+		cloud = std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m));
 		for (auto& s : out.streams)
 			if (s.loop && s.loop->verification.accepted) refineWithScans(*s.loop, *cloud);
 		for (const auto& s : out.streams)

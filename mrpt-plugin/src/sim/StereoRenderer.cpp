@@ -138,6 +138,8 @@ struct StereoRenderer::Impl
 	mrpt::opengl::COpenGLScene scene;
 	std::unique_ptr<mrpt::opengl::CFBORender> fbo;
 	mrpt::img::TCamera camera;
+	/** The camera as the frame buffer renders it: wider, when the width is not a multiple of 4. */
+	mrpt::img::TCamera render_camera;
 	SolidMesh solids, unlit;
 
 	/** The renderer is given the light times its render_scale. */
@@ -337,12 +339,12 @@ struct StereoRenderer::Impl
 	void renderAt(const mrpt::poses::CPose3D& camera_pose, cv::Mat& out)
 	{
 		auto& cam = fbo->getCamera(scene);
-		cam.setProjectiveFromPinhole(camera);
+		cam.setProjectiveFromPinhole(render_camera);
 		cam.set6DOFMode(true);
 		cam.setPose(camera_pose);
 		mrpt::img::CImage img;
 		fbo->render_RGB(scene, img);
-		out = img.asCvMatRef().clone();
+		out = img.asCvMatRef()(cv::Rect(0, 0, int(camera.ncols), int(camera.nrows))).clone();
 	}
 };
 
@@ -361,7 +363,14 @@ StereoRenderer::StereoRenderer(const World& world, const Daylight& light, const 
 	: m_impl(std::make_unique<Impl>(world, light, rig))
 {
 	m_impl->camera = stereoIntrinsics(rig);
-	m_impl->fbo = std::make_unique<mrpt::opengl::CFBORender>(unsigned(rig.width), unsigned(rig.height));
+	// MRPT 2.5's CFBORender reads the frame back with OpenGL's default 4-byte
+	// row alignment into rows of 3 x width bytes, overrunning the image when
+	// the width is not a multiple of 4 (1241 for KITTI). The frame buffer is
+	// widened to the next multiple with the same intrinsics, and the image
+	// cropped back: its pixels are the camera's.
+	m_impl->render_camera = m_impl->camera;
+	m_impl->render_camera.ncols = (m_impl->camera.ncols + 3) / 4 * 4;
+	m_impl->fbo = std::make_unique<mrpt::opengl::CFBORender>(m_impl->render_camera.ncols, unsigned(rig.height));
 	m_impl->build();
 }
 

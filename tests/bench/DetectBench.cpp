@@ -1,0 +1,103 @@
+/* Multi-sensor place recognition (placerec). */
+// The main job's rate at KITTI size: an HDL-64E sweep at 0.2 degrees and a
+// 1241x376 stereo pair a frame, through the loop detector with the default
+// model (both streams in parallel, FAB-MAP, verification, scan refinement),
+// on every core. The frames are simulated once and held in memory, so the
+// rate excludes reading the rawlog.
+#include <benchmark/benchmark.h>
+#include <placerec/app/ShareDirectory.h>
+#include <placerec/config/AppConfig.h>
+#include <placerec/io/DriveReader.h>
+#include <placerec/pipeline/LoopDetector.h>
+#include <placerec/pipeline/ModelFiles.h>
+
+#include <iostream>
+
+#include "DetectApp.h"
+#include "TestData.h"
+
+using namespace placerec;
+
+namespace
+{
+struct KittiSizeDrive
+{
+	test::TempDir dir;
+	std::vector<SensorFrame> frames;
+	std::vector<StreamModel> models;
+	FabMapOptions fabmap;
+	VerificationOptions verification;
+	LoopDetectionOptions loops;
+	VdLsdOptions vdlsd;
+	SiftOptions sift;
+
+	KittiSizeDrive()
+	{
+		// 48 frames at 5 m spacing: after the first block (160 m) the route
+		// drives its first side again, so the last frames close loops.
+		std::string out;
+		const std::string cmd = test::binPath("placerec-rawlog") +
+								" simulate --profile urban --seed 31 --length 160 --rate 2 --speed 10"
+								" --max-frames 48 --image-size 1241x376 --out " +
+								dir.file("d");
+		if (test::runCommand(cmd, out) != 0) throw std::runtime_error("simulation failed: " + out);
+		const auto cfg = openAppConfig(defaultConfigPath());
+		DriveReaderOptions reading;
+		reading.load(*cfg);
+		fabmap.load(*cfg);
+		verification.load(*cfg);
+		loops.load(*cfg);
+		vdlsd.load(*cfg);
+		sift.load(*cfg);
+		QuantisationOptions quantisation;
+		quantisation.load(*cfg);
+		DriveReader(dir.file("d/drive.rawlog"), reading).read([&](SensorFrame& f) { frames.push_back(f); });
+		models = loadModel(defaultModelPath(), vdlsd, sift, quantisation);
+	}
+};
+
+const KittiSizeDrive& drive()
+{
+	static const KittiSizeDrive d;
+	return d;
+}
+
+void runDetector(benchmark::State& state, bool parallel)
+{
+	const auto& d = drive();
+	LoopDetectionOptions o = d.loops;
+	o.parallel_streams = parallel;
+	size_t loops = 0;
+	for (auto _ : state)
+	{
+		LoopDetector detector(d.models, d.fabmap, d.verification, o);
+		loops = 0;
+		for (const auto& f : d.frames) loops += detector.process(f).fused ? 1 : 0;
+	}
+	state.counters["frames_per_s"] =
+		benchmark::Counter(double(d.frames.size()), benchmark::Counter::kIsIterationInvariantRate);
+	state.counters["loops"] = double(loops);
+	state.counters["points"] = double(d.frames.front().lidar->size());
+}
+}  // namespace
+
+static void BM_LoopDetectorKittiSizeParallelStreams(benchmark::State& state) { runDetector(state, true); }
+BENCHMARK(BM_LoopDetectorKittiSizeParallelStreams)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+static void BM_LoopDetectorKittiSizeOneThreadPerFrame(benchmark::State& state) { runDetector(state, false); }
+BENCHMARK(BM_LoopDetectorKittiSizeOneThreadPerFrame)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+/** Each stream's features of one frame alone (the parts of the rate). */
+static void BM_StreamFeaturesKittiSize(benchmark::State& state)
+{
+	const auto& d = drive();
+	const std::string stream = state.range(0) == 0 ? "video" : "lidar";
+	const auto features = makeStreamFeatures(stream, d.vdlsd, d.sift);
+	size_t k = 0, n = 0;
+	for (auto _ : state) n = features->extract(d.frames[k++ % d.frames.size()])->descriptors.rows();
+	state.SetLabel(stream);
+	state.counters["features"] = double(n);
+}
+BENCHMARK(BM_StreamFeaturesKittiSize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
