@@ -33,12 +33,12 @@ struct KittiSizeDrive
 
 	KittiSizeDrive()
 	{
-		// 48 frames at 5 m spacing: after the first block (160 m) the route
+		// 80 frames, about 5 m apart (slower in corners): after the first block the route
 		// drives its first side again, so the last frames close loops.
 		std::string out;
 		const std::string cmd = test::binPath("placerec-rawlog") +
 								" simulate --profile urban --seed 31 --length 160 --rate 2 --speed 10"
-								" --max-frames 48 --image-size 1241x376 --out " +
+								" --max-frames 80 --image-size 1241x376 --out " +
 								dir.file("d");
 		if (test::runCommand(cmd, out) != 0) throw std::runtime_error("simulation failed: " + out);
 		const auto cfg = openAppConfig(defaultConfigPath());

@@ -5,6 +5,7 @@
 #include <placerec/features/StereoMatcher.h>
 #include <placerec/features/VdLsdExtractor.h>
 
+#include <future>
 #include <stdexcept>
 
 namespace placerec
@@ -61,8 +62,11 @@ class VideoFeatures : public StreamFeatures
 	std::optional<StreamFrameFeatures> extract(const SensorFrame& f) const override
 	{
 		if (!f.stereo) return std::nullopt;
+		// The two images on two threads: SIFT of one image is the largest
+		// single cost of a frame, and the lidar stream is shorter.
+		auto right_future = std::async(std::launch::async, [&] { return m_x.extract(f.stereo->right); });
 		SiftFeatures left = m_x.extract(f.stereo->left);
-		const SiftFeatures right = m_x.extract(f.stereo->right);
+		const SiftFeatures right = right_future.get();
 		const auto points = matchStereo(*f.stereo, left, right, m_options);
 		StreamFrameFeatures out;
 		out.located.descriptors.resize(Eigen::Index(points.size()), left.descriptors.cols());
