@@ -16,3 +16,5 @@ placerec_add_app(detect DetectApp detect/FabMapStage.cpp detect/LoopTables.cpp d
 target_link_libraries(placerec_detect_app PUBLIC placerec_slam PRIVATE opencv_imgproc opencv_imgcodecs)
 placerec_add_app(train TrainApp)
 placerec_add_app(match MatchApp)
+placerec_add_app(graphslam GraphSlamApp)
+target_link_libraries(placerec_graphslam_app PUBLIC placerec_slam)

@@ -70,6 +70,7 @@ set_target_properties(placerec PROPERTIES
 # only the programs that build graphs link mrpt-graphslam (and, through it,
 # MRPT's GUI and OpenGL).
 add_library(placerec_slam SHARED
+  src/slam/PlaceRecognitionERD.cpp
   src/slam/PoseGraph.cpp
 )
 add_library(placerec::placerec_slam ALIAS placerec_slam)

@@ -8,11 +8,14 @@ set(SAMPLE_RAWLOG ${PLACEREC_SHARE_OUT}/sample/kitti00_4frames.rawlog)
 set(KITTI_DIR ${PROJECT_SOURCE_DIR}/tests/data/kitti00)
 
 add_custom_command(
-  OUTPUT ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini
+  OUTPUT ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${PLACEREC_SHARE_OUT}/config-ini/graphslam.ini
   COMMAND ${CMAKE_COMMAND} -E copy_if_different
           ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
           ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini
-  DEPENDS ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini)
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different
+          ${PROJECT_SOURCE_DIR}/config-ini/graphslam.ini
+          ${PLACEREC_SHARE_OUT}/config-ini/graphslam.ini
+  DEPENDS ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini ${PROJECT_SOURCE_DIR}/config-ini/graphslam.ini)
 
 add_custom_command(
   OUTPUT ${SAMPLE_RAWLOG}
@@ -71,10 +74,10 @@ add_custom_command(
   COMMENT "Training the default model (about 90 s)")
 
 add_custom_target(placerec_share ALL DEPENDS
-  ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${SAMPLE_RAWLOG}
+  ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${PLACEREC_SHARE_OUT}/config-ini/graphslam.ini ${SAMPLE_RAWLOG}
   ${SIM_SAMPLE_DIR}/drive.rawlog ${DEFAULT_MODEL})
 
-install(FILES ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
+install(FILES ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini ${PROJECT_SOURCE_DIR}/config-ini/graphslam.ini
   DESTINATION ${CMAKE_INSTALL_DATADIR}/placerec/config-ini)
 install(DIRECTORY ${PLACEREC_SHARE_OUT}/sample ${PLACEREC_SHARE_OUT}/model
   DESTINATION ${CMAKE_INSTALL_DATADIR}/placerec)

@@ -46,6 +46,7 @@ add_executable(placerec_unittests
   unit/Vocabulary_unittest.cpp
   unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
+  e2e/GraphSlamDecider_e2e.cpp
   e2e/LoopDetection_e2e.cpp
   e2e/RawlogTools_e2e.cpp
   e2e/Simulate_e2e.cpp
@@ -57,7 +58,7 @@ target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITION
 target_link_libraries(placerec_unittests PRIVATE
   placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_train_app placerec_match_app mrpt::vision
   opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
-add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec-match placerec_share placerec_mrpt_plugin)
+add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec-match placerec-graphslam placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
 
 # The plugin test links MRPT only, not the project's library: the classes it

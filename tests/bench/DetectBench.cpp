@@ -24,12 +24,8 @@ struct KittiSizeDrive
 {
 	test::TempDir dir;
 	std::vector<SensorFrame> frames;
+	LoopDetectorSettings settings;
 	std::vector<StreamModel> models;
-	FabMapOptions fabmap;
-	VerificationOptions verification;
-	LoopDetectionOptions loops;
-	VdLsdOptions vdlsd;
-	SiftOptions sift;
 
 	KittiSizeDrive()
 	{
@@ -41,18 +37,9 @@ struct KittiSizeDrive
 								" --max-frames 80 --image-size 1241x376 --out " +
 								dir.file("d");
 		if (test::runCommand(cmd, out) != 0) throw std::runtime_error("simulation failed: " + out);
-		const auto cfg = openAppConfig(defaultConfigPath());
-		DriveReaderOptions reading;
-		reading.load(*cfg);
-		fabmap.load(*cfg);
-		verification.load(*cfg);
-		loops.load(*cfg);
-		vdlsd.load(*cfg);
-		sift.load(*cfg);
-		QuantisationOptions quantisation;
-		quantisation.load(*cfg);
-		DriveReader(dir.file("d/drive.rawlog"), reading).read([&](SensorFrame& f) { frames.push_back(f); });
-		models = loadModel(defaultModelPath(), vdlsd, sift, quantisation);
+		settings.load(*openAppConfig(defaultConfigPath()));
+		DriveReader(dir.file("d/drive.rawlog"), settings.reading).read([&](SensorFrame& f) { frames.push_back(f); });
+		models = loadModel(defaultModelPath(), settings.vdlsd, settings.sift, settings.quantisation);
 	}
 };
 
@@ -65,12 +52,12 @@ const KittiSizeDrive& drive()
 void runDetector(benchmark::State& state, bool parallel)
 {
 	const auto& d = drive();
-	LoopDetectionOptions o = d.loops;
+	LoopDetectionOptions o = d.settings.loops;
 	o.parallel_streams = parallel;
 	size_t loops = 0;
 	for (auto _ : state)
 	{
-		LoopDetector detector(d.models, d.fabmap, d.verification, o);
+		LoopDetector detector(d.models, d.settings.fabmap, d.settings.verification, o);
 		loops = 0;
 		for (const auto& f : d.frames) loops += detector.process(f).fused ? 1 : 0;
 	}
@@ -92,7 +79,7 @@ static void BM_StreamFeaturesKittiSize(benchmark::State& state)
 {
 	const auto& d = drive();
 	const std::string stream = state.range(0) == 0 ? "video" : "lidar";
-	const auto features = makeStreamFeatures(stream, d.vdlsd, d.sift);
+	const auto features = makeStreamFeatures(stream, d.settings.vdlsd, d.settings.sift);
 	size_t k = 0, n = 0;
 	for (auto _ : state) n = features->extract(d.frames[k++ % d.frames.size()])->descriptors.rows();
 	state.SetLabel(stream);

@@ -86,4 +86,21 @@ std::vector<StreamModel> loadModel(
 	return out;
 }
 
+void LoopDetectorSettings::load(const mrpt::config::CConfigFileBase& config)
+{
+	reading.load(config);
+	fabmap.load(config);
+	verification.load(config);
+	loops.load(config);
+	vdlsd.load(config);
+	sift.load(config);
+	quantisation.load(config);
+}
+
+std::unique_ptr<LoopDetector> LoopDetectorSettings::makeDetector(const std::string& manifest_path) const
+{
+	return std::make_unique<LoopDetector>(
+		loadModel(manifest_path, vdlsd, sift, quantisation), fabmap, verification, loops);
+}
+
 }  // namespace placerec

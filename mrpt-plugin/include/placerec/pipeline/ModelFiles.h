@@ -4,6 +4,7 @@
 #include <placerec/bow/QuantisationOptions.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
+#include <placerec/io/DriveReader.h>
 #include <placerec/pipeline/LoopDetector.h>
 
 #include <map>
@@ -40,6 +41,23 @@ struct ModelManifest
 ModelManifest readModelManifest(const std::string& path);
 /** Written atomically; the parts' paths are written as given. */
 void writeModelManifest(const std::string& path, const ModelManifest& manifest);
+
+/** Every options struct the loop detector and its model need, loaded from
+ * one configuration. */
+struct LoopDetectorSettings
+{
+	DriveReaderOptions reading;
+	FabMapOptions fabmap;
+	VerificationOptions verification;
+	LoopDetectionOptions loops;
+	VdLsdOptions vdlsd;
+	SiftOptions sift;
+	QuantisationOptions quantisation;
+
+	void load(const mrpt::config::CConfigFileBase& config);
+	/** The detector with the manifest's model (loadModel's errors). */
+	std::unique_ptr<LoopDetector> makeDetector(const std::string& manifest_path) const;
+};
 
 /** Loads every stream of the manifest (those in `only`, when not empty):
  * vocabulary (checked against the configured descriptors: a model trained

@@ -1,0 +1,57 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+
+#include <mrpt/graphs/CNetworkOfPoses.h>
+#include <mrpt/graphslam/interfaces/CEdgeRegistrationDecider.h>
+#include <placerec/core/Trajectory.h>
+#include <placerec/io/DriveReader.h>
+#include <placerec/pipeline/LoopDetector.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace placerec
+{
+/** A loop closer for MRPT's 3-D graph-SLAM engine (MRPT 2.5 ships none):
+ * an edge-registration decider of CNetworkOfPoses3DInf that runs the
+ * project's LoopDetector on the drive's sensor frames and registers each
+ * accepted (fused) loop as an edge between the graph's nodes.
+ *
+ * Observation-only rawlogs: a lidar scan and a stereo pair within 50 ms make
+ * a frame (a scan alone while the drive has shown no camera). The node
+ * decider places nodes where it likes (CFixedIntervalsNRD: by odometry), so
+ * each frame is anchored to the latest node by the odometry between the
+ * node's time and the frame's, and a loop between frames q and m becomes
+ * the edge node(m) -> node(q) holding
+ * T_node(m)_frame(m) + T_match_query + T_frame(q)_node(q).
+ *
+ * Parameters (loadParams), section [PlaceRecognitionERD] of the engine's
+ * configuration: `model` (a model manifest; default the installed one) and
+ * `placerec_config` (the project's INI; default the installed one). */
+class PlaceRecognitionERD
+	: public mrpt::graphslam::deciders::CEdgeRegistrationDecider<mrpt::graphs::CNetworkOfPoses3DInf>
+{
+   public:
+	PlaceRecognitionERD();
+	~PlaceRecognitionERD() override;
+
+	void loadParams(const std::string& config_file) override;
+	void printParams() const override;
+	bool updateState(
+		mrpt::obs::CActionCollection::Ptr action, mrpt::obs::CSensoryFrame::Ptr observations,
+		mrpt::obs::CObservation::Ptr observation) override;
+	void getEdgesStats(std::map<std::string, int>* edge_types_to_num) const override;
+
+	size_t framesProcessed() const { return m_frames; }
+	size_t loopsRegistered() const { return m_loops; }
+
+   private:
+	void processFrame(double t);
+
+	struct Parts;
+	std::unique_ptr<Parts> m;
+	size_t m_frames = 0, m_loops = 0;
+};
+
+}  // namespace placerec

@@ -1,0 +1,140 @@
+/* Multi-sensor place recognition (placerec). */
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationStereoImages.h>
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/app/ShareDirectory.h>
+#include <placerec/config/AppConfig.h>
+#include <placerec/io/LidarAdaptor.h>
+#include <placerec/io/StereoAdaptor.h>
+#include <placerec/pipeline/ModelFiles.h>
+#include <placerec/slam/PlaceRecognitionERD.h>
+
+#include <iostream>
+
+namespace placerec
+{
+using mrpt::poses::CPose3D;
+
+struct PlaceRecognitionERD::Parts
+{
+	std::string model_path, config_path;
+	DriveReaderOptions reading;
+	std::unique_ptr<LoopDetector> detector;
+	Trajectory odometry;
+	/** The time each node was registered (its pose is the odometry then). */
+	std::map<mrpt::graphs::TNodeID, double> node_time;
+	/** Per frame: its node and T_node_frame. */
+	std::vector<std::pair<mrpt::graphs::TNodeID, CPose3D>> frame_anchor;
+	mrpt::obs::CObservation::Ptr lidar, stereo;
+	bool seen_camera = false;
+	double first_t = -1, last_t = 0;
+};
+
+PlaceRecognitionERD::PlaceRecognitionERD() : m(std::make_unique<Parts>())
+{
+	m->model_path = shareDirectory() + "/model/model.ini";
+	m->config_path = defaultConfigPath();
+}
+
+PlaceRecognitionERD::~PlaceRecognitionERD() = default;
+
+void PlaceRecognitionERD::loadParams(const std::string& config_file)
+{
+	const mrpt::config::CConfigFile ini(config_file);
+	// Empty values keep the installed model and configuration.
+	if (const auto v = ini.read_string("PlaceRecognitionERD", "model", "", false); !v.empty()) m->model_path = v;
+	if (const auto v = ini.read_string("PlaceRecognitionERD", "placerec_config", "", false); !v.empty())
+		m->config_path = v;
+	LoopDetectorSettings settings;
+	settings.load(*openAppConfig(m->config_path));
+	m->reading = settings.reading;
+	m->detector = settings.makeDetector(m->model_path);
+}
+
+void PlaceRecognitionERD::printParams() const
+{
+	std::cout << "[PlaceRecognitionERD] model " << m->model_path << ", configuration " << m->config_path << "\n";
+}
+
+void PlaceRecognitionERD::getEdgesStats(std::map<std::string, int>* edge_types_to_num) const
+{
+	// MRPT's engine counts edges under the types it registered; these loop
+	// edges are 3-D registrations (features, then ICP of the scans).
+	if (edge_types_to_num) (*edge_types_to_num)["ICP3D"] = int(m_loops);
+}
+
+bool PlaceRecognitionERD::updateState(
+	mrpt::obs::CActionCollection::Ptr, mrpt::obs::CSensoryFrame::Ptr, mrpt::obs::CObservation::Ptr observation)
+{
+	this->m_just_inserted_lc = false;
+	if (!observation || !m->detector) return false;
+	const double t = mrpt::Clock::toDouble(observation->timestamp);
+	if (m->first_t < 0) m->first_t = t;
+	// Nodes the node decider has just added were placed at this time; the
+	// root is the drive's start.
+	for (const auto& [id, pose] : this->m_graph->nodes)
+		if (!m->node_time.count(id)) m->node_time[id] = id == this->m_graph->root ? m->first_t : t;
+	if (const auto* o = dynamic_cast<const mrpt::obs::CObservationOdometry*>(observation.get()))
+	{
+		if (m->odometry.empty() || t > m->odometry.poses().back().timestamp_s)
+			m->odometry.append(t, CPose3D(o->odometry).asTPose());
+	}
+	else if (isLidarObservation(*observation))
+		m->lidar = observation;
+	else if (dynamic_cast<const mrpt::obs::CObservationStereoImages*>(observation.get()))
+	{
+		m->stereo = observation;
+		m->seen_camera = true;
+	}
+	m->last_t = t;
+	const bool pair = m->lidar && m->stereo &&
+					  std::abs(mrpt::Clock::toDouble(m->lidar->timestamp) - mrpt::Clock::toDouble(m->stereo->timestamp)) <=
+						  m->reading.grouping.max_time_difference_s;
+	if (pair || (m->lidar && !m->seen_camera)) processFrame(mrpt::Clock::toDouble(m->lidar->timestamp));
+	return this->m_just_inserted_lc;
+}
+
+void PlaceRecognitionERD::processFrame(double t)
+{
+	SensorFrame frame;
+	frame.index = m_frames;
+	frame.timestamp_s = t;
+	frame.lidar = lidarCloudFromObservation(*m->lidar, m->reading.lidar);
+	if (m->stereo)
+		frame.stereo = stereoPairFromObservation(
+			dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*m->stereo), m->reading.stereo, "graph-slam");
+	m->lidar.reset();
+	m->stereo.reset();
+	// The odometry runs a little behind the sensors in a rawlog: a time just
+	// past its end takes its last pose.
+	auto odometryAt = [&](double when) -> std::optional<mrpt::math::TPose3D> {
+		if (m->odometry.empty()) return std::nullopt;
+		if (auto p = m->odometry.interpolate(when, 1.0)) return p;
+		const auto& last = m->odometry.poses().back();
+		if (when >= last.timestamp_s && when - last.timestamp_s <= 1.0) return last.pose;
+		return std::nullopt;
+	};
+	// The frame's anchor: the latest node registered at or before it.
+	const auto odo_frame = odometryAt(t);
+	mrpt::graphs::TNodeID node = 0;
+	double node_t = -1;
+	for (const auto& [id, nt] : m->node_time)
+		if (nt <= t + 1e-9 && nt >= node_t) node = id, node_t = nt;
+	const auto odo_node = node_t >= 0 ? odometryAt(node_t) : std::nullopt;
+	if (!odo_frame || !odo_node) return;  // no odometry yet: the frame cannot be placed
+	m->frame_anchor.emplace_back(node, CPose3D(*odo_frame) - CPose3D(*odo_node));
+	const FrameResult r = m->detector->process(frame, *odo_frame);
+	m_frames++;
+	if (!r.fused) return;
+	const auto& [node_m, T_nm_m] = m->frame_anchor.at(r.fused->match_frame);
+	const auto& [node_q, T_nq_q] = m->frame_anchor.at(r.fused->query_frame);
+	if (node_m == node_q) return;
+	const CPose3D T = T_nm_m + CPose3D(r.fused->T_match_query) + (CPose3D() - T_nq_q);
+	this->m_graph->insertEdge(node_m, node_q, mrpt::poses::CPose3DPDFGaussianInf(T, r.fused->information));
+	this->registerNewEdge(node_m, node_q, mrpt::poses::CPose3DPDFGaussianInf(T, r.fused->information));
+	this->m_just_inserted_lc = true;
+	m_loops++;
+}
+
+}  // namespace placerec
