@@ -180,20 +180,12 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		 {std::tuple{"video", m_fabmap_video, m_vocabulary_video}, std::tuple{"lidar", m_fabmap_lidar, m_vocabulary_lidar}})
 	{
 		if (fabmap.empty()) continue;
-		auto model = std::make_shared<FabMapModel>(loadFabMapModel(fabmap));
 		if (vocabulary.empty())
 		{
-			record_streams.push_back({name, model, {}, {}});
+			record_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(fabmap)), {}, {}});
 			continue;
 		}
-		StreamModel sm{loadStreamWords(name, vocabulary, m_vdlsd, m_sift, m_quantisation), model};
-		const auto& voc = sm.words->vocabulary();
-		if (model->vocabulary_id != voc.id() || model->vocabularySize() != voc.size())
-			throw InputError(
-				fabmap, "FAB-MAP model is for vocabulary '" + model->vocabulary_id + "' (" +
-							std::to_string(model->vocabularySize()) + " words), not for " + vocabulary + " ('" + voc.id() +
-							"', " + std::to_string(voc.size()) + " words)");
-		models.push_back(std::move(sm));
+		models.push_back(loadStreamModel(name, vocabulary, fabmap, m_vdlsd, m_sift, m_quantisation));
 	}
 	std::optional<LoopDetector> detector;
 	if (!models.empty()) detector.emplace(models, m_fabmap_options, m_verification, m_loop_options);
@@ -218,7 +210,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	{
 		loops_csv.emplace(m_out_dir + "/loops.csv");
 		candidates_csv.emplace(m_out_dir + "/candidates.csv");
-		for (const auto& s : detector->streams()) m_summary.streams.push_back(StreamCounts{s});
+		for (const auto& s : detector->streams()) m_summary.streams.emplace_back().stream = s;
 	}
 	m_summary.fused.stream = "fused";
 

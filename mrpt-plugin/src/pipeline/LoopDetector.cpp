@@ -109,7 +109,7 @@ struct LoopDetector::StreamState
 LoopDetector::LoopDetector(
 	std::vector<StreamModel> streams, const FabMapOptions& fabmap, const VerificationOptions& verification,
 	const LoopDetectionOptions& options)
-	: m_verifier(verification), m_options(options)
+	: m_verification(verification), m_options(options)
 {
 	for (auto& m : streams)
 	{
@@ -179,7 +179,7 @@ void LoopDetector::refineWithScans(StreamLoop& loop, const Cloud& query) const
 {
 	const auto it = m_place_clouds.find(loop.match_frame);
 	if (it == m_place_clouds.end()) return;
-	loop.scan_overlap = refineWithScanRegistration(loop.verification, query, *it->second, m_verifier.options());
+	loop.scan_overlap = refineWithScanRegistration(loop.verification, query, *it->second, m_verification);
 	loop.scan_refined = loop.verification.accepted;
 }
 
@@ -247,7 +247,7 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 	else
 		for (size_t k = 0; k < m_streams.size(); k++) out.streams[k] = processStream(*m_streams[k], frame);
 
-	const auto& vo = m_verifier.options();
+	const auto& vo = m_verification;
 	std::shared_ptr<const Cloud> cloud;
 	if (vo.scan_refinement && frame.lidar)
 	{
@@ -261,26 +261,17 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 		if (s.loop && s.loop->verification.accepted) checkAgainstOdometry(*s.loop);
 
 	// Fusion among the streams the drive has shown so far: a rawlog with
-	// one sensor runs that stream alone.
-	std::vector<StreamFrameResult> active;
-	std::vector<size_t> active_index;
+	// one sensor runs that stream alone (a stream that never had its sensor
+	// has no loop to offer).
+	std::vector<size_t> active;
 	for (size_t k = 0; k < out.streams.size(); k++)
 	{
 		if (out.streams[k].has_sensor) m_streams[k]->seen_sensor = true;
-		if (m_streams[k]->seen_sensor) active_index.push_back(k);
+		if (m_streams[k]->seen_sensor) active.push_back(k);
 	}
 	LoopDetectionOptions fusion = m_options;
-	if (active_index.size() == 1)
-		fusion.fusion = out.streams[active_index[0]].stream;
-	else if (active_index.size() < out.streams.size())
-		fusion.fusion = "or";  // never here with two streams; kept total
-	if (active_index.size() == out.streams.size())
-		out.fused = fuseStreamLoops(out.streams, fusion);
-	else
-	{
-		for (size_t k : active_index) active.push_back(out.streams[k]);
-		out.fused = fuseStreamLoops(active, fusion);
-	}
+	if (active.size() == 1) fusion.fusion = out.streams[active[0]].stream;
+	out.fused = fuseStreamLoops(out.streams, fusion);
 	return out;
 }
 

@@ -60,6 +60,24 @@ void writeModelManifest(const std::string& path, const ModelManifest& manifest)
 	});
 }
 
+StreamModel loadStreamModel(
+	const std::string& stream, const std::string& vocabulary_path, const std::string& fabmap_path,
+	const VdLsdOptions& vdlsd, const SiftOptions& sift, const QuantisationOptions& quantisation)
+{
+	StreamModel sm;
+	sm.words = loadStreamWords(stream, vocabulary_path, vdlsd, sift, quantisation);
+	sm.fabmap = std::make_shared<FabMapModel>(loadFabMapModel(fabmap_path));
+	const auto& voc = sm.words->vocabulary();
+	// Strict: a model trained on computed words always records its
+	// vocabulary's id.
+	if (sm.fabmap->vocabularySize() != voc.size() || sm.fabmap->vocabulary_id != voc.id())
+		throw InputError(
+			fabmap_path, "FAB-MAP model is for vocabulary '" + sm.fabmap->vocabulary_id + "' (" +
+							 std::to_string(sm.fabmap->vocabularySize()) + " words), not for " + vocabulary_path +
+							 " ('" + voc.id() + "', " + std::to_string(voc.size()) + " words)");
+	return sm;
+}
+
 std::vector<StreamModel> loadModel(
 	const std::string& manifest_path, const VdLsdOptions& vdlsd, const SiftOptions& sift,
 	const QuantisationOptions& quantisation, const std::vector<std::string>& only)
@@ -72,16 +90,7 @@ std::vector<StreamModel> loadModel(
 		const auto it = m.streams.find(s);
 		if (it == m.streams.end()) continue;
 		if (!only.empty() && std::find(only.begin(), only.end(), s) == only.end()) continue;
-		StreamModel sm;
-		sm.words = loadStreamWords(s, it->second.vocabulary, vdlsd, sift, quantisation);
-		sm.fabmap = std::make_shared<FabMapModel>(loadFabMapModel(it->second.fabmap));
-		const auto& voc = sm.words->vocabulary();
-		if (sm.fabmap->vocabularySize() != voc.size() ||
-			(!sm.fabmap->vocabulary_id.empty() && sm.fabmap->vocabulary_id != voc.id()))
-			throw InputError(
-				it->second.fabmap, "FAB-MAP model of vocabulary '" + sm.fabmap->vocabulary_id + "', not of " +
-									   it->second.vocabulary + " ('" + voc.id() + "')");
-		out.push_back(std::move(sm));
+		out.push_back(loadStreamModel(s, it->second.vocabulary, it->second.fabmap, vdlsd, sift, quantisation));
 	}
 	return out;
 }

@@ -150,8 +150,7 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	// RANSAC: three distinct matches, spread out (a thin triangle fixes no
 	// rotation), give a hypothesis; the one most matches support wins.
 	SplitMix64 rng{uint64_t(m_opts.seed) * 0x2545F4914F6CDD1Dull + 1};
-	std::vector<size_t> best;
-	// Every hypothesis with support, to find the best rival afterwards.
+	// Every hypothesis with support: the best one, and its best rival.
 	std::vector<std::pair<std::vector<size_t>, Eigen::Isometry3d>> supported;
 	for (int it = 0; it < m_opts.ransac_iterations; it++)
 	{
@@ -165,21 +164,21 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 			continue;
 		const auto T = fitRigidTransform({q[a], q[b], q[c]}, {m[a], m[b], m[c]});
 		auto in = inliersOf(T);
-		if (in.size() > best.size()) best = in;
 		if (in.size() >= 3) supported.emplace_back(std::move(in), T);
 	}
-	if (best.size() < 3)
+	if (supported.empty())
 	{
 		res.reason = "no consistent rigid transform";
 		return res;
 	}
+	// The first of the most supported, as RANSAC's order found it.
+	const auto& winner = *std::max_element(
+		supported.begin(), supported.end(), [](const auto& a, const auto& b) { return a.first.size() < b.first.size(); });
+	std::vector<size_t> best = winner.first;
 	// The best rival: the most supported hypothesis far from the best one
 	// and supported by other matches (another pole of a fence, the next tree
 	// of an avenue). A noisy copy of the best one shares its inliers.
 	{
-		const auto& winner = *std::max_element(supported.begin(), supported.end(), [](const auto& a, const auto& b) {
-			return a.first.size() < b.first.size();
-		});
 		std::vector<char> in_winner(q.size(), 0);
 		for (size_t k : winner.first) in_winner[k] = 1;
 		for (const auto& [in, T] : supported)

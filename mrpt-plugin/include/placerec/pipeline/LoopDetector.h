@@ -133,7 +133,9 @@ class LoopDetector
 	std::vector<std::unique_ptr<StreamState>> m_streams;
 	/** Thinned scans (vehicle frame) of the frames that created a place. */
 	std::map<size_t, std::shared_ptr<const Cloud>> m_place_clouds;
-	GeometricVerifier m_verifier;
+	/** Each stream verifies with its own options (StreamState); these are
+	 * the shared ones, for the scan refinement. */
+	VerificationOptions m_verification;
 	LoopDetectionOptions m_options;
 };
 

@@ -42,6 +42,13 @@ ModelManifest readModelManifest(const std::string& path);
 /** Written atomically; the parts' paths are written as given. */
 void writeModelManifest(const std::string& path, const ModelManifest& manifest);
 
+/** One stream's parts: its vocabulary (checked against the configured
+ * descriptors) and FAB-MAP model (checked to record that vocabulary's id
+ * and size: an InputError naming the model file otherwise). */
+StreamModel loadStreamModel(
+	const std::string& stream, const std::string& vocabulary_path, const std::string& fabmap_path,
+	const VdLsdOptions& vdlsd, const SiftOptions& sift, const QuantisationOptions& quantisation);
+
 /** Every options struct the loop detector and its model need, loaded from
  * one configuration. */
 struct LoopDetectorSettings
