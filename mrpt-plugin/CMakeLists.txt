@@ -13,6 +13,8 @@ set(PLACEREC_SOURCES
   src/core/Trajectory.cpp
   src/config/AppConfig.cpp
   src/config/OptionsBase.cpp
+  src/eval/Evaluation.cpp
+  src/eval/RunFolder.cpp
   src/fabmap/AppearanceVector.cpp
   src/fabmap/ChowLiuTree.cpp
   src/fabmap/DenseFabMap1.cpp

@@ -24,6 +24,7 @@ add_executable(placerec_unittests
   unit/ChowLiuTree_unittest.cpp
   unit/CloudFiles_unittest.cpp
   unit/CommandLine_unittest.cpp
+  unit/Evaluation_unittest.cpp
   unit/DriveReader_unittest.cpp
   unit/FabMap_unittest.cpp
   unit/FabMapModel_unittest.cpp

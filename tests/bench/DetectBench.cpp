@@ -12,6 +12,7 @@
 #include <placerec/pipeline/ModelFiles.h>
 
 #include <iostream>
+#include <map>
 
 #include "DetectApp.h"
 #include "TestData.h"
@@ -55,12 +56,26 @@ void runDetector(benchmark::State& state, bool parallel)
 	LoopDetectionOptions o = d.settings.loops;
 	o.parallel_streams = parallel;
 	size_t loops = 0;
+	// Mean milliseconds a frame of each stream's stages, to show where the time goes.
+	std::map<std::string, double> stage_ms;
 	for (auto _ : state)
 	{
 		LoopDetector detector(d.models, d.settings.fabmap, d.settings.verification, o);
 		loops = 0;
-		for (const auto& f : d.frames) loops += detector.process(f).fused ? 1 : 0;
+		stage_ms.clear();
+		for (const auto& f : d.frames)
+		{
+			const FrameResult r = detector.process(f);
+			loops += r.fused ? 1 : 0;
+			for (const auto& s : r.streams)
+			{
+				stage_ms[s.stream + "_features_ms"] += s.features_ms / double(d.frames.size());
+				stage_ms[s.stream + "_fabmap_ms"] += s.fabmap_ms / double(d.frames.size());
+				stage_ms[s.stream + "_verify_ms"] += s.verification_ms / double(d.frames.size());
+			}
+		}
 	}
+	for (const auto& [name, ms] : stage_ms) state.counters[name] = ms;
 	state.counters["frames_per_s"] =
 		benchmark::Counter(double(d.frames.size()), benchmark::Counter::kIsIterationInvariantRate);
 	state.counters["loops"] = double(loops);

@@ -47,6 +47,34 @@ TEST(SiftExtractor, SmallestScalesAreDroppedAndTheCapKeepsTheStrongest)
 	EXPECT_GE(top.keypoints.back().response, responses[60]) << "the strongest are kept";
 }
 
+// Skipping OpenCV's double-size octave (SIFT on the halved image, keypoints
+// mapped back) must find the full-resolution detector's features of the
+// sizes kept, at the same pixels: stereo triangulation relies on it.
+TEST(SiftExtractor, HalvedImageKeypointsLieWhereFullResolutionSiftFindsThem)
+{
+	SiftOptions full;
+	full.skip_double_size_octave = false;
+	full.min_size_px = 8;
+	full.max_features = 100000;
+	SiftOptions halved = full;
+	halved.skip_double_size_octave = true;
+	const SiftFeatures a = SiftExtractor(full).extract(realImage());
+	const SiftFeatures b = SiftExtractor(halved).extract(realImage());
+	ASSERT_GT(b.size(), 100u);
+	size_t found = 0;
+	for (const auto& k : b.keypoints)
+		for (const auto& r : a.keypoints)
+			if (cv::norm(k.pt - r.pt) < 0.5 && std::abs(k.size - r.size) < 0.15f * r.size)
+			{
+				found++;
+				break;
+			}
+	std::printf("halved image: %zu features of 8 px and more, %zu of them within 0.5 px of full-resolution ones (of %zu)\n",
+				b.size(), found, a.size());
+	EXPECT_GT(double(found), 0.7 * double(b.size()));
+	EXPECT_GT(double(b.size()), 0.7 * double(a.size())) << "about as many features";
+}
+
 TEST(SiftExtractor, BadImagesAreErrors)
 {
 	const SiftExtractor x{SiftOptions{}};

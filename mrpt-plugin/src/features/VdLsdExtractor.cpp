@@ -18,16 +18,30 @@ namespace
 using CloudView = PointCloudView;
 using KdTree = PointKdTree;
 
+/** nanoflann result set that keeps only the indices, as 32-bit ints. */
+struct IndexCollector
+{
+	float radius_sq;
+	std::vector<uint32_t>& out;
+	void init() { out.clear(); }
+	size_t size() const { return out.size(); }
+	bool full() const { return true; }
+	bool addPoint(float dist_sq, size_t index)
+	{
+		if (dist_sq < radius_sq) out.push_back(uint32_t(index));
+		return true;
+	}
+	float worstDist() const { return radius_sq; }
+};
+
 /** Indices of the points within `radius` of `q`, sorted by index so that
  * sums over a neighbourhood do not depend on the tree's layout (a rigidly
  * moved scan then gives bit-for-bit the same neighbourhoods). */
-void radiusSearch(const KdTree& tree, const Eigen::Vector3f& q, float radius, std::vector<std::pair<size_t, float>>& hits,
-				  std::vector<uint32_t>& out)
+void radiusSearch(const KdTree& tree, const Eigen::Vector3f& q, float radius, std::vector<uint32_t>& out)
 {
-	hits.clear();
-	tree.radiusSearch(q.data(), radius * radius, hits, nanoflann::SearchParams(32, 0, false));
-	out.clear();
-	for (const auto& h : hits) out.push_back(uint32_t(h.first));
+	IndexCollector collect{radius * radius, out};
+	collect.init();
+	tree.radiusSearchCustomCallback(q.data(), collect, nanoflann::SearchParams(32, 0, false));
 	std::sort(out.begin(), out.end());
 }
 
@@ -141,12 +155,11 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	std::vector<std::vector<uint32_t>> lists(keep_lists ? pts.size() : 0);
 #pragma omp parallel
 	{
-		std::vector<std::pair<size_t, float>> hits_t;
 		std::vector<uint32_t> nb_t;
 #pragma omp for schedule(dynamic, 256)
 		for (size_t i = 0; i < pts.size(); i++)
 		{
-			radiusSearch(tree, pts[i], shape_radius, hits_t, nb_t);
+			radiusSearch(tree, pts[i], shape_radius, nb_t);
 			shapes[i] = localShapeOf(pts, nb_t, size_t(m_options.min_neighbours), false);
 			if (keep_lists) lists[i] = nb_t;
 		}
@@ -157,7 +170,6 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	const float nms_radius = float(m_options.nms_radius_m);
 #pragma omp parallel
 	{
-		std::vector<std::pair<size_t, float>> hits_t;
 		std::vector<uint32_t> nb_t;
 #pragma omp for schedule(dynamic, 256)
 		for (size_t i = 0; i < pts.size(); i++)
@@ -166,7 +178,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 			bool best = true;
 			if (nms_radius > 0)
 			{
-				if (!keep_lists) radiusSearch(tree, pts[i], nms_radius, hits_t, nb_t);
+				if (!keep_lists) radiusSearch(tree, pts[i], nms_radius, nb_t);
 				const std::vector<uint32_t>& around = keep_lists ? lists[i] : nb_t;
 				const float si = shapes[i].saliency();
 				for (uint32_t j : around)
@@ -202,14 +214,13 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	f.saliency.resize(kept.size());
 #pragma omp parallel
 	{
-		std::vector<std::pair<size_t, float>> hits_t;
 		std::vector<uint32_t> nb_t;
 		float props[22];
 #pragma omp for schedule(dynamic, 8)
 	for (size_t k = 0; k < kept.size(); k++)
 	{
 		const uint32_t i = kept[k];
-		if (!support_is_shape) radiusSearch(tree, pts[i], radius, hits_t, nb_t);
+		if (!support_is_shape) radiusSearch(tree, pts[i], radius, nb_t);
 		const std::vector<uint32_t>& around = support_is_shape ? lists[i] : nb_t;
 		const float saliency = shapes[i].saliency();
 		const LocalShape own = localShapeOf(pts, around, size_t(m_options.min_neighbours), true);	// oriented

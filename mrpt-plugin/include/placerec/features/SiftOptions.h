@@ -18,6 +18,12 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 	/** Features smaller than this (keypoint diameter, pixels) are ignored:
 	 * the paper drops the smallest scales, which gravel on the ground gives. */
 	double min_size_px = 4.0;
+	/** OpenCV's SIFT always adds an octave at twice the image size; its
+	 * keypoints are 1.6 to 3.2 px wide, under min_size_px, yet building it
+	 * takes most of the time. When true, SIFT runs on the image halved (area
+	 * average), whose double-size octave is the image's own resolution, and
+	 * the keypoints are mapped back to full-image pixels. */
+	bool skip_double_size_octave = true;
 	/** Stereo: candidate matches on the same row (+- this many pixels) of
 	 * the rectified right image, with a disparity in the range below. */
 	double row_tolerance_px = 1.5;
@@ -33,6 +39,7 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 		v.real("contrast_threshold", contrast_threshold, 0.0, 1.0, "OpenCV SIFT");
 		v.real("edge_threshold", edge_threshold, 0.0, 1000.0, "OpenCV SIFT");
 		v.real("min_size_px", min_size_px, 0.0, 1000.0, "keypoint diameter, pixels");
+		v.flag("skip_double_size_octave", skip_double_size_octave, "detect on the halved image");
 		v.real("row_tolerance_px", row_tolerance_px, 0.0, 50.0, "pixels");
 		v.real("min_disparity_px", min_disparity_px, 0.0, 10000.0, "pixels");
 		v.real("max_disparity_px", max_disparity_px, 0.0, 10000.0, "pixels");
