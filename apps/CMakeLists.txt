@@ -11,9 +11,16 @@ function(placerec_add_app name class)
   install(TARGETS placerec-${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
-placerec_add_app(detect DetectApp detect/FabMapStage.cpp detect/LoopTables.cpp detect/DrivePoseGraph.cpp
-  detect/TrajectoryPlot.cpp)
-target_link_libraries(placerec_detect_app PUBLIC placerec_slam PRIVATE opencv_imgproc opencv_imgcodecs)
+# The pictures the apps write (OpenCV drawing, PNG).
+add_library(placerec_plots STATIC plots/TrajectoryPlot.cpp plots/ChartPlot.cpp)
+target_include_directories(placerec_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plots)
+target_link_libraries(placerec_plots PUBLIC placerec PRIVATE opencv_imgproc opencv_imgcodecs)
+target_compile_options(placerec_plots PRIVATE -Wall -Wextra)
+
+placerec_add_app(detect DetectApp detect/FabMapStage.cpp detect/LoopTables.cpp detect/DrivePoseGraph.cpp)
+target_link_libraries(placerec_detect_app PUBLIC placerec_slam PRIVATE placerec_plots)
+placerec_add_app(eval EvalApp eval/EvalReport.cpp)
+target_link_libraries(placerec_eval_app PRIVATE placerec_plots)
 placerec_add_app(train TrainApp)
 placerec_add_app(match MatchApp)
 placerec_add_app(graphslam GraphSlamApp)

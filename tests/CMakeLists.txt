@@ -47,6 +47,7 @@ add_executable(placerec_unittests
   unit/Vocabulary_unittest.cpp
   unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
+  e2e/EvalApp_e2e.cpp
   e2e/GraphSlamDecider_e2e.cpp
   e2e/LoopDetection_e2e.cpp
   e2e/RawlogTools_e2e.cpp
@@ -57,9 +58,9 @@ add_executable(placerec_unittests
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_train_app placerec_match_app mrpt::vision
+  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_eval_app placerec_train_app placerec_match_app mrpt::vision
   opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
-add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-train placerec-match placerec-graphslam placerec_share placerec_mrpt_plugin)
+add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-eval placerec-train placerec-match placerec-graphslam placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
 
 # The plugin test links MRPT only, not the project's library: the classes it

@@ -401,18 +401,20 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 
 	if (detector)
 	{
-		TrajectoryPlotData plot;
-		plot.title = fs::path(m_rawlog).filename().string() + ": " + std::to_string(fused_loops.size()) +
-					 " loops accepted (" + m_loop_options.fusion + "), " + std::to_string(rejected_loops.size()) +
-					 " rejected by verification" + (ground_truth.empty() ? "" : "; ground truth");
+		const std::string title = fs::path(m_rawlog).filename().string() + ": " + std::to_string(fused_loops.size()) +
+								  " loops accepted (" + m_loop_options.fusion + "), " +
+								  std::to_string(rejected_loops.size()) + " rejected by verification" +
+								  (ground_truth.empty() ? "" : "; ground truth");
 		const Trajectory& where = !ground_truth.empty() ? ground_truth : optimised;
+		std::vector<std::optional<Eigen::Vector2d>> positions;
 		for (double t : frame_times)
 		{
 			const auto p = where.interpolate(t, 1.0);
-			plot.positions.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d(p->x, p->y)) : std::nullopt);
+			positions.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d(p->x, p->y)) : std::nullopt);
 		}
-		for (const auto& l : fused_loops) plot.accepted.emplace_back(l.query_frame, l.match_frame);
-		plot.rejected = rejected_loops;
+		std::vector<std::pair<size_t, size_t>> accepted;
+		for (const auto& l : fused_loops) accepted.emplace_back(l.query_frame, l.match_frame);
+		const TrajectoryPlotData plot = detectionPlot(std::move(positions), std::move(accepted), rejected_loops, title);
 		writeTrajectoryPlot(m_out_dir + "/trajectory.png", plot);
 		loops_csv->commit();
 		candidates_csv->commit();

@@ -79,3 +79,18 @@ TEST(Trajectory, InterpolatesPositionAndRotation)
 	EXPECT_NEAR(t.interpolate(2.0)->x, 2, 1e-12);
 	EXPECT_THROW(t.append(1.0, {}), std::invalid_argument);
 }
+
+// Times written with six decimals (frames.csv) still find a trajectory
+// sampled once a frame, even where the samples are further apart than the
+// interpolation's gap limit.
+TEST(Trajectory, ATimeRoundedToAMicrosecondIsItsSample)
+{
+	Trajectory t;
+	t.append(1782043200.0, mrpt::math::TPose3D(0, 0, 0, 0, 0, 0));
+	t.append(1782043201.111111164, mrpt::math::TPose3D(11.1, 0, 0, 0, 0, 0));
+	const auto p = t.interpolate(1782043201.111111, 1.0);
+	ASSERT_TRUE(p);
+	EXPECT_DOUBLE_EQ(p->x, 11.1);
+	EXPECT_TRUE(t.interpolate(1782043201.1111115, 1.0)) << "just after the last sample";
+	EXPECT_FALSE(t.interpolate(1782043200.5, 1.0)) << "between samples 1.1 s apart";
+}

@@ -8,6 +8,7 @@
 #include <placerec/config/LidarReadingOptions.h>
 #include <placerec/config/OptionsBase.h>
 #include <placerec/config/StereoReadingOptions.h>
+#include <placerec/eval/EvaluationOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
 #include <placerec/features/SiftOptions.h>
@@ -27,7 +28,7 @@ const std::vector<std::string>& projectConfigSections()
 		GpsOptions::kSection,			FabMapOptions::kSection,	   FabMapTrainingOptions::kSection,
 		VdLsdOptions::kSection,			VocabularyTrainingOptions::kSection, SiftOptions::kSection,
 		QuantisationOptions::kSection,	VerificationOptions::kSection, LoopDetectionOptions::kSection,
-		PoseGraphOptions::kSection};
+		PoseGraphOptions::kSection,		EvaluationOptions::kSection};
 	return sections;
 }
 

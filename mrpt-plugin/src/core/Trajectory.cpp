@@ -17,13 +17,19 @@ void Trajectory::append(double timestamp_s, const mrpt::math::TPose3D& pose)
 std::optional<mrpt::math::TPose3D> Trajectory::interpolate(
 	double t_s, double max_gap_s) const
 {
-	if (m_poses.empty() || t_s < m_poses.front().timestamp_s ||
-		t_s > m_poses.back().timestamp_s)
+	// Times within a microsecond of a sample are that sample: the project
+	// writes times with six decimals (frames.csv, loops.csv), and a rounded
+	// time must still find a trajectory sampled once a frame.
+	constexpr double kSameTime_s = 1e-6;
+	if (m_poses.empty() || t_s < m_poses.front().timestamp_s - kSameTime_s ||
+		t_s > m_poses.back().timestamp_s + kSameTime_s)
 		return std::nullopt;
 	const auto hi = std::lower_bound(
 		m_poses.begin(), m_poses.end(), t_s,
 		[](const StampedPose& p, double t) { return p.timestamp_s < t; });
-	if (hi->timestamp_s == t_s) return hi->pose;
+	if (hi != m_poses.end() && hi->timestamp_s - t_s <= kSameTime_s) return hi->pose;
+	if (hi != m_poses.begin() && t_s - (hi - 1)->timestamp_s <= kSameTime_s) return (hi - 1)->pose;
+	if (hi == m_poses.end() || hi == m_poses.begin()) return std::nullopt;
 	const auto lo = hi - 1;
 	const double gap = hi->timestamp_s - lo->timestamp_s;
 	if (gap > max_gap_s) return std::nullopt;

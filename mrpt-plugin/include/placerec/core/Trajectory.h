@@ -26,7 +26,8 @@ class Trajectory
 	size_t size() const { return m_poses.size(); }
 	bool empty() const { return m_poses.empty(); }
 
-	/** The pose at `t_s`, interpolated (linear position, spherical rotation)
+	/** The pose at `t_s` (a sample's own pose within a microsecond of its time),
+	 * else interpolated (linear position, spherical rotation)
 	 * between the two samples around it; nullopt outside the trajectory's
 	 * span, or when the nearest samples are more than `max_gap_s` apart. */
 	std::optional<mrpt::math::TPose3D> interpolate(

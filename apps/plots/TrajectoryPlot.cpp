@@ -16,7 +16,8 @@ namespace placerec
 {
 namespace
 {
-const cv::Scalar kBlue(200, 90, 30), kRed(30, 30, 220), kGreen(40, 160, 40), kGrey(90, 90, 90);
+cv::Scalar bgr(unsigned rgb) { return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff); }
+const cv::Scalar kGrey = bgr(plot_colour::kGrey);
 
 /** 1, 2 or 5 times a power of ten, near a fifth of `span`. */
 double niceLength(double span)
@@ -54,21 +55,18 @@ void writeTrajectoryPlot(const std::string& path, const TrajectoryPlotData& d, i
 			return px(*d.positions[frame]);
 		};
 		std::vector<char> marked(d.positions.size(), 0);
-		for (const auto& l : d.accepted)
-			if (l.first < marked.size()) marked[l.first] = 1;
-		for (const auto& l : d.rejected)
-			if (l.first < marked.size() && !marked[l.first]) marked[l.first] = 2;
+		for (const auto& layer : d.layers)
+			for (const auto& l : layer.loops)
+				if (l.first < marked.size()) marked[l.first] = 1;
 		for (size_t i = 0; i < d.positions.size(); i++)
-			if (const auto p = at(i); p && !marked[i]) cv::circle(img, *p, 2, kBlue, cv::FILLED, cv::LINE_AA);
-		// Rejected first, so accepted loops stay on top.
-		for (const auto* set : {&d.rejected, &d.accepted})
-			for (const auto& [q, m] : *set)
+			if (const auto p = at(i); p && !marked[i]) cv::circle(img, *p, 2, bgr(d.base_colour), cv::FILLED, cv::LINE_AA);
+		for (const auto& layer : d.layers)
+			for (const auto& [q, m] : layer.loops)
 			{
 				const auto pq = at(q), pm = at(m);
 				if (!pq) continue;
-				const auto& colour = set == &d.accepted ? kRed : kGreen;
-				if (pm) cv::line(img, *pq, *pm, colour, 1, cv::LINE_AA);
-				cv::circle(img, *pq, 4, colour, cv::FILLED, cv::LINE_AA);
+				if (pm && m != q) cv::line(img, *pq, *pm, bgr(layer.colour), 1, cv::LINE_AA);
+				cv::circle(img, *pq, 4, bgr(layer.colour), cv::FILLED, cv::LINE_AA);
 			}
 		const double bar = niceLength(span);
 		const cv::Point b0(margin, size - 25), b1(margin + int(bar * scale), size - 25);
@@ -77,14 +75,33 @@ void writeTrajectoryPlot(const std::string& path, const TrajectoryPlotData& d, i
 					cv::LINE_AA);
 	}
 	cv::putText(img, d.title, cv::Point(15, 28), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-	int y = size - 75;
-	for (const auto& [label, colour] : {std::pair{"no detection", kBlue}, std::pair{"accepted loop", kRed},
-										std::pair{"rejected by verification", kGreen}})
+	std::vector<std::pair<std::string, unsigned>> legend{{d.base_label, d.base_colour}};
+	for (const auto& layer : d.layers) legend.emplace_back(layer.label, layer.colour);
+	int y = size - 15 - 20 * int(legend.size());
+	for (const auto& [label, colour] : legend)
 	{
-		cv::circle(img, cv::Point(size - 230, y - 4), 4, colour, cv::FILLED, cv::LINE_AA);
+		cv::circle(img, cv::Point(size - 230, y - 4), 4, bgr(colour), cv::FILLED, cv::LINE_AA);
 		cv::putText(img, label, cv::Point(size - 220, y), cv::FONT_HERSHEY_SIMPLEX, 0.45, kGrey, 1, cv::LINE_AA);
 		y += 20;
 	}
+	writePng(path, img);
+}
+
+TrajectoryPlotData detectionPlot(
+	std::vector<std::optional<Eigen::Vector2d>> positions, std::vector<std::pair<size_t, size_t>> accepted,
+	std::vector<std::pair<size_t, size_t>> rejected, std::string title)
+{
+	TrajectoryPlotData d;
+	d.positions = std::move(positions);
+	// Rejected first, so accepted loops stay on top.
+	d.layers.push_back({"rejected by verification", plot_colour::kGreen, std::move(rejected)});
+	d.layers.push_back({"accepted loop", plot_colour::kRed, std::move(accepted)});
+	d.title = std::move(title);
+	return d;
+}
+
+void writePng(const std::string& path, const cv::Mat& img)
+{
 	std::vector<uchar> png;
 	if (!cv::imencode(".png", img, png)) throw std::runtime_error(path + ": PNG encoding failed");
 	AtomicOutputFile file(path);
