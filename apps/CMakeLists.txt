@@ -25,3 +25,6 @@ placerec_add_app(train TrainApp)
 placerec_add_app(match MatchApp)
 placerec_add_app(graphslam GraphSlamApp)
 target_link_libraries(placerec_graphslam_app PUBLIC placerec_slam)
+placerec_add_app(trial TrialApp)
+target_link_libraries(placerec_trial_app PUBLIC placerec_detect_app placerec_eval_app placerec_rawlog_tool
+  PRIVATE placerec_plots)

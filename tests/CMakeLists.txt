@@ -53,12 +53,13 @@ add_executable(placerec_unittests
   e2e/RawlogTools_e2e.cpp
   e2e/Simulate_e2e.cpp
   e2e/TrainApp_e2e.cpp
+  e2e/TrialApp_e2e.cpp
   TestData.cpp
 )
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_eval_app placerec_train_app placerec_match_app mrpt::vision
+  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_eval_app placerec_trial_app placerec_train_app placerec_match_app mrpt::vision
   opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
 add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-eval placerec-train placerec-match placerec-graphslam placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
