@@ -69,6 +69,80 @@ double distanceBetween(const mrpt::math::TPose3D& a, const mrpt::math::TPose3D& 
 }
 }  // namespace
 
+namespace
+{
+/** A stereo scene: `n` points 4 to 45 m ahead of a forward camera (x
+ * forward in the vehicle frame), each seen by both frames and triangulated
+ * with its depth error (fx 772 px, 24 cm baseline, 0.5 px keypoints: 0.4 m
+ * at 15 m, 3.6 m at 45 m), with the covariance that error has. */
+void makeStereoPair(const mrpt::math::TPose3D& T_match_query, size_t n, LocatedFeatures& query, LocatedFeatures& match,
+					unsigned seed = 5)
+{
+	std::mt19937 rng(seed);
+	std::uniform_real_distribution<double> depth(4, 45), side(-0.4, 0.4), desc(0, 1);
+	std::normal_distribution<double> unit(0, 1);
+	const double f = 772, b = 0.24, sigma_px = 0.5;
+	const Eigen::Isometry3d T = isometry(T_match_query);
+	auto observe = [&](const Eigen::Vector3d& p, LocatedFeatures& out) {
+		// Error along the ray (disparity) and across it (pixels).
+		const double Z = p.x(), sz = Z * Z * std::sqrt(2.0) * sigma_px / (f * b), sx = Z * sigma_px / f;
+		const Eigen::Vector3d ray = p.normalized();
+		Eigen::Vector3d a = ray.cross(Eigen::Vector3d::UnitZ()).normalized(), c = ray.cross(a);
+		out.positions.push_back((p + ray * sz * unit(rng) + (a * unit(rng) + c * unit(rng)) * sx).cast<float>());
+		const Eigen::Matrix3d S = sz * sz * ray * ray.transpose() + sx * sx * (a * a.transpose() + c * c.transpose());
+		out.covariances.push_back(S.cast<float>());
+	};
+	query.descriptors.resize(Eigen::Index(n), 32);
+	match.descriptors.resize(Eigen::Index(n), 32);
+	for (size_t i = 0; i < n; i++)
+	{
+		const double Z = depth(rng);
+		const Eigen::Vector3d pq(Z, side(rng) * Z, side(rng) * Z / 4);
+		for (int k = 0; k < 32; k++) query.descriptors(Eigen::Index(i), k) = float(desc(rng));
+		match.descriptors.row(Eigen::Index(i)) = query.descriptors.row(Eigen::Index(i));
+		observe(pq, query);
+		observe(T * pq, match);
+	}
+}
+}  // namespace
+
+// Far stereo points are off by metres along their rays: a plain distance
+// test finds few inliers, the points' covariances find them and keep the
+// transform right.
+TEST(GeometricVerifier, StereoCovariancesAdmitFarPointsAlongTheirRays)
+{
+	const mrpt::math::TPose3D truth{1.2, -0.3, 0.02, 0.04, 0.0, 0.0};
+	LocatedFeatures q, m;
+	makeStereoPair(truth, 80, q, m);
+	const VerificationOptions o;
+	const VerificationResult with = GeometricVerifier(o).verify(q, m);
+	LocatedFeatures qp = q, mp = m;
+	qp.covariances.clear();
+	mp.covariances.clear();
+	const VerificationResult without = GeometricVerifier(o).verify(qp, mp);
+	std::printf("stereo scene: %zu inliers with covariances, %zu without; error %.3f m %.3f deg\n", with.inliers,
+				without.inliers, distanceBetween(with.T_match_query, truth), angleBetween(with.T_match_query, truth));
+	EXPECT_TRUE(with.accepted) << with.reason;
+	EXPECT_GT(with.inliers, 60u);
+	EXPECT_EQ(with.inlier_pairs.size(), with.inliers);
+	EXPECT_LT(without.inliers, with.inliers / 2);
+	EXPECT_LT(distanceBetween(with.T_match_query, truth), 0.25);
+	EXPECT_LT(angleBetween(with.T_match_query, truth), 0.5);
+}
+
+// ... but not across them: the same scene moved 2 m sideways in the match
+// is not a place the covariances excuse.
+TEST(GeometricVerifier, StereoCovariancesDoNotExcuseAWrongPlace)
+{
+	const mrpt::math::TPose3D truth{1.2, -0.3, 0.02, 0.04, 0.0, 0.0};
+	LocatedFeatures q, m;
+	makeStereoPair(truth, 80, q, m);
+	// Half of the match's points shifted 2 m sideways: two rigid scenes.
+	for (size_t i = 0; i < m.size(); i += 2) m.positions[i].y() += 2.0f;
+	const VerificationResult r = GeometricVerifier(VerificationOptions{}).verify(q, m);
+	EXPECT_LE(r.inliers, 50u) << "no transform explains both halves";
+}
+
 TEST(GeometricVerifier, ClosedFormFitRecoversAKnownMotion)
 {
 	const mrpt::math::TPose3D truth{3.0, -1.5, 0.4, 0.7, -0.05, 0.03};

@@ -69,11 +69,19 @@ class VideoFeatures : public StreamFeatures
 		const SiftFeatures right = right_future.get();
 		const auto points = matchStereo(*f.stereo, left, right, m_options);
 		StreamFrameFeatures out;
-		out.located.descriptors.resize(Eigen::Index(points.size()), left.descriptors.cols());
+		// Verification uses the points whose depth is known well enough
+		// (SiftOptions::max_depth_sigma_m); the words use every feature.
+		std::vector<size_t> usable;
+		const double max_variance = m_options.max_depth_sigma_m * m_options.max_depth_sigma_m;
 		for (size_t k = 0; k < points.size(); k++)
+			if (points[k].covariance_vehicle.trace() <= max_variance) usable.push_back(k);
+		out.located.descriptors.resize(Eigen::Index(usable.size()), left.descriptors.cols());
+		for (size_t r = 0; r < usable.size(); r++)
 		{
-			out.located.descriptors.row(Eigen::Index(k)) = left.descriptors.row(Eigen::Index(points[k].left_index));
-			out.located.positions.push_back(points[k].point_vehicle);
+			const StereoPoint& p = points[usable[r]];
+			out.located.descriptors.row(Eigen::Index(r)) = left.descriptors.row(Eigen::Index(p.left_index));
+			out.located.positions.push_back(p.point_vehicle);
+			out.located.covariances.push_back(p.covariance_vehicle);
 		}
 		out.descriptors = std::move(left.descriptors);
 		return out;

@@ -198,6 +198,7 @@ RunFolder readRunFolder(const std::string& dir)
 		ss << in.rdbuf();
 		run.rawlog = reportString(ss.str(), "rawlog");
 		run.ground_truth = reportString(ss.str(), "ground_truth");
+		run.config = reportString(ss.str(), "config");
 	}
 	return run;
 }

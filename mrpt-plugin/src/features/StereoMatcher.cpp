@@ -21,6 +21,7 @@ std::vector<StereoPoint> matchStereo(
 			  [&](size_t a, size_t b) { return right.keypoints[a].pt.y < right.keypoints[b].pt.y; });
 
 	const mrpt::poses::CPose3D cam(pair.left_camera_pose_on_vehicle);
+	const Eigen::Matrix3d R = cam.getRotationMatrix().asEigen();
 	const float tol = float(options.row_tolerance_px);
 	for (size_t i = 0; i < left.size(); i++)
 	{
@@ -54,6 +55,13 @@ std::vector<StereoPoint> matchStereo(
 		double vx, vy, vz;
 		cam.composePoint(s.point_camera.x(), s.point_camera.y(), s.point_camera.z(), vx, vy, vz);
 		s.point_vehicle = Eigen::Vector3f(float(vx), float(vy), float(vz));
+		// d(X, Y, Z) / d(u, v, disparity): X = (u - cx) Z / fx, Y = (v - cy) Z / fy, Z = fx b / d.
+		const double X = s.point_camera.x(), Y = s.point_camera.y(), d = s.disparity_px;
+		Eigen::Matrix3d J;
+		J << Z / pair.fx, 0, -X / d, 0, Z / pair.fy, -Y / d, 0, 0, -Z / d;
+		const double su2 = options.keypoint_sigma_px * options.keypoint_sigma_px;
+		const Eigen::Matrix3d pixels = Eigen::Vector3d(su2, su2, 2 * su2).asDiagonal();
+		s.covariance_vehicle = (R * J * pixels * J.transpose() * R.transpose()).cast<float>();
 		out.push_back(s);
 	}
 	return out;

@@ -267,8 +267,9 @@ DriveRun driveOnce(const World& world, const Route& route, const LidarSimulator*
 		if (progress)
 		{
 			char detail[64];
-			std::snprintf(detail, sizeof detail, "%02d:%02d frame %zu/%zu", int(hour), int(std::fmod(hour, 1.0) * 60),
-						  next_frame, frames);
+			const int minutes = int(std::lround(hour * 60));	// 11.9833 is 11:59, not 11:58
+			std::snprintf(detail, sizeof detail, "%02d:%02d frame %zu/%zu", minutes / 60, minutes % 60, next_frame,
+						  frames);
 			progress((run_index + double(next_frame) / frames) / runs, detail);
 		}
 	}

@@ -53,17 +53,25 @@ std::vector<std::pair<size_t, size_t>> matchDescriptors(
 
 Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& q, const std::vector<Eigen::Vector3d>& m)
 {
+	return fitRigidTransform(q, m, std::vector<double>(q.size(), 1.0));
+}
+
+Eigen::Isometry3d fitRigidTransform(
+	const std::vector<Eigen::Vector3d>& q, const std::vector<Eigen::Vector3d>& m, const std::vector<double>& w)
+{
 	const size_t n = q.size();
 	Eigen::Vector3d cq = Eigen::Vector3d::Zero(), cm = Eigen::Vector3d::Zero();
+	double total = 0;
 	for (size_t i = 0; i < n; i++)
 	{
-		cq += q[i];
-		cm += m[i];
+		cq += w[i] * q[i];
+		cm += w[i] * m[i];
+		total += w[i];
 	}
-	cq /= double(n);
-	cm /= double(n);
+	cq /= total;
+	cm /= total;
 	Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-	for (size_t i = 0; i < n; i++) H += (q[i] - cq) * (m[i] - cm).transpose();
+	for (size_t i = 0; i < n; i++) H += w[i] * (q[i] - cq) * (m[i] - cm).transpose();
 	const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
 	Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
 	// A reflection is the best orthogonal fit of degenerate or mirrored
@@ -138,13 +146,45 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 		q.push_back(query.positions[i].cast<double>());
 		m.push_back(match.positions[j].cast<double>());
 	}
-	const double thr2 = m_opts.inlier_threshold_m * m_opts.inlier_threshold_m;
+	const double thr = m_opts.inlier_threshold_m, thr2 = thr * thr;
+	// Stereo points carry covariances: a match is an inlier when its residual
+	// is within the 99% ellipsoid of the two points' errors (chi-square, 3
+	// degrees of freedom) widened by the plain threshold's sphere, so a far
+	// point may be off along its ray but not across it. Points without
+	// covariances keep the plain distance test.
+	const bool uncertain = query.covariances.size() == query.size() && match.covariances.size() == match.size();
+	constexpr double kChi2 = 11.345;
+	const double floor_variance = thr2 / kChi2;
+	std::vector<Eigen::Matrix3d> cq, cm;
+	std::vector<double> spread2, weight;	// per match: summed variance; least-squares weight
+	for (const auto& [i, j] : pairs)
+	{
+		cq.push_back(uncertain ? Eigen::Matrix3d(query.covariances[i].cast<double>()) : Eigen::Matrix3d::Zero());
+		cm.push_back(uncertain ? Eigen::Matrix3d(match.covariances[j].cast<double>()) : Eigen::Matrix3d::Zero());
+		spread2.push_back(cq.back().trace() + cm.back().trace());
+		weight.push_back(1.0 / (spread2.back() + 3 * floor_variance));
+	}
+	auto isInlier = [&](const Eigen::Isometry3d& T, size_t k)
+	{
+		const Eigen::Vector3d d = T * q[k] - m[k];
+		if (!uncertain) return d.squaredNorm() < thr2;
+		const Eigen::Matrix3d S =
+			T.linear() * cq[k] * T.linear().transpose() + cm[k] + floor_variance * Eigen::Matrix3d::Identity();
+		return d.dot(S.inverse() * d) < kChi2;
+	};
 	auto inliersOf = [&](const Eigen::Isometry3d& T)
 	{
 		std::vector<size_t> in;
 		for (size_t k = 0; k < q.size(); k++)
-			if ((T * q[k] - m[k]).squaredNorm() < thr2) in.push_back(k);
+			if (isInlier(T, k)) in.push_back(k);
 		return in;
+	};
+	// Rigid motions keep distances: a cheap rejection of mismatches, as
+	// loose as the two pairs' errors.
+	auto keepsDistance = [&](size_t a, size_t b)
+	{
+		const double tolerance = 2 * thr + 3 * std::sqrt(spread2[a] + spread2[b]);
+		return std::abs((q[b] - q[a]).norm() - (m[b] - m[a]).norm()) <= tolerance;
 	};
 
 	// RANSAC: three distinct matches, spread out (a thin triangle fixes no
@@ -158,10 +198,7 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 		if (a == b || b == c || a == c) continue;
 		const double area = (q[b] - q[a]).cross(q[c] - q[a]).norm();
 		if (area < 0.5) continue;
-		// Rigid motions keep distances: a cheap rejection of mismatches.
-		if (std::abs((q[b] - q[a]).norm() - (m[b] - m[a]).norm()) > 2 * m_opts.inlier_threshold_m ||
-			std::abs((q[c] - q[a]).norm() - (m[c] - m[a]).norm()) > 2 * m_opts.inlier_threshold_m)
-			continue;
+		if (!keepsDistance(a, b) || !keepsDistance(a, c)) continue;
 		const auto T = fitRigidTransform({q[a], q[b], q[c]}, {m[a], m[b], m[c]});
 		auto in = inliersOf(T);
 		if (in.size() >= 3) supported.emplace_back(std::move(in), T);
@@ -199,12 +236,16 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	for (int round = 0; round < 5; round++)
 	{
 		std::vector<Eigen::Vector3d> qi, mi;
+		std::vector<double> wi;
 		for (size_t k : best)
 		{
 			qi.push_back(q[k]);
 			mi.push_back(m[k]);
+			wi.push_back(weight[k]);
 		}
-		T = fitRigidTransform(qi, mi);
+		// Weighted by each match's certainty: a far stereo point's depth must
+		// not pull the fit as far as it is off.
+		T = uncertain ? fitRigidTransform(qi, mi, wi) : fitRigidTransform(qi, mi);
 		auto in = inliersOf(T);
 		if (in.size() <= best.size())
 		{
@@ -214,18 +255,24 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 		best = std::move(in);
 	}
 	res.inliers = best.size();
+	for (size_t k : best) res.inlier_pairs.push_back(pairs[k]);
 	res.T_match_query = toTPose(T);
-	double sum2 = 0;
+	// The residual: RMS over the inliers, weighted as the fit was (a far
+	// stereo point's metres along its ray are expected, not a misfit).
+	double sum2 = 0, total_weight = 0;
 	std::vector<Eigen::Vector3d> moved;
 	for (size_t k : best)
 	{
+		const double w = uncertain ? weight[k] : 1.0;
 		moved.push_back(T * q[k]);
-		sum2 += (moved.back() - m[k]).squaredNorm();
+		sum2 += w * (moved.back() - m[k]).squaredNorm();
+		total_weight += w;
 	}
-	res.residual_m = std::sqrt(sum2 / double(best.size()));
+	const double mean2 = sum2 / total_weight;
+	res.residual_m = std::sqrt(mean2);
 	// Per-axis variance of the residuals, floored at 1 cm so that a perfect
 	// fit does not claim infinite certainty.
-	res.information = informationOf(moved, std::max(sum2 / (3.0 * double(best.size())), 1e-4));
+	res.information = informationOf(moved, std::max(mean2 / 3.0, 1e-4));
 
 	const auto& p = res.T_match_query;
 	const double translation = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);

@@ -51,7 +51,7 @@ struct RunFolder
 	std::vector<RunLoop> loops;
 	std::vector<RunCandidate> candidates;
 	/** From report.json, empty when the report does not name them. */
-	std::string rawlog, ground_truth;
+	std::string rawlog, ground_truth, config;
 
 	/** The streams that have rows in loops.csv or candidates.csv, "fused"
 	 * excluded, in order of first appearance. */

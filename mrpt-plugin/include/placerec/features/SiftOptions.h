@@ -31,6 +31,15 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 	double max_disparity_px = 200.0;
 	/** Lowe's ratio test: best / second-best descriptor distance below this. */
 	double stereo_ratio = 0.8;
+	/** A keypoint's position error (pixels, one sigma, each axis): what a
+	 * triangulated point's covariance is propagated from. */
+	double keypoint_sigma_px = 0.5;
+	/** Stereo points whose depth is less certain than this (one sigma,
+	 * metres) are not used to verify: near the horizon a point constrains a
+	 * direction only, and enough of them let a wrong transform collect
+	 * inliers (10 m: about 51 m away at 640x480 with a 24 cm baseline, 72 m
+	 * at KITTI's 1241x376 and 54 cm). */
+	double max_depth_sigma_m = 10.0;
 
 	template <class V>
 	void visitFields(V& v)
@@ -44,6 +53,8 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 		v.real("min_disparity_px", min_disparity_px, 0.0, 10000.0, "pixels");
 		v.real("max_disparity_px", max_disparity_px, 0.0, 10000.0, "pixels");
 		v.real("stereo_ratio", stereo_ratio, 0.0, 1.0, "best / second best");
+		v.real("keypoint_sigma_px", keypoint_sigma_px, 0.0, 100.0, "pixels, one sigma");
+		v.real("max_depth_sigma_m", max_depth_sigma_m, 0.0, 1e6, "metres, one sigma");
 	}
 };
 

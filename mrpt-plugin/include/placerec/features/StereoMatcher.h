@@ -16,6 +16,10 @@ struct StereoPoint
 	float disparity_px;
 	Eigen::Vector3f point_camera;	///< left camera frame (z forward), metres
 	Eigen::Vector3f point_vehicle;	///< vehicle frame
+	/** Of point_vehicle, to first order: keypoint rows and columns good to
+	 * SiftOptions::keypoint_sigma_px in each image (the disparity to
+	 * sqrt(2) times that) through the triangulation's Jacobian. */
+	Eigen::Matrix3f covariance_vehicle;
 };
 
 /** Left SIFT features matched to the right image of a rectified pair along

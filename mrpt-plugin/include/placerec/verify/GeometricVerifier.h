@@ -23,6 +23,8 @@ struct VerificationResult
 	/** The query's vehicle frame in the match's vehicle frame. */
 	mrpt::math::TPose3D T_match_query;
 	size_t matches = 0, inliers = 0;
+	/** The inlier matches: (query, match) indices into the located features. */
+	std::vector<std::pair<size_t, size_t>> inlier_pairs;
 	/** RANSAC's support of the best hypothesis, and of the best rival: the
 	 * most supported hypothesis farther than rival_distance_m or
 	 * rival_angle_deg from it whose inliers are mostly (two thirds) other
@@ -44,6 +46,10 @@ std::vector<std::pair<size_t, size_t>> matchDescriptors(
 /** The rigid transform T minimising sum |T q_i - m_i|^2 (Horn / Umeyama,
  * closed form, no scale). Needs three or more non-collinear pairs. */
 Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& query, const std::vector<Eigen::Vector3d>& match);
+/** The same, each pair weighted (weighted centroids and cross-covariance). */
+Eigen::Isometry3d fitRigidTransform(
+	const std::vector<Eigen::Vector3d>& query, const std::vector<Eigen::Vector3d>& match,
+	const std::vector<double>& weights);
 
 /** Conversions between MRPT's poses and Eigen's rigid transforms. */
 Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& pose);
