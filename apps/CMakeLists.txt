@@ -28,3 +28,17 @@ target_link_libraries(placerec_graphslam_app PUBLIC placerec_slam)
 placerec_add_app(trial TrialApp)
 target_link_libraries(placerec_trial_app PUBLIC placerec_detect_app placerec_eval_app placerec_rawlog_tool
   PRIVATE placerec_plots)
+
+# placerec-viewer: what it draws (no wxWidgets: tested and benchmarked
+# headless), then the window.
+add_library(placerec_viewer_model STATIC viewer/ViewerModel.cpp viewer/LoopInspector.cpp)
+target_include_directories(placerec_viewer_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+target_link_libraries(placerec_viewer_model PUBLIC placerec placerec_plots PRIVATE opencv_imgproc)
+target_compile_options(placerec_viewer_model PRIVATE -Wall -Wextra)
+find_package(wxWidgets REQUIRED COMPONENTS core base)
+add_executable(placerec-viewer viewer/ViewerApp.cpp)
+target_include_directories(placerec-viewer PRIVATE ${wxWidgets_INCLUDE_DIRS})
+target_compile_definitions(placerec-viewer PRIVATE ${wxWidgets_DEFINITIONS})
+target_compile_options(placerec-viewer PRIVATE ${wxWidgets_CXX_FLAGS} -Wall -Wextra)
+target_link_libraries(placerec-viewer PRIVATE placerec_viewer_model ${wxWidgets_LIBRARIES} opencv_imgproc)
+install(TARGETS placerec-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

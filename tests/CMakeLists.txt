@@ -45,6 +45,7 @@ add_executable(placerec_unittests
   unit/TumFile_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
   unit/Vocabulary_unittest.cpp
+  unit/ViewerModel_unittest.cpp
   unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
   e2e/EvalApp_e2e.cpp
@@ -54,14 +55,15 @@ add_executable(placerec_unittests
   e2e/Simulate_e2e.cpp
   e2e/TrainApp_e2e.cpp
   e2e/TrialApp_e2e.cpp
+  e2e/Viewer_e2e.cpp
   TestData.cpp
 )
 target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
-  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_eval_app placerec_trial_app placerec_train_app placerec_match_app mrpt::vision
+  placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_eval_app placerec_trial_app placerec_viewer_model placerec_train_app placerec_match_app mrpt::vision
   opencv_imgcodecs opencv_imgproc opencv_features2d GTest::gtest GTest::gtest_main)
-add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-eval placerec-train placerec-match placerec-graphslam placerec_share placerec_mrpt_plugin)
+add_dependencies(placerec_unittests placerec-rawlog placerec-detect placerec-eval placerec-viewer placerec-train placerec-match placerec-graphslam placerec_share placerec_mrpt_plugin)
 gtest_discover_tests(placerec_unittests DISCOVERY_TIMEOUT 120)
 
 # The plugin test links MRPT only, not the project's library: the classes it
@@ -101,6 +103,10 @@ if(PLACEREC_BUILD_BENCHMARKS)
   target_compile_definitions(placerec_bench_detect PRIVATE ${PLACEREC_TEST_DEFINITIONS})
   target_link_libraries(placerec_bench_detect PRIVATE placerec placerec_detect_app benchmark::benchmark)
   add_dependencies(placerec_bench_detect placerec-rawlog placerec_share)
+  add_executable(placerec_bench_viewer bench/ViewerBench.cpp TestData.cpp)
+  target_include_directories(placerec_bench_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(placerec_bench_viewer PRIVATE ${PLACEREC_TEST_DEFINITIONS})
+  target_link_libraries(placerec_bench_viewer PRIVATE placerec_viewer_model benchmark::benchmark opencv_core)
   add_executable(placerec_bench_fabmap bench/FabMapBench.cpp)
   target_include_directories(placerec_bench_fabmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(placerec_bench_fabmap PRIVATE placerec benchmark::benchmark)
