@@ -31,14 +31,17 @@ target_link_libraries(placerec_trial_app PUBLIC placerec_detect_app placerec_eva
 
 # placerec-viewer: what it draws (no wxWidgets: tested and benchmarked
 # headless), then the window.
-add_library(placerec_viewer_model STATIC viewer/ViewerModel.cpp viewer/LoopInspector.cpp)
+add_library(placerec_viewer_model STATIC viewer/ViewerModel.cpp viewer/LoopInspector.cpp viewer/Scene3D.cpp)
 target_include_directories(placerec_viewer_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
-target_link_libraries(placerec_viewer_model PUBLIC placerec placerec_plots PRIVATE opencv_imgproc)
+target_link_libraries(placerec_viewer_model PUBLIC placerec placerec_plots mrpt::opengl PRIVATE opencv_imgproc)
 target_compile_options(placerec_viewer_model PRIVATE -Wall -Wextra)
-find_package(wxWidgets REQUIRED COMPONENTS core base)
+find_package(wxWidgets REQUIRED COMPONENTS gl core base)
+find_package(mrpt-gui REQUIRED)
+find_package(OpenGL REQUIRED)
 add_executable(placerec-viewer viewer/ViewerApp.cpp)
 target_include_directories(placerec-viewer PRIVATE ${wxWidgets_INCLUDE_DIRS})
 target_compile_definitions(placerec-viewer PRIVATE ${wxWidgets_DEFINITIONS})
 target_compile_options(placerec-viewer PRIVATE ${wxWidgets_CXX_FLAGS} -Wall -Wextra)
-target_link_libraries(placerec-viewer PRIVATE placerec_viewer_model ${wxWidgets_LIBRARIES} opencv_imgproc)
+target_link_libraries(placerec-viewer PRIVATE placerec_viewer_model mrpt::gui ${wxWidgets_LIBRARIES} OpenGL::GL
+  opencv_imgproc)
 install(TARGETS placerec-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

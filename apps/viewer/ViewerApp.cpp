@@ -5,9 +5,12 @@
 #include <placerec/app/CommandLine.h>
 #include <placerec/io/InputError.h>
 
-#include <wx/wx.h>
+#include <mrpt/gui/CWxGLCanvasBase.h>
+#include <wx/notebook.h>
 #include <wx/slider.h>
+#include <wx/wx.h>
 
+#include <GL/gl.h>
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
@@ -15,6 +18,7 @@
 #include <memory>
 
 #include "LoopInspector.h"
+#include "Scene3D.h"
 #include "TrajectoryPlot.h"
 #include "ViewerModel.h"
 
@@ -24,13 +28,14 @@ namespace
 {
 const char* kUsage =
 	"usage: placerec-viewer DIR [--rawlog DRIVE.rawlog] [--filter video|lidar|fused] [--loop K]\n"
-	"                       [--frame F] [--screenshot FILE.png]\n"
+	"                       [--frame F] [--view top|3d] [--screenshot FILE.png]\n"
 	"Shows a placerec-detect output folder: the drive from above (frames blue, accepted\n"
 	"loops red, loops rejected by verification green), and the evidence of the selected\n"
 	"loop (both left images with the inlier matches, the clouds from above, the numbers).\n"
 	"Mouse: wheel zooms, drag pans, click selects a loop. Keys: n / p next / previous\n"
 	"loop, f fit, o / t / g toggle the odometry / optimised / ground-truth tracks.\n"
 	"--loop K opens at the K-th loop of the filter, --frame F at a frame of the timeline;\n"
+	"--view 3d opens the 3-D page (MRPT's OpenGL canvas: drag orbits, wheel zooms);\n"
 	"--screenshot writes the two views\n"
 	"as the window shows them and exits.\n";
 
@@ -47,6 +52,7 @@ struct Options
 {
 	std::string run_dir, rawlog, filter = "fused", screenshot;
 	long loop = -1, frame = -1;
+	std::string view = "top";
 };
 
 /** A panel that shows one picture, redrawn by its owner on resize. */
@@ -74,6 +80,29 @@ class PicturePanel : public wxPanel
    private:
 	cv::Mat m_picture;
 	wxBitmap m_bitmap;
+};
+
+/** MRPT's OpenGL canvas, keeping the pixels of its last frame. */
+class Canvas3D : public mrpt::gui::CWxGLCanvasBase
+{
+   public:
+	using CWxGLCanvasBase::CWxGLCanvasBase;
+	const cv::Mat& lastFrame() const { return m_last; }
+
+   protected:
+	void OnPostRender() override
+	{
+		GLint vp[4];
+		glGetIntegerv(GL_VIEWPORT, vp);
+		if (vp[2] <= 0 || vp[3] <= 0) return;
+		cv::Mat rgb(vp[3], vp[2], CV_8UC3);
+		glPixelStorei(GL_PACK_ALIGNMENT, 1);
+		glReadPixels(vp[0], vp[1], vp[2], vp[3], GL_BGR, GL_UNSIGNED_BYTE, rgb.data);
+		cv::flip(rgb, m_last, 0);  // OpenGL's rows run bottom up
+	}
+
+   private:
+	cv::Mat m_last;
 };
 
 class ViewerFrame : public wxFrame
@@ -110,9 +139,14 @@ class ViewerFrame : public wxFrame
 		bar->Add(m_status, 1, wxALIGN_CENTER_VERTICAL | wxALL, 4);
 		root->Add(bar, 0, wxEXPAND);
 		auto* views = new wxBoxSizer(wxHORIZONTAL);
-		m_top = new PicturePanel(this, wxSize(700, 700));
+		auto* pages = m_pages = new wxNotebook(this, wxID_ANY, wxDefaultPosition, wxSize(708, 740));
+		m_top = new PicturePanel(pages, wxSize(700, 700));
+		pages->AddPage(m_top, "from above");
+		// MRPT's OpenGL canvas: drag orbits, right-drag or wheel zooms.
+		m_canvas = new Canvas3D(pages, wxID_ANY, wxDefaultPosition, wxSize(700, 700));
+		pages->AddPage(m_canvas, "3D");
 		m_inspector = new PicturePanel(this, wxSize(780, 700));
-		views->Add(m_top, 0, wxALL, 2);
+		views->Add(pages, 0, wxALL, 2);
 		views->Add(m_inspector, 0, wxALL, 2);
 		root->Add(views, 1, wxEXPAND);
 		m_timeline = new wxSlider(this, wxID_ANY, 0, 0, int(std::max<size_t>(1, m_model.frames()) - 1));
@@ -128,6 +162,9 @@ class ViewerFrame : public wxFrame
 		m_view.width = 700;
 		m_view.height = 700;
 		m_view.fit(m_model.positions());
+		m_canvas->setCameraPointing(float(m_view.centre.x()), float(m_view.centre.y()), 0.f);
+		m_canvas->setZoomDistance(float(1.8 * m_view.width / m_view.pixels_per_m));
+		m_canvas->setElevationDegrees(35.f);
 		std::string note;
 		for (const auto& p : m_model.problems()) note += (note.empty() ? "" : "; ") + p;
 		m_status->SetLabel(note);
@@ -182,6 +219,7 @@ class ViewerFrame : public wxFrame
 		Bind(wxEVT_MENU, [this](wxCommandEvent&) { exportPng(); }, wxID_SAVE);
 		Bind(wxEVT_MENU, [this](wxCommandEvent&) { Close(); }, wxID_EXIT);
 
+		if (o.view == "3d") m_pages->SetSelection(1);
 		const size_t loops = m_model.loops(m_draw.filter).size();
 		if (o.frame >= 0 && size_t(o.frame) < m_model.frames())
 		{
@@ -200,10 +238,12 @@ class ViewerFrame : public wxFrame
 		}
 	}
 
-	/** The two views side by side, as the window shows them. */
+	/** The two views side by side, as the window shows them (the 3-D page
+	 * when it is the one showing). */
 	cv::Mat screenshot() const
 	{
-		const cv::Mat& a = m_top->picture();
+		const bool three_d = m_pages->GetSelection() == 1 && !m_canvas->lastFrame().empty();
+		const cv::Mat& a = three_d ? m_canvas->lastFrame() : m_top->picture();
 		const cv::Mat& b = m_inspector->picture();
 		cv::Mat out(std::max(a.rows, b.rows), a.cols + b.cols, CV_8UC3, cv::Scalar(255, 255, 255));
 		a.copyTo(out(cv::Rect(0, 0, a.cols, a.rows)));
@@ -217,6 +257,8 @@ class ViewerFrame : public wxFrame
 		cv::Mat picture;
 		drawTopView(m_model, m_view, m_draw, picture);
 		m_top->show(picture);
+		m_canvas->setOpenGLSceneRef(buildScene3D(m_model, m_draw));
+		m_canvas->Refresh(false);
 	}
 
 	void select(std::optional<size_t> loop)
@@ -274,6 +316,8 @@ class ViewerFrame : public wxFrame
 	wxChoice* m_filter;
 	wxStaticText* m_status;
 	PicturePanel *m_top, *m_inspector;
+	Canvas3D* m_canvas;
+	wxNotebook* m_pages;
 	wxSlider* m_timeline;
 	wxPoint m_drag_from;
 	bool m_dragged = false;
@@ -293,8 +337,11 @@ class ViewerApp : public wxApp
 		frame->Show();
 		if (!g_options.screenshot.empty())
 		{
-			// After the window is up and drawn, write the views and leave.
-			CallAfter([frame] {
+			// After the window is up and drawn (the 3-D canvas paints on its
+			// own schedule: give it a moment), write the views and leave.
+			auto* timer = new wxTimer();
+			timer->Bind(wxEVT_TIMER, [frame, timer](wxTimerEvent&) {
+				timer->Stop();
 				try
 				{
 					writePng(g_options.screenshot, frame->screenshot());
@@ -307,6 +354,7 @@ class ViewerApp : public wxApp
 				}
 				frame->Close();
 			});
+			timer->StartOnce(g_options.view == "3d" ? 1500 : 200);
 		}
 		return true;
 	}
@@ -322,7 +370,7 @@ int main(int argc, char** argv)
 	using namespace placerec;
 	try
 	{
-		const CommandLine cl(std::vector<std::string>(argv + 1, argv + argc), {"rawlog", "filter", "loop", "frame", "screenshot"},
+		const CommandLine cl(std::vector<std::string>(argv + 1, argv + argc), {"rawlog", "filter", "loop", "frame", "view", "screenshot"},
 							 {"help"});
 		if (cl.has("help"))
 		{
@@ -335,6 +383,8 @@ int main(int argc, char** argv)
 		g_options.screenshot = cl.get("screenshot");
 		g_options.loop = long(cl.getDouble("loop", -1));
 		g_options.frame = long(cl.getDouble("frame", -1));
+		g_options.view = cl.get("view", "top");
+		if (g_options.view != "top" && g_options.view != "3d") throw UsageError("--view must be top or 3d");
 		g_model = std::make_unique<ViewerModel>(ViewerModel::load(g_options.run_dir, g_options.rawlog));
 		const auto& filters = g_model->filters();
 		g_options.filter = cl.get("filter", "fused");

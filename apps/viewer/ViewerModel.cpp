@@ -65,6 +65,7 @@ ViewerModel ViewerModel::load(const std::string& run_dir, const std::string& raw
 		for (const Trajectory* t : {&m.m_ground_truth, &m.m_optimised, &m.m_odometry})
 			if (!p) p = t->interpolate(f.timestamp_s, 1.0);
 		m.m_positions.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d(p->x, p->y)) : std::nullopt);
+		m.m_positions3d.push_back(p ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(p->x, p->y, p->z)) : std::nullopt);
 	}
 	return m;
 }

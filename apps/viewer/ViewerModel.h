@@ -46,6 +46,8 @@ class ViewerModel
 	/** Each frame's position from above: ground truth where known, else the
 	 * optimised trajectory, else odometry. */
 	const std::vector<std::optional<Eigen::Vector2d>>& positions() const { return m_positions; }
+	/** The same in 3-D (the 3-D view shows the terrain's relief). */
+	const std::vector<std::optional<Eigen::Vector3d>>& positions3d() const { return m_positions3d; }
 	/** Per frame, for one filter (a stream, or "fused": the loops handed to
 	 * SLAM, with every stream's rejections). */
 	std::vector<FrameMark> marks(const std::string& filter) const;
@@ -65,6 +67,7 @@ class ViewerModel
 	RunFolder m_run;
 	std::vector<std::string> m_filters;
 	std::vector<std::optional<Eigen::Vector2d>> m_positions;
+	std::vector<std::optional<Eigen::Vector3d>> m_positions3d;
 	Trajectory m_odometry, m_optimised, m_ground_truth;
 	std::string m_rawlog;
 	std::vector<std::string> m_problems;

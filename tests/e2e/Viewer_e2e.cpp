@@ -78,6 +78,27 @@ TEST(Viewer, ScreenshotShowsTheDotColoursAndTheLoopsTwoImages)
 	EXPECT_GT(nonWhite(shot, match_image), size_t(0.9 * match_image.area()));
 }
 
+// The 3-D page: MRPT's OpenGL canvas (Mesa's software GL under Xvfb) draws
+// the frames' coloured points over the ground grid.
+TEST(Viewer, TheThreeDViewDrawsTheFramesOnMrptsCanvas)
+{
+	const auto& r = viewerRun();
+	std::string out;
+	ASSERT_EQ(viewer(r.dir.file("run") + " --view 3d --screenshot " + r.dir.file("shot3d.png"), out), 0) << out;
+	const cv::Mat shot = cv::imread(r.dir.file("shot3d.png"));
+	ASSERT_GE(shot.cols, 700);
+	size_t reddish = 0, bluish = 0;
+	for (int y = 0; y < 700; y++)
+		for (int x = 0; x < 700; x++)
+		{
+			const cv::Vec3b p = shot.at<cv::Vec3b>(y, x);
+			reddish += p[2] > 150 && p[1] < 90 && p[0] < 90;
+			bluish += p[0] > 150 && p[1] < 140 && p[2] < 90;
+		}
+	EXPECT_GT(reddish, 20u) << "accepted loops' frames";
+	EXPECT_GT(bluish, 20u) << "frames without a loop";
+}
+
 TEST(Viewer, BadInputIsAMessageNeverACrash)
 {
 	const auto& r = viewerRun();
@@ -103,4 +124,5 @@ TEST(Viewer, BadInputIsAMessageNeverACrash)
 	EXPECT_EQ(viewer(dir.file("run"), out), 1) << out;
 	EXPECT_NE(out.find("loops.csv: line"), std::string::npos) << out;
 	EXPECT_EQ(viewer(r.dir.file("run") + " --filter radar", out), 2) << out;
+	EXPECT_EQ(viewer(r.dir.file("run") + " --view side", out), 2) << out;
 }

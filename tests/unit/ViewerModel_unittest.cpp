@@ -7,7 +7,11 @@
 
 #include <opencv2/core.hpp>
 
+#include <mrpt/opengl/CPointCloudColoured.h>
+#include <mrpt/opengl/CSetOfLines.h>
+
 #include "LoopInspector.h"
+#include "Scene3D.h"
 #include "TestData.h"
 #include "ViewerModel.h"
 
@@ -125,4 +129,29 @@ TEST(ViewerModel, BadRunsAreClearErrorsAndAMissingRawlogIsSaid)
 	cv::Mat img;
 	drawLoopInspector(e, 780, 700, img);
 	EXPECT_EQ(img.rows, 700);
+}
+
+TEST(ViewerModel, TheThreeDSceneHoldsEveryFrameInItsColourAndTheAcceptedLoops)
+{
+	const test::TempDir dir;
+	writeRun(dir);
+	const ViewerModel m = ViewerModel::load(dir.path());
+	TopViewOptions o;
+	o.optimised = true;
+	o.selected_loop = 0;
+	const auto scene = buildScene3D(m, o);
+	const auto frames = scene->getByClass<mrpt::opengl::CPointCloudColoured>();
+	ASSERT_TRUE(frames);
+	ASSERT_EQ(frames->size(), 6u);
+	const auto red = frames->getPointColor(4), green = frames->getPointColor(5), blue = frames->getPointColor(3);
+	EXPECT_EQ(red.R, 0xdc);
+	EXPECT_EQ(green.G, 0xa0);
+	EXPECT_EQ(blue.B, 0xc8);
+	const auto selected = std::dynamic_pointer_cast<mrpt::opengl::CSetOfLines>(scene->getByName("selected loop"));
+	ASSERT_TRUE(selected);
+	EXPECT_EQ(selected->getLineCount(), 1u) << "the fused loop 4 -> 0";
+	const auto track = std::dynamic_pointer_cast<mrpt::opengl::CSetOfLines>(scene->getByName("optimised"));
+	ASSERT_TRUE(track);
+	EXPECT_EQ(track->getLineCount(), 5u);
+	EXPECT_FALSE(scene->getByName("odometry")) << "not asked for";
 }
