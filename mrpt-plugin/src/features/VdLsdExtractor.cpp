@@ -34,15 +34,15 @@ struct IndexCollector
 	float worstDist() const { return radius_sq; }
 };
 
-/** Indices of the points within `radius` of `q`, sorted by index so that
- * sums over a neighbourhood do not depend on the tree's layout (a rigidly
- * moved scan then gives bit-for-bit the same neighbourhoods). */
+/** Indices of the points within `radius` of `q`, in the tree's order:
+ * the same scan always gives the same order (the tree is deterministic),
+ * and a moved scan the same neighbours, whose sums differ by rounding only,
+ * as their coordinates do (sorting them cost 14% of the extractor). */
 void radiusSearch(const KdTree& tree, const Eigen::Vector3f& q, float radius, std::vector<uint32_t>& out)
 {
 	IndexCollector collect{radius * radius, out};
 	collect.init();
 	tree.radiusSearchCustomCallback(q.data(), collect, nanoflann::SearchParams(32, 0, false));
-	std::sort(out.begin(), out.end());
 }
 
 /** All 22 properties of neighbour n seen from point p (class comment). */
@@ -141,7 +141,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	if (pts.empty()) return f;
 
 	const CloudView view{pts};
-	KdTree tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+	KdTree tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(32));
 	tree.buildIndex();
 	const float shape_radius = float(m_options.shape_radius_m);
 	const float radius = float(m_options.support_radius_m);
