@@ -54,6 +54,7 @@ add_executable(placerec_unittests
   e2e/RawlogTools_e2e.cpp
   e2e/Simulate_e2e.cpp
   e2e/TrainApp_e2e.cpp
+  e2e/TreeQuantisation_e2e.cpp
   e2e/TrialApp_e2e.cpp
   e2e/Viewer_e2e.cpp
   TestData.cpp

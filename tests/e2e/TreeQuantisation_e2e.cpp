@@ -1,0 +1,77 @@
+/* Multi-sensor place recognition (placerec). */
+// The vocabulary tree against exact quantisation on a simulated drive: the
+// same model and frames through the loop detector both ways. Measured here
+// (README, "Vocabularies"): the tree finds most of exact quantisation's
+// loops, not all (the FAB-MAP model is learnt from exactly quantised
+// words), and no false one.
+#include <gtest/gtest.h>
+#include <placerec/app/ShareDirectory.h>
+#include <placerec/config/AppConfig.h>
+#include <placerec/io/DriveReader.h>
+#include <placerec/io/TumFile.h>
+#include <placerec/pipeline/ModelFiles.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "DetectApp.h"
+#include "TestData.h"
+
+using namespace placerec;
+using namespace placerec::test;
+
+namespace
+{
+struct LoopCount
+{
+	size_t fused_true = 0, fused_false = 0, tentative_true = 0;
+};
+
+LoopCount detectWith(const std::string& method, const std::vector<SensorFrame>& frames, const Trajectory& truth)
+{
+	LoopDetectorSettings s;
+	s.load(*openAppConfig(defaultConfigPath()));
+	s.quantisation.method = method;
+	LoopDetector detector(loadModel(defaultModelPath(), s.vdlsd, s.sift, s.quantisation), s.fabmap, s.verification, s.loops);
+	auto distance = [&](size_t a, size_t b) {
+		const auto p = truth.interpolate(frames[a].timestamp_s, 1.0), q = truth.interpolate(frames[b].timestamp_s, 1.0);
+		return std::hypot(p->x - q->x, p->y - q->y);
+	};
+	LoopCount c;
+	for (const auto& f : frames)
+	{
+		const FrameResult r = detector.process(f);
+		for (const auto& st : r.streams)
+			if (st.loop && distance(st.loop->query_frame, st.loop->match_frame) <= 10) c.tentative_true++;
+		if (r.fused) (distance(r.fused->query_frame, r.fused->match_frame) <= 10 ? c.fused_true : c.fused_false)++;
+	}
+	return c;
+}
+}  // namespace
+
+TEST(TreeQuantisation, FindsMostOfExactQuantisationsLoopsAndNoFalseOne)
+{
+	const TempDir dir;
+	std::string out;
+	ASSERT_EQ(runCommand(binPath("placerec-rawlog") +
+							 " simulate --profile urban --seed 33 --length 400 --max-frames 70 --rate 0.9 --speed 10"
+							 " --azimuth-resolution 0.5 --image-format jpg --out " +
+							 dir.file("d"),
+						 out),
+			  0)
+		<< out;
+	LoopDetectorSettings s;
+	s.load(*openAppConfig(defaultConfigPath()));
+	std::vector<SensorFrame> frames;
+	DriveReader(dir.file("d/drive.rawlog"), s.reading).read([&](SensorFrame& f) { frames.push_back(f); });
+	const Trajectory truth = readTumTrajectory(dir.file("d/ground_truth.txt"));
+	const LoopCount exact = detectWith("exact", frames, truth), tree = detectWith("tree", frames, truth);
+	std::printf("exact: %zu true loops (%zu false), %zu tentative at true places; tree: %zu (%zu), %zu\n",
+				exact.fused_true, exact.fused_false, exact.tentative_true, tree.fused_true, tree.fused_false,
+				tree.tentative_true);
+	ASSERT_GT(exact.fused_true, 3u);
+	EXPECT_EQ(tree.fused_false, 0u);
+	EXPECT_EQ(exact.fused_false, 0u);
+	EXPECT_GE(double(tree.fused_true), 0.5 * double(exact.fused_true));
+	EXPECT_GE(double(tree.tentative_true), 0.5 * double(exact.tentative_true));
+}
