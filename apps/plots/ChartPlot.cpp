@@ -13,8 +13,6 @@ namespace placerec
 {
 namespace
 {
-cv::Scalar bgr(unsigned rgb) { return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff); }
-
 /** A tick step of 1, 2 or 5 times a power of ten giving 4 to 10 ticks. */
 double tickStep(double span)
 {

@@ -16,18 +16,16 @@ namespace placerec
 {
 namespace
 {
-cv::Scalar bgr(unsigned rgb) { return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff); }
 const cv::Scalar kGrey = bgr(plot_colour::kGrey);
+}  // namespace
 
-/** 1, 2 or 5 times a power of ten, near a fifth of `span`. */
-double niceLength(double span)
+double scaleBarLength(double span)
 {
 	const double target = span / 5, p = std::pow(10.0, std::floor(std::log10(target)));
 	for (double m : {5.0, 2.0, 1.0})
 		if (m * p <= target) return m * p;
 	return p;
 }
-}  // namespace
 
 void writeTrajectoryPlot(const std::string& path, const TrajectoryPlotData& d, int size)
 {
@@ -68,7 +66,7 @@ void writeTrajectoryPlot(const std::string& path, const TrajectoryPlotData& d, i
 				if (pm && m != q) cv::line(img, *pq, *pm, bgr(layer.colour), 1, cv::LINE_AA);
 				cv::circle(img, *pq, 4, bgr(layer.colour), cv::FILLED, cv::LINE_AA);
 			}
-		const double bar = niceLength(span);
+		const double bar = scaleBarLength(span);
 		const cv::Point b0(margin, size - 25), b1(margin + int(bar * scale), size - 25);
 		cv::line(img, b0, b1, kGrey, 2);
 		cv::putText(img, std::to_string(int(bar)) + " m", b0 + cv::Point(0, -8), cv::FONT_HERSHEY_SIMPLEX, 0.5, kGrey, 1,

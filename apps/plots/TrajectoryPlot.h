@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include "PlotColour.h"
+
 #include <Eigen/Core>
 
 #include <optional>
@@ -15,14 +17,6 @@ class Mat;
 
 namespace placerec
 {
-/** Colours of the paper's figures 4 and 9 and of the evaluator's plots,
- * as 0xRRGGBB. */
-namespace plot_colour
-{
-constexpr unsigned kBlue = 0x1e5ac8, kRed = 0xdc1e1e, kGreen = 0x28a028, kOrange = 0xf08c00, kMagenta = 0xb400b4,
-				   kGrey = 0x5a5a5a, kBlack = 0x000000;
-}
-
 /** Loops (query, match) drawn in one colour: a dot at the query frame and
  * a line to the match (none where match == query: a frame marker). */
 struct LoopLayer
@@ -54,6 +48,10 @@ TrajectoryPlotData detectionPlot(
 /** Equal scale on both axes, a scale bar and a legend. Written as PNG
  * under a temporary name, then renamed. */
 void writeTrajectoryPlot(const std::string& path, const TrajectoryPlotData& data, int size_px = 1000);
+
+/** A scale bar's length for a view `span` wide: 1, 2 or 5 times a power
+ * of ten, the largest within a fifth of the span. */
+double scaleBarLength(double span);
 
 /** Encodes an 8-bit BGR image as PNG and writes it atomically; throws
  * std::runtime_error naming the file on failure. */

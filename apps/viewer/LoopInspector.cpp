@@ -11,6 +11,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "PlotColour.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,8 +22,8 @@ namespace placerec
 {
 namespace
 {
-const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrey(120, 120, 120), kRed(30, 30, 220),
-	kBlue(200, 90, 30), kGreen(40, 160, 40);
+const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrey(120, 120, 120), kRed = bgr(plot_colour::kRed),
+				 kBlue = bgr(plot_colour::kBlue), kGreen = bgr(plot_colour::kGreen);
 
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.5, cv::Scalar colour = kBlack)
 {

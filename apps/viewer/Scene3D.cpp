@@ -5,6 +5,8 @@
 #include <mrpt/opengl/CPointCloudColoured.h>
 #include <mrpt/opengl/CSetOfLines.h>
 
+#include "PlotColour.h"
+
 #include <algorithm>
 #include <limits>
 
@@ -13,7 +15,7 @@ namespace placerec
 namespace
 {
 mrpt::img::TColor colour(unsigned rgb) { return mrpt::img::TColor(uint8_t(rgb >> 16), uint8_t(rgb >> 8), uint8_t(rgb)); }
-constexpr unsigned kBlue = 0x1e5ac8, kRed = 0xdc1e1e, kGreen = 0x28a028;
+using namespace plot_colour;
 
 mrpt::opengl::CSetOfLines::Ptr track(const Trajectory& t, unsigned rgb, const std::string& name)
 {
@@ -42,9 +44,9 @@ mrpt::opengl::COpenGLScene::Ptr buildScene3D(const ViewerModel& model, const Top
 		grid->setName("ground");
 		scene->insert(grid);
 	}
-	if (o.odometry) scene->insert(track(model.odometry(), 0xb4b4b4, "odometry"));
-	if (o.optimised) scene->insert(track(model.optimised(), 0x8c50c8, "optimised"));
-	if (o.ground_truth) scene->insert(track(model.groundTruth(), 0x202020, "ground truth"));
+	if (o.odometry) scene->insert(track(model.odometry(), kOdometry, "odometry"));
+	if (o.optimised) scene->insert(track(model.optimised(), kOptimised, "optimised"));
+	if (o.ground_truth) scene->insert(track(model.groundTruth(), kGroundTruth, "ground truth"));
 
 	auto frames = mrpt::opengl::CPointCloudColoured::Create();
 	frames->setName("frames");

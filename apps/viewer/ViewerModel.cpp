@@ -4,6 +4,8 @@
 #include <placerec/io/InputError.h>
 #include <placerec/io/TumFile.h>
 
+#include "TrajectoryPlot.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -17,9 +19,7 @@ namespace
 {
 namespace fs = std::filesystem;
 
-cv::Scalar bgr(unsigned rgb) { return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff); }
-constexpr unsigned kBlue = 0x1e5ac8, kRed = 0xdc1e1e, kGreen = 0x28a028, kGrey = 0x5a5a5a, kOdometry = 0xb4b4b4,
-				   kOptimised = 0x8c50c8, kTruth = 0x202020;
+using namespace plot_colour;
 
 /** A trajectory file of the run, or an empty one with the reason noted. */
 Trajectory optionalTrajectory(const std::string& path, const std::string& what, std::vector<std::string>& problems)
@@ -147,7 +147,7 @@ void drawTopView(const ViewerModel& model, const TopView& view, const TopViewOpt
 	};
 	if (o.odometry) track(model.odometry(), kOdometry);
 	if (o.optimised) track(model.optimised(), kOptimised);
-	if (o.ground_truth) track(model.groundTruth(), kTruth);
+	if (o.ground_truth) track(model.groundTruth(), kGroundTruth);
 
 	const auto& pos = model.positions();
 	const auto marks = model.marks(o.filter);
@@ -177,15 +177,7 @@ void drawTopView(const ViewerModel& model, const TopView& view, const TopViewOpt
 	if (o.current_frame && *o.current_frame < pos.size() && pos[*o.current_frame])
 		cv::circle(image, px(*pos[*o.current_frame]), 7, cv::Scalar(0, 160, 255), 2, cv::LINE_AA);
 
-	// Scale bar: 1, 2 or 5 times a power of ten, about a fifth of the width.
-	const double target = view.width / 5.0 / view.pixels_per_m, p10 = std::pow(10.0, std::floor(std::log10(target)));
-	double bar = p10;
-	for (double m : {5.0, 2.0, 1.0})
-		if (m * p10 <= target)
-		{
-			bar = m * p10;
-			break;
-		}
+	const double bar = scaleBarLength(view.width / view.pixels_per_m);
 	const cv::Point b0(20, view.height - 20), b1(20 + int(bar * view.pixels_per_m), view.height - 20);
 	cv::line(image, b0, b1, bgr(kGrey), 2);
 	char label[32];
