@@ -17,6 +17,8 @@
 #include "RawlogTool.h"
 #include "TrajectoryPlot.h"
 
+#include <placerec/sim/DriveSimulator.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -224,22 +226,24 @@ int TrialApp::runLightingTrial(std::ostream& out)
 	const double threshold = eval.loop_threshold;
 	settings.fabmap.loop_probability_threshold = std::min(settings.fabmap.loop_probability_threshold, threshold);
 
-	// Each hour's run, in memory (a loop of a hundred frames or so).
+	// Each hour's run, in memory (a loop of a hundred frames or so), with
+	// each frame's ground-truth pose.
 	struct Run
 	{
 		double hour;
 		std::vector<SensorFrame> frames;
-		Trajectory truth;
+		std::vector<std::optional<mrpt::math::TPose3D>> truth;
 	};
+	sim::DriveOptions layout;
+	layout.profile = sim::Profile::Lighting;
+	layout.out_dir = drives;
 	auto load = [&](double hour) {
 		Run r;
 		r.hour = hour;
-		// The simulator's folder names: hour_HH, or hour_HH_MM between hours.
-		const long minutes = std::lround(hour * 60);
-		const std::string name = clock(hour);
-		const std::string dir = drives + "/hour_" + name.substr(0, 2) + (minutes % 60 ? "_" + name.substr(3, 2) : "");
+		const std::string dir = sim::runFolder(layout, hour);
 		DriveReader(dir + "/drive.rawlog", settings.reading).read([&](SensorFrame& f) { r.frames.push_back(f); });
-		r.truth = readTumTrajectory(dir + "/ground_truth.txt");
+		const Trajectory truth = readTumTrajectory(dir + "/ground_truth.txt");
+		for (const auto& f : r.frames) r.truth.push_back(truth.interpolate(f.timestamp_s, 1.0));
 		return r;
 	};
 	const std::vector<double> hours = lightingHours();
@@ -257,22 +261,21 @@ int TrialApp::runLightingTrial(std::ostream& out)
 		h.hour = hours[k];
 		for (const char* c : {"video", "lidar", "OR"}) h.columns.push_back({c});
 		const size_t offset = map.frames.size();
-		for (const auto& qf : query.frames)
+		for (size_t i = 0; i < query.frames.size(); i++)
 		{
-			SensorFrame f = qf;
-			f.index = offset + qf.index;
+			SensorFrame f = query.frames[i];
+			f.index = offset + f.index;
 			const FrameResult r = detector->process(f);
-			const auto here = query.truth.interpolate(qf.timestamp_s, 1.0);
+			const auto& here = query.truth[i];
 			if (!here) continue;
 			// A revisit is available where a map frame is within reach.
 			bool reachable = false;
-			for (const auto& m : map.frames)
-				if (const auto p = map.truth.interpolate(m.timestamp_s, 1.0))
-					reachable = reachable || std::hypot(p->x - here->x, p->y - here->y) <= eval.true_distance_m;
+			for (const auto& p : map.truth)
+				reachable = reachable || (p && std::hypot(p->x - here->x, p->y - here->y) <= eval.true_distance_m);
 			if (reachable) h.queries++;
 			auto judge = [&](LightingHour::Column& c, size_t match, double probability) {
 				if (match >= offset || probability < threshold) return;  // a loop within the hour's run
-				const auto there = map.truth.interpolate(map.frames[match].timestamp_s, 1.0);
+				const auto& there = map.truth[match];
 				if (!there) return;
 				const bool is_true = std::hypot(there->x - here->x, there->y - here->y) <= eval.true_distance_m;
 				(is_true ? c.true_positives : c.false_positives)++;

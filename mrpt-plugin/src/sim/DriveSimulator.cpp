@@ -54,6 +54,8 @@ std::vector<double> runHours(const DriveOptions& o)
 	return h;
 }
 
+}  // namespace
+
 std::string runFolder(const DriveOptions& o, double hour)
 {
 	if (o.profile != Profile::Lighting) return o.out_dir;
@@ -67,6 +69,8 @@ std::string runFolder(const DriveOptions& o, double hour)
 	return (fs::path(o.out_dir) / name).string();
 }
 
+namespace
+{
 std::string num(double v)
 {
 	char b[40];

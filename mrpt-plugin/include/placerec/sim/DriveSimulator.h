@@ -64,6 +64,11 @@ class DriveOptionsError : public std::invalid_argument
  * saying what is wrong. Creates out_dir. */
 void validateDriveOptions(const DriveOptions& options);
 
+/** Where a run at `hour` is written: out_dir for the urban and rural
+ * profiles, out_dir/hour_HH (hour_HH_MM between hours) for the lighting
+ * profile's runs. */
+std::string runFolder(const DriveOptions& options, double hour);
+
 /** One rawlog written: a drive at one time of day. */
 struct DriveRun
 {
