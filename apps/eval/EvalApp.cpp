@@ -107,30 +107,14 @@ int EvalApp::run(std::ostream& out)
 
 	if (!m_sweep.empty())
 	{
-		std::string sweep = "| FAB-MAP threshold |";
-		for (const auto& c : e.columns)
-			if (c.name != "run") sweep += " " + c.name + " true / false, recall |";
-		sweep += "\n|---|";
-		for (const auto& c : e.columns)
-			if (c.name != "run") sweep += "---|";
-		sweep += "\n";
+		std::vector<Evaluation> at;
 		for (double t : m_sweep)
 		{
 			EvaluationOptions o = m_options;
 			o.loop_threshold = t;
-			const Evaluation at = evaluateRun(run, truth, o, m_and_frame_tolerance);
-			char cell[96];
-			std::snprintf(cell, sizeof cell, "| %.9g |", t);
-			sweep += cell;
-			for (const auto& c : at.columns)
-			{
-				if (c.name == "run") continue;
-				std::snprintf(cell, sizeof cell, " %zu / %zu, %.1f%% |", c.true_positives, c.false_positives,
-							  100 * c.recall());
-				sweep += cell;
-			}
-			sweep += "\n";
+			at.push_back(evaluateRun(run, truth, o, m_and_frame_tolerance));
 		}
+		const std::string sweep = thresholdSweepTable(at);
 		writeTextFileAtomically(m_out_dir + "/threshold_sweep.md", [&](std::ostream& o) { o << sweep; });
 		out << "\n" << sweep;
 	}

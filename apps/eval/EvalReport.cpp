@@ -75,6 +75,31 @@ std::string evaluationTable(const Evaluation& e)
 	return o.str();
 }
 
+std::string thresholdSweepTable(const std::vector<Evaluation>& evaluations)
+{
+	if (evaluations.empty()) return {};
+	std::ostringstream o;
+	o << "| FAB-MAP threshold |";
+	for (const auto* c : tableColumns(evaluations.front())) o << " " << c->name << " true / false, recall |";
+	o << "\n|---|";
+	for (size_t i = 0; i < tableColumns(evaluations.front()).size(); i++) o << "---|";
+	o << "\n";
+	for (const auto& e : evaluations)
+	{
+		char cell[96];
+		std::snprintf(cell, sizeof cell, "| %.9g |", e.options.loop_threshold);
+		o << cell;
+		for (const auto* c : tableColumns(e))
+		{
+			std::snprintf(cell, sizeof cell, " %zu / %zu, %.1f%% |", c->true_positives, c->false_positives,
+						  100 * c->recall());
+			o << cell;
+		}
+		o << "\n";
+	}
+	return o.str();
+}
+
 void writeEvaluationJson(const std::string& path, const Evaluation& e, const std::string& run_dir,
 						 const std::string& ground_truth)
 {

@@ -4,6 +4,7 @@
 #include <placerec/eval/Evaluation.h>
 
 #include <string>
+#include <vector>
 
 namespace placerec
 {
@@ -11,6 +12,10 @@ namespace placerec
  * positives (then wrong transforms, reverse, recall, precision); columns
  * the streams, OR and AND. */
 std::string evaluationTable(const Evaluation& e);
+
+/** One row per evaluation (each at its options' loop_threshold): the
+ * table's columns as "true / false, recall". */
+std::string thresholdSweepTable(const std::vector<Evaluation>& evaluations);
 
 /** eval.json: the options, every column's counts and each curve's points,
  * recall at 100% precision and maximum F1. */

@@ -110,8 +110,7 @@ class ViewerFrame : public wxFrame
    public:
 	ViewerFrame(ViewerModel model, const Options& o)
 		: wxFrame(nullptr, wxID_ANY, "placerec-viewer: " + o.run_dir, wxDefaultPosition, wxSize(1500, 900)),
-		  m_model(std::move(model)),
-		  m_options(o)
+		  m_model(std::move(model))
 	{
 		m_draw.filter = o.filter;
 		m_draw.ground_truth = !m_model.groundTruth().empty();
@@ -310,7 +309,6 @@ class ViewerFrame : public wxFrame
 	}
 
 	ViewerModel m_model;
-	Options m_options;
 	TopView m_view;
 	TopViewOptions m_draw;
 	wxChoice* m_filter;
