@@ -34,47 +34,58 @@ FabMapOptions optionsForTests()
 }
 }  // namespace
 
-// FAB-MAP 2.0 must give FAB-MAP 1.0's numbers: the oracle check.
+// FAB-MAP 2.0 must give FAB-MAP 1.0's numbers: the oracle check. Small
+// blocks put most places in sealed blocks, with merges into them and into
+// the open block.
 TEST(FabMap, InvertedIndexEqualsDenseLikelihoodsIncludingMergedPlaces)
 {
+	for (uint32_t block_places : {1u, 7u, 4096u})
+	{
+		SCOPED_TRACE("block of " + std::to_string(block_places) + " places");
+		SyntheticScenes scenes(kV, 30, 1);
+		const auto model = trainedModel(scenes);
+		const auto terms = std::make_shared<FabMapTerms>(model->tree, 0.39, 0.005);
+		auto dense = makeDenseFabMap1(terms);
+		auto index = makeInvertedIndexFabMap2(terms, block_places);
+		std::vector<WordIds> places;
+		for (int p = 0; p < 25; p++)
+		{
+			places.push_back(scenes.makePlace());
+			const WordIds z = scenes.observe(places.back());
+			EXPECT_EQ(dense->addPlace(z), index->addPlace(z));
+		}
+		for (uint32_t p : {3u, 3u, 7u, 20u, 24u})  // revisits merged, one place twice
+		{
+			const WordIds z = scenes.observe(places[p]);
+			dense->mergeIntoPlace(p, z);
+			index->mergeIntoPlace(p, z);
+		}
+		for (int k = 0; k < 20; k++)
+		{
+			const WordIds z = k % 2 ? scenes.observe(places[k]) : scenes.observe(scenes.makePlace());
+			const auto q = terms->prepare(z);
+			std::vector<double> a, b;
+			dense->logLikelihoods(q, a);
+			index->logLikelihoods(q, b);
+			ASSERT_EQ(a.size(), b.size());
+			for (size_t j = 0; j < a.size(); j++) EXPECT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+		}
+		if (block_places < 4096) continue;
+		// Dense memory grows by a vocabulary's worth per place, the index by
+		// the place's words.
+		const size_t dense_before = dense->memoryBytes(), index_before = index->memoryBytes();
+		for (int p = 0; p < 25; p++)
+		{
+			const WordIds z = scenes.observe(scenes.makePlace());
+			dense->addPlace(z);
+			index->addPlace(z);
+		}
+		EXPECT_LT((index->memoryBytes() - index_before) * 10, dense->memoryBytes() - dense_before);
+	}
 	SyntheticScenes scenes(kV, 30, 1);
-	const auto model = trainedModel(scenes);
-	const auto terms = std::make_shared<FabMapTerms>(model->tree, 0.39, 0.005);
-	auto dense = makeDenseFabMap1(terms);
-	auto index = makeInvertedIndexFabMap2(terms);
-	std::vector<WordIds> places;
-	for (int p = 0; p < 25; p++)
-	{
-		places.push_back(scenes.makePlace());
-		const WordIds z = scenes.observe(places.back());
-		EXPECT_EQ(dense->addPlace(z), index->addPlace(z));
-	}
-	for (uint32_t p : {3u, 3u, 7u, 20u})  // revisits merged, one place twice
-	{
-		const WordIds z = scenes.observe(places[p]);
-		dense->mergeIntoPlace(p, z);
-		index->mergeIntoPlace(p, z);
-	}
-	for (int k = 0; k < 20; k++)
-	{
-		const WordIds z = k % 2 ? scenes.observe(places[k]) : scenes.observe(scenes.makePlace());
-		const auto q = terms->prepare(z);
-		std::vector<double> a, b;
-		dense->logLikelihoods(q, a);
-		index->logLikelihoods(q, b);
-		ASSERT_EQ(a.size(), b.size());
-		for (size_t j = 0; j < a.size(); j++) EXPECT_NEAR(a[j], b[j], 1e-6) << "place " << j;
-	}
-	// Dense memory grows by a vocabulary's worth per place, the index by
-	// the place's words.
-	const size_t dense_before = dense->memoryBytes(), index_before = index->memoryBytes();
-	for (int p = 0; p < 25; p++)
-	{
-		const WordIds z = scenes.observe(scenes.makePlace());
-		dense->addPlace(z);
-		index->addPlace(z);
-	}
-	EXPECT_LT((index->memoryBytes() - index_before) * 10, dense->memoryBytes() - dense_before);
+	const auto terms = std::make_shared<FabMapTerms>(trainedModel(scenes)->tree, 0.39, 0.005);
+	EXPECT_THROW(makeInvertedIndexFabMap2(terms, 0), std::invalid_argument);
+	EXPECT_THROW(makeInvertedIndexFabMap2(terms, 40000), std::invalid_argument);
 }
 
 TEST(FabMap, BothVariantsGiveTheSamePosterior)
@@ -290,50 +301,54 @@ TEST(FabMap, BadInputIsAnError)
 }
 
 // Zipf words make the common ones appear at most places, where the index
-// keeps them as complements; merges before and after must still agree with
-// the dense oracle.
+// keeps them as complements within each sealed block; merges before and
+// after sealing must still agree with the dense oracle.
 TEST(FabMap, InvertedIndexEqualsDenseWithCommonWordsAndMerges)
 {
 	const uint32_t V = 500;
-	SyntheticScenes scenes(V, 40, 12);
-	scenes.useZipfWords();
-	std::vector<WordIds> training;
-	for (int i = 0; i < 300; i++) training.push_back(scenes.observe(scenes.makePlace()));
-	const auto terms = std::make_shared<FabMapTerms>(learnChowLiuTree(training, V), 0.39, 0.005);
-	auto dense = makeDenseFabMap1(terms);
-	auto index = makeInvertedIndexFabMap2(terms);
-	std::vector<WordIds> places;
-	auto compare = [&](int queries) {
-		for (int k = 0; k < queries; k++)
-		{
-			const WordIds z = scenes.observe(k % 2 ? places[k % places.size()] : scenes.makePlace());
-			const auto q = terms->prepare(z);
-			std::vector<double> a, b;
-			dense->logLikelihoods(q, a);
-			index->logLikelihoods(q, b);
-			ASSERT_EQ(a.size(), b.size());
-			for (size_t j = 0; j < a.size(); j++) ASSERT_NEAR(a[j], b[j], 1e-6) << "place " << j;
-		}
-	};
-	for (int round = 0; round < 4; round++)
+	for (uint32_t block_places : {32u, 50u, 4096u})
 	{
-		for (int p = 0; p < 50; p++)
+		SCOPED_TRACE("block of " + std::to_string(block_places) + " places");
+		SyntheticScenes scenes(V, 40, 12);
+		scenes.useZipfWords();
+		std::vector<WordIds> training;
+		for (int i = 0; i < 300; i++) training.push_back(scenes.observe(scenes.makePlace()));
+		const auto terms = std::make_shared<FabMapTerms>(learnChowLiuTree(training, V), 0.39, 0.005);
+		auto dense = makeDenseFabMap1(terms);
+		auto index = makeInvertedIndexFabMap2(terms, block_places);
+		std::vector<WordIds> places;
+		auto compare = [&](int queries) {
+			for (int k = 0; k < queries; k++)
+			{
+				const WordIds z = scenes.observe(k % 2 ? places[k % places.size()] : scenes.makePlace());
+				const auto q = terms->prepare(z);
+				std::vector<double> a, b;
+				dense->logLikelihoods(q, a);
+				index->logLikelihoods(q, b);
+				ASSERT_EQ(a.size(), b.size());
+				for (size_t j = 0; j < a.size(); j++) ASSERT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+			}
+		};
+		for (int round = 0; round < 4; round++)
 		{
-			places.push_back(scenes.makePlace());
-			const WordIds z = scenes.observe(places.back());
-			ASSERT_EQ(dense->addPlace(z), index->addPlace(z));
+			for (int p = 0; p < 50; p++)
+			{
+				places.push_back(scenes.makePlace());
+				const WordIds z = scenes.observe(places.back());
+				ASSERT_EQ(dense->addPlace(z), index->addPlace(z));
+			}
+			for (int m = 0; m < 6; m++)
+			{
+				const uint32_t p = uint32_t((m * 37 + round * 11) % places.size());
+				const WordIds z = scenes.observe(places[p]);
+				dense->mergeIntoPlace(p, z);
+				index->mergeIntoPlace(p, z);
+			}
+			compare(6);
 		}
-		for (int m = 0; m < 6; m++)
-		{
-			const uint32_t p = uint32_t((m * 37 + round * 11) % places.size());
-			const WordIds z = scenes.observe(places[p]);
-			dense->mergeIntoPlace(p, z);
-			index->mergeIntoPlace(p, z);
-		}
-		compare(6);
+		// The most common word is seen at most places: the complement case ran.
+		size_t with_top = 0;
+		for (const auto& p : places) with_top += std::binary_search(p.begin(), p.end(), 0u);
+		EXPECT_GT(with_top, places.size() * 6 / 10);
 	}
-	// The most common word is seen at most places: the complement case ran.
-	size_t with_top = 0;
-	for (const auto& p : places) with_top += std::binary_search(p.begin(), p.end(), 0u);
-	EXPECT_GT(with_top, places.size() * 6 / 10);
 }

@@ -29,7 +29,11 @@ class PlaceLikelihoods
 
 /** FAB-MAP 1.0, dense: O(places x vocabulary) per query. */
 std::unique_ptr<PlaceLikelihoods> makeDenseFabMap1(std::shared_ptr<const FabMapTerms> terms);
-/** FAB-MAP 2.0, inverted index: O(postings of the active words) per query. */
-std::unique_ptr<PlaceLikelihoods> makeInvertedIndexFabMap2(std::shared_ptr<const FabMapTerms> terms);
+/** FAB-MAP 2.0, inverted index: O(postings of the active words) per query.
+ * Places are indexed in blocks of `block_places` (1 to 32,768; the default
+ * keeps a block's likelihoods in the L1 cache; tests use small blocks to
+ * run the sealed-block code on small maps). */
+std::unique_ptr<PlaceLikelihoods> makeInvertedIndexFabMap2(
+	std::shared_ptr<const FabMapTerms> terms, uint32_t block_places = 4096);
 
 }  // namespace placerec
