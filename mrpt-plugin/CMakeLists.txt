@@ -4,6 +4,7 @@ set(PLACEREC_SOURCES
   src/app/CommandLine.cpp
   src/app/ProgressBar.cpp
   src/app/ShareDirectory.cpp
+  src/bow/NearestCentre.cpp
   src/bow/StreamWords.cpp
   src/bow/Vocabulary.cpp
   src/bow/VocabularyTree.cpp

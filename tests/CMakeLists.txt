@@ -59,7 +59,9 @@ add_executable(placerec_unittests
   e2e/Viewer_e2e.cpp
   TestData.cpp
 )
-target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests also reach the library's internal headers (oracle checks of
+# kernels that are not public API).
+target_include_directories(placerec_unittests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/mrpt-plugin/src)
 target_compile_definitions(placerec_unittests PRIVATE ${PLACEREC_TEST_DEFINITIONS})
 target_link_libraries(placerec_unittests PRIVATE
   placerec placerec_sim placerec_slam placerec_rawlog_tool placerec_detect_app placerec_eval_app placerec_trial_app placerec_viewer_model placerec_train_app placerec_match_app mrpt::vision
@@ -91,8 +93,9 @@ if(PLACEREC_BUILD_BENCHMARKS)
   target_compile_definitions(placerec_bench_readers PRIVATE ${PLACEREC_TEST_DEFINITIONS})
   target_link_libraries(placerec_bench_readers PRIVATE placerec benchmark::benchmark)
   add_dependencies(placerec_bench_readers placerec_share)
-  add_executable(placerec_bench_features bench/FeaturesBench.cpp TestData.cpp)
-  target_include_directories(placerec_bench_features PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_executable(placerec_bench_features bench/FeaturesBench.cpp bench/NeighbourhoodBench.cpp TestData.cpp)
+  target_include_directories(placerec_bench_features
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/mrpt-plugin/src)
   target_compile_definitions(placerec_bench_features PRIVATE ${PLACEREC_TEST_DEFINITIONS})
   target_link_libraries(placerec_bench_features PRIVATE placerec benchmark::benchmark opencv_imgcodecs opencv_imgproc)
   add_executable(placerec_bench_simulator bench/SimulatorBench.cpp TestData.cpp)

@@ -45,18 +45,19 @@ static void BM_Quantise2000SiftTo10kWords(benchmark::State& state)
 }
 BENCHMARK(BM_Quantise2000SiftTo10kWords)->Unit(benchmark::kMillisecond);
 
-// The same with the vocabulary tree (approximate; its agreement with the
-// exact word is measured by VocabularyTree_unittest on real SIFT).
+// The same with the vocabulary tree, searching 1 to 8 leaves (approximate;
+// its agreement with the exact word is measured by VocabularyTree_unittest
+// on real SIFT).
 static void BM_Quantise2000SiftTo10kWordsTree(benchmark::State& state)
 {
 	const DescriptorMatrix words = DescriptorMatrix::Random(10000, 128);
 	const DescriptorMatrix frame = DescriptorMatrix::Random(2000, 128);
 	const Vocabulary vocab(words, "sift");
-	const VocabularyTree tree(vocab);
+	const VocabularyTree tree(vocab, 16, 48, int(state.range(0)));
 	for (auto _ : state) benchmark::DoNotOptimize(tree.quantise(frame));
 	state.counters["tree_nodes"] = double(tree.nodes());
 }
-BENCHMARK(BM_Quantise2000SiftTo10kWordsTree)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Quantise2000SiftTo10kWordsTree)->ArgName("leaves")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 // k-means: 100,000 VD-LSD-sized descriptors (64-D) into 1,000 words, ten
 // Lloyd iterations (the 1,000,000 x 10,000 case scales as N x k).
@@ -66,6 +67,16 @@ static void BM_KMeans100kTo1kWords10Iterations(benchmark::State& state)
 	for (auto _ : state) benchmark::DoNotOptimize(kMeans(data, 1000, 10, 0.0, 1));
 }
 BENCHMARK(BM_KMeans100kTo1kWords10Iterations)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The target case: 1,000,000 SIFT-length descriptors (128-D) into
+// 10,000 words, ten Lloyd iterations (tolerance 0: none stops early), a few
+// minutes on two cores. Uniform data: every iteration moves points.
+static void BM_KMeans1MTo10kWords128D10Iterations(benchmark::State& state)
+{
+	const DescriptorMatrix data = DescriptorMatrix::Random(1000000, 128);
+	for (auto _ : state) benchmark::DoNotOptimize(kMeans(data, 10000, 10, 0.0, 1));
+}
+BENCHMARK(BM_KMeans1MTo10kWords128D10Iterations)->Unit(benchmark::kSecond)->Iterations(1);
 
 namespace
 {

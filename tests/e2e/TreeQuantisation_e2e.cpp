@@ -1,9 +1,10 @@
 /* Multi-sensor place recognition (placerec). */
 // The vocabulary tree against exact quantisation on a simulated drive: the
 // same model and frames through the loop detector both ways. Measured here
-// (README, "Vocabularies"): the tree finds most of exact quantisation's
-// loops, not all (the FAB-MAP model is learnt from exactly quantised
-// words), and no false one.
+// (README, "Vocabularies"): with the default 4 leaves searched, the tree
+// closes as many true loops as exact quantisation (7), and no false one;
+// FAB-MAP proposes a few fewer tentative loops (14 against 16), as the
+// model is learnt from exactly quantised words. One leaf closed 6.
 #include <gtest/gtest.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
@@ -49,7 +50,7 @@ LoopCount detectWith(const std::string& method, const std::vector<SensorFrame>& 
 }
 }  // namespace
 
-TEST(TreeQuantisation, FindsMostOfExactQuantisationsLoopsAndNoFalseOne)
+TEST(TreeQuantisation, ClosesAsManyLoopsAsExactQuantisationAndNoFalseOne)
 {
 	const TempDir dir;
 	std::string out;
@@ -72,6 +73,6 @@ TEST(TreeQuantisation, FindsMostOfExactQuantisationsLoopsAndNoFalseOne)
 	ASSERT_GT(exact.fused_true, 3u);
 	EXPECT_EQ(tree.fused_false, 0u);
 	EXPECT_EQ(exact.fused_false, 0u);
-	EXPECT_GE(double(tree.fused_true), 0.5 * double(exact.fused_true));
-	EXPECT_GE(double(tree.tentative_true), 0.5 * double(exact.tentative_true));
+	EXPECT_GE(tree.fused_true, exact.fused_true);
+	EXPECT_GE(double(tree.tentative_true), 0.8 * double(exact.tentative_true));
 }

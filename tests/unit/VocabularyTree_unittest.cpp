@@ -4,6 +4,7 @@
 #include <placerec/features/SiftExtractor.h>
 
 #include <cstdio>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "TestData.h"
@@ -40,15 +41,23 @@ TEST(VocabularyTree, AgreesWithExactQuantisationOnRealSift)
 	ASSERT_GT(train.rows(), 1000);
 	ASSERT_GT(query.rows(), 300);
 	const Vocabulary vocab(kMeans(train, 400, 10, 1e-3, 1), "sift");
-	const VocabularyTree tree(vocab, 8, 24);
-	EXPECT_GT(tree.nodes(), 10u);
-	const auto exact = vocab.quantise(query), fast = tree.quantise(query);
-	size_t same = 0;
-	for (size_t i = 0; i < exact.size(); i++) same += exact[i] == fast[i];
-	const double agreement = double(same) / double(exact.size());
-	std::printf("vocabulary tree: %.1f%% of %zu descriptors get the exact nearest word\n", 100 * agreement,
-				exact.size());
-	EXPECT_GE(agreement, 0.80);
+	const auto exact = vocab.quantise(query);
+	// More leaves searched best bin first: nearer exact quantisation.
+	std::map<int, double> agreement;
+	for (int leaves : {1, 2, 4, 8})
+	{
+		const VocabularyTree tree(vocab, 8, 24, leaves);
+		EXPECT_GT(tree.nodes(), 10u);
+		const auto fast = tree.quantise(query);
+		size_t same = 0;
+		for (size_t i = 0; i < exact.size(); i++) same += exact[i] == fast[i];
+		agreement[leaves] = double(same) / double(exact.size());
+		std::printf("vocabulary tree, %d leaves: %.1f%% of %zu descriptors get the exact nearest word\n", leaves,
+					100 * agreement[leaves], exact.size());
+	}
+	EXPECT_GE(agreement[2], 0.80) << "the default";
+	EXPECT_GE(agreement[8], agreement[2]);
+	EXPECT_GE(agreement[2], agreement[1]);
 }
 
 TEST(VocabularyTree, SmallVocabulariesAreOneExactLeaf)

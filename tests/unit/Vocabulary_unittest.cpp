@@ -6,6 +6,7 @@
 #include <random>
 
 #include "TestData.h"
+#include "bow/NearestCentre.h"
 
 using namespace placerec;
 using namespace placerec::test;
@@ -67,6 +68,45 @@ TEST(Vocabulary, QuantisationIsTheExactNearestWord)
 	EXPECT_LE(z.size(), 40u);
 	EXPECT_THROW(vocab.quantise(DescriptorMatrix::Zero(3, 32)), std::invalid_argument);
 	EXPECT_TRUE(vocab.quantise(DescriptorMatrix(0, 64)).empty());
+}
+
+// The AVX2 kernel against Eigen's products and against brute force, on
+// sizes that fill neither its 6-descriptor tiles, its 192-descriptor chunks
+// nor its 16-centre panels; SIFT's length and an odd one.
+TEST(Vocabulary, Avx2KernelFindsTheNearestCentreAsEigenDoes)
+{
+	std::mt19937_64 rng(5);
+	std::uniform_real_distribution<float> u(0.f, 1.f);
+	for (const auto& [n, k, d] : {std::tuple{1000, 1003, 128}, std::tuple{5, 17, 37}, std::tuple{389, 1, 64}})
+	{
+		SCOPED_TRACE(std::to_string(n) + " descriptors, " + std::to_string(k) + " centres of " + std::to_string(d));
+		DescriptorMatrix data(n, d), centres(k, d);
+		for (int i = 0; i < n * d; i++) data.data()[i] = u(rng);
+		for (int i = 0; i < k * d; i++) centres.data()[i] = u(rng);
+		const Eigen::VectorXf norms = centres.rowwise().squaredNorm();
+		const auto packed = detail::packCentres(centres);
+		std::vector<uint32_t> fast, portable;
+		std::vector<float> fast_d2, portable_d2;
+		detail::nearestCentres(data, centres, norms, packed, fast, &fast_d2);
+		detail::nearestCentres(data, centres, norms, packed, portable, &portable_d2, true);
+		ASSERT_EQ(fast.size(), size_t(n));
+		for (int i = 0; i < n; i++)
+		{
+			const uint32_t truth = bruteNearest(centres, data.row(i));
+			const float truth_d2 = (centres.row(truth) - data.row(i)).squaredNorm();
+			// Float rounding may pick the other of two centres at the same
+			// distance (to 1e-4); any other answer is wrong.
+			for (const auto& [word, d2] : {std::pair{fast[size_t(i)], fast_d2[size_t(i)]},
+										   std::pair{portable[size_t(i)], portable_d2[size_t(i)]}})
+			{
+				ASSERT_LT(word, uint32_t(k)) << "descriptor " << i;
+				EXPECT_NEAR((centres.row(word) - data.row(i)).squaredNorm(), truth_d2, 1e-4f * truth_d2)
+					<< "descriptor " << i;
+				EXPECT_NEAR(d2, truth_d2, 1e-3f * truth_d2 + 1e-5f) << "descriptor " << i;
+			}
+		}
+	}
+	if (!detail::haveAvx2Kernel()) GTEST_SKIP() << "this CPU has no AVX2 + FMA: only the portable path ran";
 }
 
 TEST(Vocabulary, FileRoundTripIsExactAndKeepsTheId)

@@ -112,7 +112,8 @@ StreamWords::StreamWords(
 			std::to_string(m_vocabulary.descriptorLength()) + ", the stream gives '" + m_features->descriptorKind() +
 			"' of length " + std::to_string(m_features->descriptorLength()));
 	if (quantisation.method == "tree")
-		m_tree = std::make_unique<VocabularyTree>(m_vocabulary, quantisation.tree_branching, quantisation.tree_leaf_size);
+		m_tree = std::make_unique<VocabularyTree>(
+			m_vocabulary, quantisation.tree_branching, quantisation.tree_leaf_size, quantisation.tree_leaves_checked);
 }
 
 std::optional<WordIds> StreamWords::appearance(const SensorFrame& frame) const

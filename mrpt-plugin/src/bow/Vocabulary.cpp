@@ -3,6 +3,8 @@
 #include <placerec/io/ChecksummedFile.h>
 #include <placerec/io/InputError.h>
 
+#include "NearestCentre.h"
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
@@ -22,50 +24,13 @@ std::string hex(uint64_t v)
 	return buf;
 }
 
-/** Nearest centre of each row of `data` and its squared distance. */
-void nearest(const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
-			 std::vector<uint32_t>& word, std::vector<float>* dist2)
-{
-	const Eigen::Index n = data.rows();
-	word.resize(size_t(n));
-	if (dist2) dist2->resize(size_t(n));
-	// 128 descriptors a block: the score block (128 x k floats) stays in cache.
-	constexpr Eigen::Index kBlock = 128;
-#pragma omp parallel
-	{
-		DescriptorMatrix dots;	// row-major: each descriptor's scores are contiguous
-#pragma omp for schedule(dynamic)
-		for (Eigen::Index b = 0; b < n; b += kBlock)
-		{
-			const Eigen::Index rows = std::min(kBlock, n - b);
-			// x.c for the block by one matrix product (GEMM); then the
-			// argmin of |c|^2 - 2 x.c (|x|^2 does not change it).
-			dots.noalias() = data.middleRows(b, rows) * centres.transpose();
-			for (Eigen::Index r = 0; r < rows; r++)
-			{
-				Eigen::Index best = 0;
-				float s = std::numeric_limits<float>::infinity();
-				for (Eigen::Index c = 0; c < dots.cols(); c++)
-				{
-					const float v = centre_norms[c] - 2.0f * dots(r, c);
-					if (v < s)
-					{
-						s = v;
-						best = c;
-					}
-				}
-				word[size_t(b + r)] = uint32_t(best);
-				if (dist2) (*dist2)[size_t(b + r)] = std::max(0.0f, s + data.row(b + r).squaredNorm());
-			}
-		}
-	}
-}
 }  // namespace
 
 Vocabulary::Vocabulary(DescriptorMatrix centres, std::string kind)
 	: m_centres(std::move(centres)), m_kind(std::move(kind))
 {
 	m_centre_norms = m_centres.rowwise().squaredNorm();
+	m_packed = std::make_shared<const detail::PackedCentres>(detail::packCentres(m_centres));
 	uint64_t h = fnv1a64(m_kind.data(), m_kind.size());
 	h = fnv1a64(m_centres.data(), size_t(m_centres.size()) * sizeof(float), h);
 	m_id = m_kind + ":" + hex(h);
@@ -78,7 +43,8 @@ std::vector<uint32_t> Vocabulary::quantise(const DescriptorMatrix& descriptors) 
 			"descriptors of length " + std::to_string(descriptors.cols()) + " for a vocabulary of length " +
 			std::to_string(m_centres.cols()));
 	std::vector<uint32_t> words;
-	nearest(descriptors, m_centres, m_centre_norms, words, nullptr);
+	static const detail::PackedCentres none;  // a default-constructed vocabulary
+	detail::nearestCentres(descriptors, m_centres, m_centre_norms, m_packed ? *m_packed : none, words, nullptr);
 	return words;
 }
 
@@ -110,12 +76,13 @@ DescriptorMatrix kMeans(const DescriptorMatrix& data, uint32_t k, int max_iterat
 	for (uint32_t c = 0; c < k; c++)
 	{
 		centres.row(c) = data.row(sample[chosen]);
-		double total = 0;
+		// Distances on all cores; their sum in one order, so that the
+		// vocabulary does not depend on the number of cores.
+#pragma omp parallel for schedule(static)
 		for (size_t i = 0; i < sample.size(); i++)
-		{
 			d2[i] = std::min(d2[i], double((data.row(sample[i]) - centres.row(c)).squaredNorm()));
-			total += d2[i];
-		}
+		double total = 0;
+		for (double v : d2) total += v;
 		if (c + 1 == k) break;
 		if (total <= 0)
 		{
@@ -138,7 +105,7 @@ DescriptorMatrix kMeans(const DescriptorMatrix& data, uint32_t k, int max_iterat
 	for (int it = 0; it < max_iterations; it++)
 	{
 		const Eigen::VectorXf norms = centres.rowwise().squaredNorm();
-		nearest(data, centres, norms, word, &dist2);
+		detail::nearestCentres(data, centres, norms, detail::packCentres(centres), word, &dist2);
 		size_t changed = previous.empty() ? size_t(n) : 0;
 		if (!previous.empty())
 			for (size_t i = 0; i < word.size(); i++) changed += word[i] != previous[i];

@@ -1,15 +1,19 @@
 /* Multi-sensor place recognition (placerec). */
 #include <placerec/bow/VocabularyTree.h>
 
+#include <algorithm>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
 namespace placerec
 {
-VocabularyTree::VocabularyTree(const Vocabulary& vocabulary, int branching, int leaf_size, uint64_t seed)
-	: m_vocabulary(vocabulary), m_branching(branching), m_leaf_size(leaf_size)
+VocabularyTree::VocabularyTree(
+	const Vocabulary& vocabulary, int branching, int leaf_size, int leaves_checked, uint64_t seed)
+	: m_vocabulary(vocabulary), m_branching(branching), m_leaf_size(leaf_size), m_leaves_checked(leaves_checked)
 {
-	if (branching < 2 || leaf_size < 1) throw std::invalid_argument("vocabulary tree: branching >= 2, leaf size >= 1");
+	if (branching < 2 || leaf_size < 1 || leaves_checked < 1)
+		throw std::invalid_argument("vocabulary tree: branching >= 2, leaf size >= 1, leaves checked >= 1");
 	if (vocabulary.size() == 0) throw std::invalid_argument("vocabulary tree of an empty vocabulary");
 	std::vector<uint32_t> all(vocabulary.size());
 	for (uint32_t w = 0; w < vocabulary.size(); w++) all[w] = w;
@@ -79,40 +83,44 @@ std::vector<uint32_t> VocabularyTree::quantise(const DescriptorMatrix& descripto
 	if (descriptors.rows() > 0 && descriptors.cols() != m_vocabulary.centres().cols())
 		throw std::invalid_argument("descriptors of another length than the vocabulary's");
 	std::vector<uint32_t> out(size_t(descriptors.rows()));
-#pragma omp parallel for schedule(dynamic, 64)
-	for (Eigen::Index i = 0; i < descriptors.rows(); i++)
+#pragma omp parallel
 	{
-		const Eigen::RowVectorXf x = descriptors.row(i);
-		int node = 0, runner_up = -1;
-		while (!m_nodes[size_t(node)].children.empty())
+		// Branches not taken, nearest first: (|c|^2 - 2 x.c, node).
+		using Branch = std::pair<float, int>;
+		std::vector<Branch> remembered;
+#pragma omp for schedule(dynamic, 64)
+		for (Eigen::Index i = 0; i < descriptors.rows(); i++)
 		{
-			const Node& n = m_nodes[size_t(node)];
-			const Eigen::VectorXf scores = n.centroid_norms - 2.0f * (n.centroids * x.transpose());
-			Eigen::Index first = 0, second = -1;
-			for (Eigen::Index c = 1; c < scores.size(); c++)
+			const Eigen::RowVectorXf x = descriptors.row(i);
+			remembered.clear();
+			remembered.push_back({0.0f, 0});
+			float best = std::numeric_limits<float>::infinity();
+			uint32_t word = 0;
+			for (int leaves = 0; leaves < m_leaves_checked && !remembered.empty(); leaves++)
 			{
-				if (scores[c] < scores[first])
+				std::pop_heap(remembered.begin(), remembered.end(), std::greater<Branch>());
+				int node = remembered.back().second;
+				remembered.pop_back();
+				while (!m_nodes[size_t(node)].children.empty())
 				{
-					second = first;
-					first = c;
+					const Node& n = m_nodes[size_t(node)];
+					const Eigen::VectorXf scores = n.centroid_norms - 2.0f * (n.centroids * x.transpose());
+					Eigen::Index first;
+					scores.minCoeff(&first);
+					for (Eigen::Index c = 0; c < scores.size(); c++)
+					{
+						if (c == first) continue;
+						remembered.push_back({scores[c], n.children[size_t(c)]});
+						std::push_heap(remembered.begin(), remembered.end(), std::greater<Branch>());
+					}
+					node = n.children[size_t(first)];
 				}
-				else if (second < 0 || scores[c] < scores[second])
-					second = c;
+				const float before = best;
+				const uint32_t w = nearestInLeaf(m_nodes[size_t(node)], x.data(), best);
+				if (leaves == 0 || best < before) word = w;
 			}
-			const int next = n.children[size_t(first)];
-			// Remember the runner-up of the last level only.
-			runner_up = (second >= 0 && m_nodes[size_t(next)].children.empty()) ? n.children[size_t(second)] : -1;
-			node = next;
+			out[size_t(i)] = word;
 		}
-		float best = std::numeric_limits<float>::infinity();
-		uint32_t word = nearestInLeaf(m_nodes[size_t(node)], x.data(), best);
-		if (runner_up >= 0 && m_nodes[size_t(runner_up)].children.empty())
-		{
-			float other = best;
-			const uint32_t w2 = nearestInLeaf(m_nodes[size_t(runner_up)], x.data(), other);
-			if (other < best) word = w2;
-		}
-		out[size_t(i)] = word;
 	}
 	return out;
 }

@@ -5,19 +5,26 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace placerec
 {
+namespace detail
+{
+struct PackedCentres;
+}
+
 /** Descriptors, one a row (SIFT: 128 columns, VD-LSD: 64 by default). */
 using DescriptorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /** A bag-of-words vocabulary: k word centres in descriptor space, trained by
  * k-means (the paper's section III). Quantisation is exact: each descriptor
  * goes to its nearest centre, found with matrix products,
- * |x - c|^2 = |x|^2 - 2 x.c + |c|^2, block by block on all cores (Eigen's
- * products; Debian's OpenCV links a slow reference BLAS). */
+ * |x - c|^2 = |x|^2 - 2 x.c + |c|^2, on all cores: an AVX2 + FMA kernel
+ * where the CPU has it (chosen at run time), else Eigen's products
+ * (Debian's OpenCV links a slow reference BLAS). */
 class Vocabulary
 {
    public:
@@ -42,6 +49,7 @@ class Vocabulary
    private:
 	DescriptorMatrix m_centres;
 	Eigen::VectorXf m_centre_norms;	 ///< |c|^2
+	std::shared_ptr<const detail::PackedCentres> m_packed;	///< the centres as the AVX2 kernel reads them
 	std::string m_kind, m_id;
 };
 

@@ -10,10 +10,12 @@ namespace placerec
 /** A hierarchical index over a vocabulary's words for fast, approximate
  * quantisation (in the spirit of Nister and Stewenius' vocabulary tree):
  * the words are clustered by k-means into `branching` groups, recursively,
- * until a group holds at most `leaf_size` words. A descriptor descends to
- * the nearest group centroid at each level and takes the exact nearest word
- * of the leaf it reaches, and of the runner-up leaf of the last level
- * (which recovers most of the words greedy descent misses).
+ * until a group holds at most `leaf_size` words. A descriptor is searched
+ * best bin first: it descends to the nearest group centroid at each level,
+ * remembering the other branches by their centroid's distance, takes the
+ * exact nearest word of the leaf it reaches, then of the leaves reached
+ * from the nearest remembered branches, `leaves_checked` leaves in all
+ * (more leaves: nearer exact quantisation, proportionally slower).
  *
  * The tree is built from the vocabulary alone (deterministically), so
  * vocabulary files need not store it. Its agreement with exact quantisation
@@ -22,7 +24,9 @@ namespace placerec
 class VocabularyTree
 {
    public:
-	explicit VocabularyTree(const Vocabulary& vocabulary, int branching = 16, int leaf_size = 48, uint64_t seed = 1);
+	explicit VocabularyTree(
+		const Vocabulary& vocabulary, int branching = 16, int leaf_size = 48, int leaves_checked = 4,
+		uint64_t seed = 1);
 
 	/** The (approximately) nearest word of each descriptor. */
 	std::vector<uint32_t> quantise(const DescriptorMatrix& descriptors) const;
@@ -42,7 +46,7 @@ class VocabularyTree
 	uint32_t nearestInLeaf(const Node& leaf, const float* x, float& best) const;
 
 	const Vocabulary& m_vocabulary;
-	int m_branching, m_leaf_size;
+	int m_branching, m_leaf_size, m_leaves_checked;
 	std::vector<Node> m_nodes;
 };
 

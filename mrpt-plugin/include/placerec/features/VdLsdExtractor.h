@@ -46,7 +46,10 @@ struct VdLsdFeatures
  * most salient first.
  *
  * Neighbourhoods come from a k-d tree (nanoflann) over the voxel-thinned
- * scan. */
+ * scan, for organised (ring / azimuth) scans too: a search by the sensor's
+ * angular structure has to visit every cell a ball can reach, asin(r /
+ * range) each way, and was measured 1.3 - 2x slower at VD-LSD's radii
+ * (tests/bench/NeighbourhoodBench.cpp). */
 class VdLsdExtractor
 {
    public:

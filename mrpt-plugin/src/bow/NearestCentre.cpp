@@ -1,0 +1,230 @@
+/* Multi-sensor place recognition (placerec). */
+// Two implementations of the nearest-centre search:
+// - portable: Eigen's matrix product of a block of descriptors with all
+//   centres, then the argmin of |c|^2 - 2 x.c. Eigen is compiled for the
+//   distribution's baseline (SSE2): ~28 GFLOP/s on two cores here.
+// - AVX2 + FMA, chosen at run time: a 6-descriptor x 16-centre register
+//   tile (12 accumulators of 8 floats, the classic GEMM micro-kernel shape
+//   for 16 vector registers) whose epilogue folds the argmin in, so the
+//   N x k score matrix never exists. Centres are packed in panels of 16,
+//   dimension-major; a thread takes 192 descriptors at a time and sweeps
+//   them over 64 panels (512 KB at 128 dimensions: they stay in L2) before
+//   the next 64.
+// |x|^2 is the same for every centre, so it is added only to the winner.
+#include "NearestCentre.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace placerec::detail
+{
+namespace
+{
+constexpr int kLanes = 16;	// centres a panel
+constexpr int kRows = 6;  // descriptors a micro-kernel
+constexpr int kRowChunk = 32 * kRows;  // descriptors a thread takes at a time
+constexpr size_t kPanelChunk = 64;	// panels swept before the next ones
+
+void portableNearest(
+	const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
+	std::vector<uint32_t>& word, std::vector<float>* dist2)
+{
+	const Eigen::Index n = data.rows();
+	// 128 descriptors a block: the score block (128 x k floats) stays in cache.
+	constexpr Eigen::Index kBlock = 128;
+#pragma omp parallel
+	{
+		DescriptorMatrix dots;	// row-major: each descriptor's scores are contiguous
+#pragma omp for schedule(dynamic)
+		for (Eigen::Index b = 0; b < n; b += kBlock)
+		{
+			const Eigen::Index rows = std::min(kBlock, n - b);
+			dots.noalias() = data.middleRows(b, rows) * centres.transpose();
+			for (Eigen::Index r = 0; r < rows; r++)
+			{
+				Eigen::Index best = 0;
+				float s = std::numeric_limits<float>::infinity();
+				for (Eigen::Index c = 0; c < dots.cols(); c++)
+				{
+					const float v = centre_norms[c] - 2.0f * dots(r, c);
+					if (v < s)
+					{
+						s = v;
+						best = c;
+					}
+				}
+				word[size_t(b + r)] = uint32_t(best);
+				if (dist2) (*dist2)[size_t(b + r)] = std::max(0.0f, s + data.row(b + r).squaredNorm());
+			}
+		}
+	}
+}
+
+/** The running best of kRows descriptors, per lane of the 16. */
+struct alignas(32) TileBest
+{
+	float value[kRows][kLanes];
+	int32_t index[kRows][kLanes];
+};
+
+__attribute__((target("avx2,fma"))) inline void keepBest(
+	__m256 acc0, __m256 acc1, __m256 norm0, __m256 norm1, __m256i index0, __m256i index1, float* value,
+	int32_t* index)
+{
+	const __m256 minus2 = _mm256_set1_ps(-2.0f);
+	const __m256 v0 = _mm256_fmadd_ps(minus2, acc0, norm0), v1 = _mm256_fmadd_ps(minus2, acc1, norm1);
+	const __m256 b0 = _mm256_load_ps(value), b1 = _mm256_load_ps(value + 8);
+	const __m256 better0 = _mm256_cmp_ps(v0, b0, _CMP_LT_OQ), better1 = _mm256_cmp_ps(v1, b1, _CMP_LT_OQ);
+	_mm256_store_ps(value, _mm256_blendv_ps(b0, v0, better0));
+	_mm256_store_ps(value + 8, _mm256_blendv_ps(b1, v1, better1));
+	const __m256 i0 = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(index)));
+	const __m256 i1 = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(index + 8)));
+	_mm256_store_si256(
+		reinterpret_cast<__m256i*>(index), _mm256_castps_si256(_mm256_blendv_ps(i0, _mm256_castsi256_ps(index0), better0)));
+	_mm256_store_si256(
+		reinterpret_cast<__m256i*>(index + 8),
+		_mm256_castps_si256(_mm256_blendv_ps(i1, _mm256_castsi256_ps(index1), better1)));
+}
+
+/** x.c for 6 descriptors (rows of `x`, `stride` floats apart) and one panel
+ * of 16 centres, folded into the tile's best. */
+__attribute__((target("avx2,fma"))) void microKernel(
+	const float* x, size_t stride, const float* panel, int d, const float* norms, int32_t first_centre,
+	TileBest& best)
+{
+	__m256 c00 = _mm256_setzero_ps(), c01 = c00, c10 = c00, c11 = c00, c20 = c00, c21 = c00;
+	__m256 c30 = c00, c31 = c00, c40 = c00, c41 = c00, c50 = c00, c51 = c00;
+	const float *x0 = x, *x1 = x + stride, *x2 = x + 2 * stride, *x3 = x + 3 * stride, *x4 = x + 4 * stride,
+				*x5 = x + 5 * stride;
+	for (int t = 0; t < d; t++, panel += kLanes)
+	{
+		const __m256 b0 = _mm256_load_ps(panel), b1 = _mm256_load_ps(panel + 8);
+		__m256 a = _mm256_broadcast_ss(x0 + t);
+		c00 = _mm256_fmadd_ps(a, b0, c00);
+		c01 = _mm256_fmadd_ps(a, b1, c01);
+		a = _mm256_broadcast_ss(x1 + t);
+		c10 = _mm256_fmadd_ps(a, b0, c10);
+		c11 = _mm256_fmadd_ps(a, b1, c11);
+		a = _mm256_broadcast_ss(x2 + t);
+		c20 = _mm256_fmadd_ps(a, b0, c20);
+		c21 = _mm256_fmadd_ps(a, b1, c21);
+		a = _mm256_broadcast_ss(x3 + t);
+		c30 = _mm256_fmadd_ps(a, b0, c30);
+		c31 = _mm256_fmadd_ps(a, b1, c31);
+		a = _mm256_broadcast_ss(x4 + t);
+		c40 = _mm256_fmadd_ps(a, b0, c40);
+		c41 = _mm256_fmadd_ps(a, b1, c41);
+		a = _mm256_broadcast_ss(x5 + t);
+		c50 = _mm256_fmadd_ps(a, b0, c50);
+		c51 = _mm256_fmadd_ps(a, b1, c51);
+	}
+	const __m256 n0 = _mm256_load_ps(norms), n1 = _mm256_load_ps(norms + 8);
+	const __m256i i0 = _mm256_add_epi32(_mm256_set1_epi32(first_centre), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+	const __m256i i1 = _mm256_add_epi32(i0, _mm256_set1_epi32(8));
+	keepBest(c00, c01, n0, n1, i0, i1, best.value[0], best.index[0]);
+	keepBest(c10, c11, n0, n1, i0, i1, best.value[1], best.index[1]);
+	keepBest(c20, c21, n0, n1, i0, i1, best.value[2], best.index[2]);
+	keepBest(c30, c31, n0, n1, i0, i1, best.value[3], best.index[3]);
+	keepBest(c40, c41, n0, n1, i0, i1, best.value[4], best.index[4]);
+	keepBest(c50, c51, n0, n1, i0, i1, best.value[5], best.index[5]);
+}
+
+__attribute__((target("avx2,fma"))) void avx2Nearest(
+	const DescriptorMatrix& data, const PackedCentres& packed, std::vector<uint32_t>& word,
+	std::vector<float>* dist2)
+{
+	const Eigen::Index n = data.rows();
+	const int d = packed.d;
+	const size_t panels = packed.norms.size() / kLanes;
+#pragma omp parallel
+	{
+		std::vector<TileBest> tiles(kRowChunk / kRows);
+		std::vector<float> padded(size_t(kRows) * size_t(d));	// a last, partial tile of descriptors
+#pragma omp for schedule(dynamic)
+		for (Eigen::Index r0 = 0; r0 < n; r0 += kRowChunk)
+		{
+			const int rows = int(std::min<Eigen::Index>(kRowChunk, n - r0));
+			const int groups = (rows + kRows - 1) / kRows;
+			for (int g = 0; g < groups; g++)
+			{
+				std::fill(&tiles[g].value[0][0], &tiles[g].value[0][0] + kRows * kLanes,
+						  std::numeric_limits<float>::infinity());
+				std::fill(&tiles[g].index[0][0], &tiles[g].index[0][0] + kRows * kLanes, 0);
+			}
+			if (rows % kRows)
+			{
+				const int first = (groups - 1) * kRows, left = rows - first;
+				std::fill(padded.begin(), padded.end(), 0.0f);
+				for (int r = 0; r < left; r++)
+					std::copy_n(data.row(r0 + first + r).data(), d, padded.data() + size_t(r) * d);
+			}
+			for (size_t p0 = 0; p0 < panels; p0 += kPanelChunk)
+			{
+				const size_t p1 = std::min(panels, p0 + kPanelChunk);
+				for (int g = 0; g < groups; g++)
+				{
+					const bool partial = (g + 1) * kRows > rows;
+					const float* x = partial ? padded.data() : data.row(r0 + g * kRows).data();
+					for (size_t p = p0; p < p1; p++)
+						microKernel(
+							x, size_t(d), packed.panels.data() + p * size_t(d) * kLanes, d,
+							packed.norms.data() + p * kLanes, int32_t(p * kLanes), tiles[g]);
+				}
+			}
+			for (int r = 0; r < rows; r++)
+			{
+				const TileBest& t = tiles[r / kRows];
+				const int row = r % kRows;
+				int lane = 0;
+				for (int l = 1; l < kLanes; l++)
+					if (t.value[row][l] < t.value[row][lane] ||
+						(t.value[row][l] == t.value[row][lane] && t.index[row][l] < t.index[row][lane]))
+						lane = l;
+				const size_t i = size_t(r0 + r);
+				word[i] = uint32_t(t.index[row][lane]);
+				if (dist2) (*dist2)[i] = std::max(0.0f, t.value[row][lane] + data.row(Eigen::Index(i)).squaredNorm());
+			}
+		}
+	}
+}
+}  // namespace
+
+PackedCentres packCentres(const DescriptorMatrix& centres)
+{
+	PackedCentres p;
+	p.k = uint32_t(centres.rows());
+	p.d = int(centres.cols());
+	const size_t panels = (p.k + kLanes - 1) / kLanes;
+	p.panels.assign(panels * size_t(p.d) * kLanes, 0.0f);
+	p.norms.assign(panels * kLanes, std::numeric_limits<float>::infinity());
+	for (uint32_t c = 0; c < p.k; c++)
+	{
+		const size_t panel = c / kLanes, lane = c % kLanes;
+		for (int t = 0; t < p.d; t++) p.panels[(panel * size_t(p.d) + size_t(t)) * kLanes + lane] = centres(c, t);
+		p.norms[c] = centres.row(c).squaredNorm();
+	}
+	return p;
+}
+
+bool haveAvx2Kernel()
+{
+	static const bool have = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+	return have;
+}
+
+void nearestCentres(
+	const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
+	const PackedCentres& packed, std::vector<uint32_t>& word, std::vector<float>* dist2, bool force_portable)
+{
+	word.resize(size_t(data.rows()));
+	if (dist2) dist2->resize(size_t(data.rows()));
+	if (data.rows() == 0) return;
+	if (!force_portable && haveAvx2Kernel() && packed.k == uint32_t(centres.rows()) && packed.d == centres.cols())
+		avx2Nearest(data, packed, word, dist2);
+	else
+		portableNearest(data, centres, centre_norms, word, dist2);
+}
+
+}  // namespace placerec::detail

@@ -1,0 +1,57 @@
+/* Multi-sensor place recognition (placerec). */
+#pragma once
+// The nearest word centre of many descriptors: the inner loop of k-means
+// training and of exact quantisation (N x k distances of d dimensions).
+
+#include <placerec/bow/Vocabulary.h>
+
+#include <cstdint>
+#include <new>
+#include <vector>
+
+namespace placerec::detail
+{
+/** 64-byte aligned storage: the kernel's aligned loads of a panel. */
+template <class T>
+struct CacheLineAllocator
+{
+	using value_type = T;
+	CacheLineAllocator() = default;
+	template <class U>
+	CacheLineAllocator(const CacheLineAllocator<U>&)
+	{
+	}
+	T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+	void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+	bool operator==(const CacheLineAllocator&) const { return true; }
+	bool operator!=(const CacheLineAllocator&) const { return false; }
+};
+
+/** Word centres packed for the AVX2 kernel: panels of 16 centres, each
+ * panel dimension-major (16 floats a dimension), the last panel padded with
+ * centres no descriptor can be nearest to. */
+struct PackedCentres
+{
+	uint32_t k = 0;
+	int d = 0;
+	/** Panel p, dimension t, lane l at (p * d + t) * 16 + l. */
+	std::vector<float, CacheLineAllocator<float>> panels;
+	/** |c|^2 per padded centre (+inf for padding). */
+	std::vector<float, CacheLineAllocator<float>> norms;
+};
+PackedCentres packCentres(const DescriptorMatrix& centres);
+
+/** Whether this CPU runs the AVX2 + FMA kernel (checked once). */
+bool haveAvx2Kernel();
+
+/** word[i] = argmin_c |x_i - c|^2 and, when dist2 is given, that squared
+ * distance, for every row of `data`, on all cores. Uses the AVX2 + FMA
+ * kernel where the CPU has it (`packed` must then be packCentres(centres)),
+ * else Eigen's matrix products. `force_portable` selects Eigen's path on
+ * any CPU (the tests' oracle). */
+void nearestCentres(
+	const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
+	const PackedCentres& packed, std::vector<uint32_t>& word, std::vector<float>* dist2,
+	bool force_portable = false);
+
+}  // namespace placerec::detail
