@@ -258,14 +258,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			if (!detector) return;
 
 			// The odometry pose at the frame, for the detector's odometry gate.
-			std::optional<mrpt::math::TPose3D> odometry;
-			if (const auto& so_far = reader.odometrySoFar(); !so_far.empty())
-			{
-				odometry = so_far.interpolate(f.timestamp_s, 1.0);
-				const auto& last = so_far.poses().back();
-				if (!odometry && std::abs(last.timestamp_s - f.timestamp_s) < 1.0) odometry = last.pose;
-			}
-			const FrameResult result = detector->process(f, odometry);
+			const FrameResult result = detector->process(f, reader.odometrySoFar().poseNear(f.timestamp_s, 1.0));
 			loops_csv->add(result, frame_times);
 			candidates_csv->add(result, m_fabmap_options.loop_probability_threshold);
 			for (size_t k = 0; k < result.streams.size(); k++)

@@ -25,17 +25,9 @@ DrivePoseGraph buildDrivePoseGraph(
 	if (!odometry.empty())
 	{
 		out.chain_source = "odometry";
-		// A frame more than a second from any odometry sample has no node;
-		// one just outside the odometry's span takes its end's pose.
-		const auto& first = odometry.poses().front();
-		const auto& last = odometry.poses().back();
+		// A frame more than a second from any odometry sample has no node.
 		for (size_t i = 0; i < times.size(); i++)
-		{
-			auto p = odometry.interpolate(times[i], 1.0);
-			if (!p && times[i] < first.timestamp_s && first.timestamp_s - times[i] <= 1.0) p = first.pose;
-			if (!p && times[i] > last.timestamp_s && times[i] - last.timestamp_s <= 1.0) p = last.pose;
-			if (p) chain(i, CPose3D(*p));
-		}
+			if (const auto p = odometry.poseNear(times[i], 1.0)) chain(i, CPose3D(*p));
 	}
 	else if (!registrations.empty() && !times.empty())
 	{

@@ -73,14 +73,13 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 
 	std::vector<FabMapStreamSummary> summaries;
 	writeTextFileAtomically(csv_path, [&](std::ostream& csv) {
-		csv << "stream,frame,timestamp_s,update,place,new_place_probability,rank,candidate_place,"
-			   "candidate_frame,probability,log_likelihood,tentative_loop\n";
+		csv << kCandidatesHeader;
 		for (const auto& stream : m_streams)
 		{
 			FabMapStreamSummary sum;
 			sum.stream = stream.name;
 			FabMap fabmap(stream.model, m_options, FabMapVariant::InvertedIndex2);
-			std::vector<long> place_frame;	// the frame that created each place
+			std::vector<size_t> place_frame, candidate_frames;	// the frame that created each place
 			auto& recs = records[stream.name];
 			if (stream.computed)
 			{
@@ -115,22 +114,13 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 				{
 					throw InputError(rawlog, "entry " + std::to_string(r.entry) + " (" + stream.name + "): " + e.what());
 				}
-				if (step.update == PlaceUpdate::AddedNewPlace) place_frame.push_back(frame);
+				if (step.update == PlaceUpdate::AddedNewPlace) place_frame.push_back(size_t(frame));
 				sum.queries++;
-				const auto loop = step.query.tentativeLoop(m_options.loop_probability_threshold);
-				if (loop) sum.tentative_loops++;
-				const std::string head = mrpt::format(
-					"%s,%ld,%.6f,%s,%u,%.9g,", stream.name.c_str(), frame, r.t, placeUpdateName(step.update), step.place,
-					step.query.new_place_probability);
-				if (step.query.candidates.empty()) csv << head << "0,,,,,0\n";
-				for (size_t k = 0; k < step.query.candidates.size(); k++)
-				{
-					const auto& c = step.query.candidates[k];
-					csv << head
-						<< mrpt::format(
-							   "%zu,%u,%ld,%.9g,%.6f,%d\n", k + 1, c.place, place_frame.at(c.place), c.probability,
-							   c.log_likelihood, k == 0 && loop ? 1 : 0);
-				}
+				if (step.query.tentativeLoop(m_options.loop_probability_threshold)) sum.tentative_loops++;
+				candidate_frames.clear();
+				for (const auto& c : step.query.candidates) candidate_frames.push_back(place_frame.at(c.place));
+				writeCandidateRows(
+					csv, stream.name, size_t(frame), r.t, step, candidate_frames, m_options.loop_probability_threshold);
 			}
 			sum.places = fabmap.places();
 			summaries.push_back(sum);

@@ -97,8 +97,7 @@ void LoopsCsv::commit()
 CandidatesCsv::CandidatesCsv(std::string path) : m_path(std::move(path)), m_tmp(m_path + ".tmp")
 {
 	openOrThrow(m_out, m_tmp);
-	m_out << "stream,frame,timestamp_s,update,place,new_place_probability,rank,candidate_place,candidate_frame,"
-			 "probability,log_likelihood,tentative_loop\n";
+	m_out << kCandidatesHeader;
 }
 
 CandidatesCsv::~CandidatesCsv()
@@ -112,24 +111,32 @@ CandidatesCsv::~CandidatesCsv()
 void CandidatesCsv::add(const FrameResult& f, double threshold)
 {
 	for (const auto& s : f.streams)
-	{
-		if (!s.has_sensor) continue;
-		const auto& q = s.step.query;
-		const bool loop = bool(q.tentativeLoop(threshold));
-		const std::string head = mrpt::format(
-			"%s,%zu,%.6f,%s,%u,%.9g,", s.stream.c_str(), f.frame, f.timestamp_s, placeUpdateName(s.step.update),
-			s.step.place, q.new_place_probability);
-		if (q.candidates.empty()) m_out << head << "0,,,,,0\n";
-		for (size_t k = 0; k < q.candidates.size(); k++)
-		{
-			const auto& c = q.candidates[k];
-			m_out << head
-				  << mrpt::format(
-						 "%zu,%u,%zu,%.9g,%.6f,%d\n", k + 1, c.place, s.candidate_frames.at(k), c.probability,
-						 c.log_likelihood, k == 0 && loop ? 1 : 0);
-		}
-	}
+		if (s.has_sensor) writeCandidateRows(m_out, s.stream, f.frame, f.timestamp_s, s.step, s.candidate_frames, threshold);
 	if (!m_out) throw std::runtime_error(m_tmp + ": write failed");
+}
+
+const char* const kCandidatesHeader =
+	"stream,frame,timestamp_s,update,place,new_place_probability,rank,candidate_place,candidate_frame,"
+	"probability,log_likelihood,tentative_loop\n";
+
+void writeCandidateRows(
+	std::ostream& out, const std::string& stream, size_t frame, double timestamp_s, const FabMapStep& step,
+	const std::vector<size_t>& candidate_frames, double loop_threshold)
+{
+	const auto& q = step.query;
+	const bool loop = bool(q.tentativeLoop(loop_threshold));
+	const std::string head = mrpt::format(
+		"%s,%zu,%.6f,%s,%u,%.9g,", stream.c_str(), frame, timestamp_s, placeUpdateName(step.update), step.place,
+		q.new_place_probability);
+	if (q.candidates.empty()) out << head << "0,,,,,0\n";
+	for (size_t k = 0; k < q.candidates.size(); k++)
+	{
+		const auto& c = q.candidates[k];
+		out << head
+			<< mrpt::format(
+				   "%zu,%u,%zu,%.9g,%.6f,%d\n", k + 1, c.place, candidate_frames.at(k), c.probability,
+				   c.log_likelihood, k == 0 && loop ? 1 : 0);
+	}
 }
 
 void CandidatesCsv::commit()

@@ -55,4 +55,13 @@ class CandidatesCsv
 /** "added", "merged" or "repeat". */
 const char* placeUpdateName(PlaceUpdate u);
 
+/** candidates.csv's header line (with its newline). */
+extern const char* const kCandidatesHeader;
+/** The candidates.csv rows of one query of `stream` at `frame`: one per
+ * candidate, `candidate_frames[k]` the frame that created candidate k's
+ * place (a query without candidates: one row of rank 0). */
+void writeCandidateRows(
+	std::ostream& out, const std::string& stream, size_t frame, double timestamp_s, const FabMapStep& step,
+	const std::vector<size_t>& candidate_frames, double loop_threshold);
+
 }  // namespace placerec

@@ -94,3 +94,19 @@ TEST(Trajectory, ATimeRoundedToAMicrosecondIsItsSample)
 	EXPECT_TRUE(t.interpolate(1782043201.1111115, 1.0)) << "just after the last sample";
 	EXPECT_FALSE(t.interpolate(1782043200.5, 1.0)) << "between samples 1.1 s apart";
 }
+
+// Odometry a little behind or ahead of the sensors: a time just outside the
+// span takes the end's pose; inside, poseNear is interpolate.
+TEST(Trajectory, PoseNearTakesTheEndsPoseJustOutsideTheSpan)
+{
+	Trajectory t;
+	t.append(10, mrpt::math::TPose3D(1, 0, 0, 0, 0, 0));
+	t.append(11, mrpt::math::TPose3D(3, 0, 0, 0, 0, 0));
+	EXPECT_NEAR(t.poseNear(10.5, 1.0)->x, 2, 1e-12);
+	EXPECT_NEAR(t.poseNear(9.2, 1.0)->x, 1, 1e-12) << "before the first sample";
+	EXPECT_NEAR(t.poseNear(11.9, 1.0)->x, 3, 1e-12) << "after the last sample";
+	EXPECT_FALSE(t.poseNear(8.9, 1.0)) << "over a second before";
+	EXPECT_FALSE(t.poseNear(12.1, 1.0)) << "over a second after";
+	EXPECT_FALSE(t.poseNear(10.5, 0.5)) << "samples further apart than the gap limit";
+	EXPECT_FALSE(Trajectory().poseNear(0, 1.0));
+}

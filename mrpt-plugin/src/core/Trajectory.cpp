@@ -39,4 +39,14 @@ std::optional<mrpt::math::TPose3D> Trajectory::interpolate(
 	return out;
 }
 
+std::optional<mrpt::math::TPose3D> Trajectory::poseNear(double t_s, double max_gap_s) const
+{
+	if (auto p = interpolate(t_s, max_gap_s)) return p;
+	if (m_poses.empty()) return std::nullopt;
+	const auto &first = m_poses.front(), &last = m_poses.back();
+	if (t_s < first.timestamp_s && first.timestamp_s - t_s <= max_gap_s) return first.pose;
+	if (t_s > last.timestamp_s && t_s - last.timestamp_s <= max_gap_s) return last.pose;
+	return std::nullopt;
+}
+
 }  // namespace placerec

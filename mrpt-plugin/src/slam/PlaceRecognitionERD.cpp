@@ -106,15 +106,7 @@ void PlaceRecognitionERD::processFrame(double t)
 			dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*m->stereo), m->reading.stereo, "graph-slam");
 	m->lidar.reset();
 	m->stereo.reset();
-	// The odometry runs a little behind the sensors in a rawlog: a time just
-	// past its end takes its last pose.
-	auto odometryAt = [&](double when) -> std::optional<mrpt::math::TPose3D> {
-		if (m->odometry.empty()) return std::nullopt;
-		if (auto p = m->odometry.interpolate(when, 1.0)) return p;
-		const auto& last = m->odometry.poses().back();
-		if (when >= last.timestamp_s && when - last.timestamp_s <= 1.0) return last.pose;
-		return std::nullopt;
-	};
+	auto odometryAt = [&](double when) { return m->odometry.poseNear(when, 1.0); };
 	// The frame's anchor: the latest node registered at or before it.
 	const auto odo_frame = odometryAt(t);
 	mrpt::graphs::TNodeID node = 0;

@@ -33,6 +33,13 @@ class Trajectory
 	std::optional<mrpt::math::TPose3D> interpolate(
 		double t_s, double max_gap_s = 1e9) const;
 
+	/** interpolate(t_s, max_gap_s), and just outside the span, within
+	 * `max_gap_s` of its first or last sample, that end's pose: odometry
+	 * runs a little behind or ahead of the sensors in a rawlog, and a frame
+	 * there still needs a pose (the detector's odometry gate, the pose
+	 * graph's node, MRPT's graph-SLAM anchor). */
+	std::optional<mrpt::math::TPose3D> poseNear(double t_s, double max_gap_s) const;
+
    private:
 	std::vector<StampedPose> m_poses;
 };
