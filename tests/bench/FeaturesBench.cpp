@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "TestData.h"
+#include "bow/NearestCentre.h"
 
 using namespace placerec;
 
@@ -44,6 +45,25 @@ static void BM_Quantise2000SiftTo10kWords(benchmark::State& state)
 	for (auto _ : state) benchmark::DoNotOptimize(vocab.quantise(frame));
 }
 BENCHMARK(BM_Quantise2000SiftTo10kWords)->Unit(benchmark::kMillisecond);
+
+// The same by each nearest-centre kernel: 1 portable (Eigen), 2 AVX2,
+// 3 AVX-512 (skipped where the CPU lacks it).
+static void BM_Quantise2000SiftTo10kWordsByKernel(benchmark::State& state)
+{
+	const auto kernel = detail::NearestKernel(state.range(0));
+	if (!detail::kernelAvailable(kernel))
+	{
+		state.SkipWithError("this CPU does not run that kernel");
+		return;
+	}
+	const DescriptorMatrix words = DescriptorMatrix::Random(10000, 128);
+	const DescriptorMatrix frame = DescriptorMatrix::Random(2000, 128);
+	const Eigen::VectorXf norms = words.rowwise().squaredNorm();
+	const auto packed = detail::packCentres(words);
+	std::vector<uint32_t> out;
+	for (auto _ : state) detail::nearestCentres(frame, words, norms, packed, out, nullptr, kernel);
+}
+BENCHMARK(BM_Quantise2000SiftTo10kWordsByKernel)->ArgName("kernel")->DenseRange(1, 3)->Unit(benchmark::kMillisecond);
 
 // The same with the vocabulary tree, searching 1 to 8 leaves (approximate;
 // its agreement with the exact word is measured by VocabularyTree_unittest

@@ -70,13 +70,18 @@ TEST(Vocabulary, QuantisationIsTheExactNearestWord)
 	EXPECT_TRUE(vocab.quantise(DescriptorMatrix(0, 64)).empty());
 }
 
-// The AVX2 kernel against Eigen's products and against brute force, on
-// sizes that fill neither its 6-descriptor tiles, its 192-descriptor chunks
-// nor its 16-centre panels; SIFT's length and an odd one.
-TEST(Vocabulary, Avx2KernelFindsTheNearestCentreAsEigenDoes)
+// The AVX kernels against Eigen's products and against brute force, on
+// sizes that fill neither their tiles (6 or 12 descriptors), their
+// 192-descriptor chunks nor their panels (16 or 32 centres); SIFT's length
+// and odd ones.
+TEST(Vocabulary, AvxKernelsFindTheNearestCentreAsEigenDoes)
 {
+	using detail::NearestKernel;
 	std::mt19937_64 rng(5);
 	std::uniform_real_distribution<float> u(0.f, 1.f);
+	std::vector<NearestKernel> kernels = {NearestKernel::Portable};
+	for (auto k : {NearestKernel::Avx2, NearestKernel::Avx512})
+		if (detail::kernelAvailable(k)) kernels.push_back(k);
 	for (const auto& [n, k, d] : {std::tuple{1000, 1003, 128}, std::tuple{5, 17, 37}, std::tuple{389, 1, 64}})
 	{
 		SCOPED_TRACE(std::to_string(n) + " descriptors, " + std::to_string(k) + " centres of " + std::to_string(d));
@@ -85,28 +90,28 @@ TEST(Vocabulary, Avx2KernelFindsTheNearestCentreAsEigenDoes)
 		for (int i = 0; i < k * d; i++) centres.data()[i] = u(rng);
 		const Eigen::VectorXf norms = centres.rowwise().squaredNorm();
 		const auto packed = detail::packCentres(centres);
-		std::vector<uint32_t> fast, portable;
-		std::vector<float> fast_d2, portable_d2;
-		detail::nearestCentres(data, centres, norms, packed, fast, &fast_d2);
-		detail::nearestCentres(data, centres, norms, packed, portable, &portable_d2, true);
-		ASSERT_EQ(fast.size(), size_t(n));
-		for (int i = 0; i < n; i++)
+		for (const NearestKernel kernel : kernels)
 		{
-			const uint32_t truth = bruteNearest(centres, data.row(i));
-			const float truth_d2 = (centres.row(truth) - data.row(i)).squaredNorm();
-			// Float rounding may pick the other of two centres at the same
-			// distance (to 1e-4); any other answer is wrong.
-			for (const auto& [word, d2] : {std::pair{fast[size_t(i)], fast_d2[size_t(i)]},
-										   std::pair{portable[size_t(i)], portable_d2[size_t(i)]}})
+			SCOPED_TRACE("kernel " + std::to_string(int(kernel)));
+			std::vector<uint32_t> words;
+			std::vector<float> d2;
+			detail::nearestCentres(data, centres, norms, packed, words, &d2, kernel);
+			ASSERT_EQ(words.size(), size_t(n));
+			for (int i = 0; i < n; i++)
 			{
-				ASSERT_LT(word, uint32_t(k)) << "descriptor " << i;
-				EXPECT_NEAR((centres.row(word) - data.row(i)).squaredNorm(), truth_d2, 1e-4f * truth_d2)
+				const uint32_t truth = bruteNearest(centres, data.row(i));
+				const float truth_d2 = (centres.row(truth) - data.row(i)).squaredNorm();
+				// Float rounding may pick the other of two centres at the same
+				// distance (to 1e-4); any other answer is wrong.
+				ASSERT_LT(words[size_t(i)], uint32_t(k)) << "descriptor " << i;
+				EXPECT_NEAR((centres.row(words[size_t(i)]) - data.row(i)).squaredNorm(), truth_d2, 1e-4f * truth_d2)
 					<< "descriptor " << i;
-				EXPECT_NEAR(d2, truth_d2, 1e-3f * truth_d2 + 1e-5f) << "descriptor " << i;
+				EXPECT_NEAR(d2[size_t(i)], truth_d2, 1e-3f * truth_d2 + 1e-5f) << "descriptor " << i;
 			}
 		}
 	}
-	if (!detail::haveAvx2Kernel()) GTEST_SKIP() << "this CPU has no AVX2 + FMA: only the portable path ran";
+	std::printf("nearest-centre kernels checked: %zu of 3 (portable, AVX2, AVX-512)\n", kernels.size());
+	if (kernels.size() < 3) GTEST_SKIP() << "this CPU lacks AVX2 or AVX-512: only " << kernels.size() << " kernels ran";
 }
 
 TEST(Vocabulary, FileRoundTripIsExactAndKeepsTheId)

@@ -27,9 +27,9 @@ struct CacheLineAllocator
 	bool operator!=(const CacheLineAllocator&) const { return false; }
 };
 
-/** Word centres packed for the AVX2 kernel: panels of 16 centres, each
- * panel dimension-major (16 floats a dimension), the last panel padded with
- * centres no descriptor can be nearest to. */
+/** Word centres packed for the AVX kernels: an even number of panels of 16
+ * centres, each panel dimension-major (16 floats a dimension), the last
+ * ones padded with centres no descriptor can be nearest to. */
 struct PackedCentres
 {
 	uint32_t k = 0;
@@ -41,17 +41,24 @@ struct PackedCentres
 };
 PackedCentres packCentres(const DescriptorMatrix& centres);
 
-/** Whether this CPU runs the AVX2 + FMA kernel (checked once). */
-bool haveAvx2Kernel();
+/** The implementations of nearestCentres(). */
+enum class NearestKernel
+{
+	Best,  ///< the fastest this CPU runs
+	Portable,  ///< Eigen's matrix products (the tests' oracle)
+	Avx2,  ///< AVX2 + FMA, 6 descriptors x 16 centres a tile
+	Avx512	///< AVX-512, 12 descriptors x 32 centres a tile
+};
+/** Whether this CPU runs `kernel` (checked once). */
+bool kernelAvailable(NearestKernel kernel);
 
 /** word[i] = argmin_c |x_i - c|^2 and, when dist2 is given, that squared
- * distance, for every row of `data`, on all cores. Uses the AVX2 + FMA
- * kernel where the CPU has it (`packed` must then be packCentres(centres)),
- * else Eigen's matrix products. `force_portable` selects Eigen's path on
- * any CPU (the tests' oracle). */
+ * distance, for every row of `data`, on all cores. The AVX kernels need
+ * `packed` = packCentres(centres). Throws std::invalid_argument when a
+ * kernel asked for by name cannot run. */
 void nearestCentres(
 	const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
 	const PackedCentres& packed, std::vector<uint32_t>& word, std::vector<float>* dist2,
-	bool force_portable = false);
+	NearestKernel kernel = NearestKernel::Best);
 
 }  // namespace placerec::detail
