@@ -73,66 +73,46 @@ struct alignas(64) TileBest
 	int32_t index[Rows][kLanes];
 };
 
-__attribute__((target("avx2,fma"))) inline void keepBest(
-	__m256 acc0, __m256 acc1, __m256 norm0, __m256 norm1, __m256i index0, __m256i index1, float* value,
-	int32_t* index)
-{
-	const __m256 minus2 = _mm256_set1_ps(-2.0f);
-	const __m256 v0 = _mm256_fmadd_ps(minus2, acc0, norm0), v1 = _mm256_fmadd_ps(minus2, acc1, norm1);
-	const __m256 b0 = _mm256_load_ps(value), b1 = _mm256_load_ps(value + 8);
-	const __m256 better0 = _mm256_cmp_ps(v0, b0, _CMP_LT_OQ), better1 = _mm256_cmp_ps(v1, b1, _CMP_LT_OQ);
-	_mm256_store_ps(value, _mm256_blendv_ps(b0, v0, better0));
-	_mm256_store_ps(value + 8, _mm256_blendv_ps(b1, v1, better1));
-	const __m256 i0 = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(index)));
-	const __m256 i1 = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(index + 8)));
-	_mm256_store_si256(
-		reinterpret_cast<__m256i*>(index), _mm256_castps_si256(_mm256_blendv_ps(i0, _mm256_castsi256_ps(index0), better0)));
-	_mm256_store_si256(
-		reinterpret_cast<__m256i*>(index + 8),
-		_mm256_castps_si256(_mm256_blendv_ps(i1, _mm256_castsi256_ps(index1), better1)));
-}
-
 /** x.c for 6 descriptors (rows of `x`, `stride` floats apart) and one panel
- * of 16 centres, folded into the tile's best. */
+ * of 16 centres (two halves of 8), folded into the tile's best. */
 __attribute__((target("avx2,fma"))) void microKernel(
 	const float* x, size_t stride, const float* panel, int d, const float* norms, int32_t first_centre,
 	TileBest<kRows>& best)
 {
-	__m256 c00 = _mm256_setzero_ps(), c01 = c00, c10 = c00, c11 = c00, c20 = c00, c21 = c00;
-	__m256 c30 = c00, c31 = c00, c40 = c00, c41 = c00, c50 = c00, c51 = c00;
-	const float *x0 = x, *x1 = x + stride, *x2 = x + 2 * stride, *x3 = x + 3 * stride, *x4 = x + 4 * stride,
-				*x5 = x + 5 * stride;
-	for (int t = 0; t < d; t++, panel += kLanes)
+	__m256 acc0[kRows], acc1[kRows];
+#pragma GCC unroll 6
+	for (int r = 0; r < kRows; r++) acc0[r] = acc1[r] = _mm256_setzero_ps();
+	for (int t = 0; t < d; t++)
 	{
-		const __m256 b0 = _mm256_load_ps(panel), b1 = _mm256_load_ps(panel + 8);
-		__m256 a = _mm256_broadcast_ss(x0 + t);
-		c00 = _mm256_fmadd_ps(a, b0, c00);
-		c01 = _mm256_fmadd_ps(a, b1, c01);
-		a = _mm256_broadcast_ss(x1 + t);
-		c10 = _mm256_fmadd_ps(a, b0, c10);
-		c11 = _mm256_fmadd_ps(a, b1, c11);
-		a = _mm256_broadcast_ss(x2 + t);
-		c20 = _mm256_fmadd_ps(a, b0, c20);
-		c21 = _mm256_fmadd_ps(a, b1, c21);
-		a = _mm256_broadcast_ss(x3 + t);
-		c30 = _mm256_fmadd_ps(a, b0, c30);
-		c31 = _mm256_fmadd_ps(a, b1, c31);
-		a = _mm256_broadcast_ss(x4 + t);
-		c40 = _mm256_fmadd_ps(a, b0, c40);
-		c41 = _mm256_fmadd_ps(a, b1, c41);
-		a = _mm256_broadcast_ss(x5 + t);
-		c50 = _mm256_fmadd_ps(a, b0, c50);
-		c51 = _mm256_fmadd_ps(a, b1, c51);
+		const __m256 b0 = _mm256_load_ps(panel + t * kLanes), b1 = _mm256_load_ps(panel + t * kLanes + 8);
+#pragma GCC unroll 6
+		for (int r = 0; r < kRows; r++)
+		{
+			const __m256 a = _mm256_broadcast_ss(x + size_t(r) * stride + size_t(t));
+			acc0[r] = _mm256_fmadd_ps(a, b0, acc0[r]);
+			acc1[r] = _mm256_fmadd_ps(a, b1, acc1[r]);
+		}
 	}
+	const __m256 minus2 = _mm256_set1_ps(-2.0f);
 	const __m256 n0 = _mm256_load_ps(norms), n1 = _mm256_load_ps(norms + 8);
-	const __m256i i0 = _mm256_add_epi32(_mm256_set1_epi32(first_centre), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-	const __m256i i1 = _mm256_add_epi32(i0, _mm256_set1_epi32(8));
-	keepBest(c00, c01, n0, n1, i0, i1, best.value[0], best.index[0]);
-	keepBest(c10, c11, n0, n1, i0, i1, best.value[1], best.index[1]);
-	keepBest(c20, c21, n0, n1, i0, i1, best.value[2], best.index[2]);
-	keepBest(c30, c31, n0, n1, i0, i1, best.value[3], best.index[3]);
-	keepBest(c40, c41, n0, n1, i0, i1, best.value[4], best.index[4]);
-	keepBest(c50, c51, n0, n1, i0, i1, best.value[5], best.index[5]);
+	const __m256 i0 = _mm256_castsi256_ps(
+		_mm256_add_epi32(_mm256_set1_epi32(first_centre), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+	const __m256 i1 = _mm256_castsi256_ps(_mm256_add_epi32(_mm256_castps_si256(i0), _mm256_set1_epi32(8)));
+#pragma GCC unroll 6
+	for (int r = 0; r < kRows; r++)
+	{
+		// Lanes hold different centres: each half keeps its own best. The
+		// indices are blended as floats (blendv has no integer form in AVX2).
+		float* value = best.value[r];
+		float* index = reinterpret_cast<float*>(best.index[r]);
+		const __m256 v0 = _mm256_fmadd_ps(minus2, acc0[r], n0), v1 = _mm256_fmadd_ps(minus2, acc1[r], n1);
+		const __m256 b0 = _mm256_load_ps(value), b1 = _mm256_load_ps(value + 8);
+		const __m256 better0 = _mm256_cmp_ps(v0, b0, _CMP_LT_OQ), better1 = _mm256_cmp_ps(v1, b1, _CMP_LT_OQ);
+		_mm256_store_ps(value, _mm256_blendv_ps(b0, v0, better0));
+		_mm256_store_ps(value + 8, _mm256_blendv_ps(b1, v1, better1));
+		_mm256_store_ps(index, _mm256_blendv_ps(_mm256_load_ps(index), i0, better0));
+		_mm256_store_ps(index + 8, _mm256_blendv_ps(_mm256_load_ps(index + 8), i1, better1));
+	}
 }
 
 /** The AVX-512 tile: 12 descriptors x 32 centres (two panels), 24

@@ -53,6 +53,12 @@ inline uint32_t makeException(uint32_t place, uint32_t m, bool first)
 {
 	return (place << 8) | (first ? kFirstFlag : 0) | std::min<uint32_t>(m, 0x7F);
 }
+/** Place j's entry in a word's (sorted) exceptions, or where it would go. */
+template <class Exceptions>
+auto findException(Exceptions& exceptions, uint32_t j)
+{
+	return std::lower_bound(exceptions.begin(), exceptions.end(), j << 8);
+}
 
 /** Appends with 1.5x growth: postings are the index's memory, and doubling
  * would leave a quarter of it empty on average. */
@@ -179,7 +185,7 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		for (uint32_t w = 0; w < t.vocabularySize(); w++)
 		{
 			const auto& exc = m_exceptions[w];
-			auto e = std::lower_bound(exc.begin(), exc.end(), j << 8);
+			const auto e = findException(exc, j);
 			if (e == exc.end() || exceptionPlace(*e) != j) continue;
 			s += t.term(w, 0, 0, t.placeValue(w, exceptionCount(*e), m_observations[j])) - m_t0[w][0];
 		}
@@ -274,11 +280,6 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		const auto& t = *m_terms;
 		const double e1 = t.placeValue(w.q, exceptionCount(e), n);
 		return (t.term(w.q, w.a, w.b, e1) - m_t0[w.q][w.a * 2 + w.b]) - (t.term(w.q, 0, 0, e1) - m_t0[w.q][0]);
-	}
-
-	static std::vector<uint32_t>::iterator findException(std::vector<uint32_t>& exc, uint32_t j)
-	{
-		return std::lower_bound(exc.begin(), exc.end(), j << 8);
 	}
 
 	void insertException(uint32_t w, uint32_t entry)
