@@ -44,6 +44,7 @@ set(PLACEREC_SOURCES
   src/pipeline/ModelFiles.cpp
   src/pipeline/TrajectoryError.cpp
   src/verify/GeometricVerifier.cpp
+  src/verify/ProjectionVerifier.cpp
   src/verify/ScanRefinement.cpp
   src/verify/ScanRegistration.cpp
 )

@@ -260,7 +260,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			// The odometry pose at the frame, for the detector's odometry gate.
 			const FrameResult result = detector->process(f, reader.odometrySoFar().poseNear(f.timestamp_s, 1.0));
 			loops_csv->add(result, frame_times);
-			candidates_csv->add(result, m_fabmap_options.loop_probability_threshold);
+			candidates_csv->add(result);
 			for (size_t k = 0; k < result.streams.size(); k++)
 			{
 				const auto& s = result.streams[k];
@@ -359,7 +359,9 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	std::vector<FabMapStreamSummary> record_fabmap;
 	if (!record_streams.empty())
 	{
-		const FabMapStage stage(record_streams, m_fabmap_options, m_options.grouping.max_time_difference_s);
+		const FabMapStage stage(
+			record_streams, m_fabmap_options, m_loop_options.hypothesisRule(m_fabmap_options.loop_probability_threshold),
+			m_options.grouping.max_time_difference_s);
 		record_fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
 	}
 

@@ -45,8 +45,12 @@ long nearestFrame(const std::vector<double>& times, double t, double max_dt)
 
 }  // namespace
 
-FabMapStage::FabMapStage(std::vector<Stream> streams, FabMapOptions options, double max_time_difference_s)
-	: m_streams(std::move(streams)), m_options(std::move(options)), m_max_dt_s(max_time_difference_s)
+FabMapStage::FabMapStage(
+	std::vector<Stream> streams, FabMapOptions options, LoopHypothesisRule hypotheses, double max_time_difference_s)
+	: m_streams(std::move(streams)),
+	  m_options(std::move(options)),
+	  m_hypotheses(hypotheses),
+	  m_max_dt_s(max_time_difference_s)
 {
 }
 
@@ -116,11 +120,12 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 				}
 				if (step.update == PlaceUpdate::AddedNewPlace) place_frame.push_back(size_t(frame));
 				sum.queries++;
-				if (step.query.tentativeLoop(m_options.loop_probability_threshold)) sum.tentative_loops++;
+				const size_t hypotheses = m_hypotheses.hypotheses(step.query).size();
+				if (hypotheses) sum.tentative_loops++;
 				candidate_frames.clear();
 				for (const auto& c : step.query.candidates) candidate_frames.push_back(place_frame.at(c.place));
 				writeCandidateRows(
-					csv, stream.name, size_t(frame), r.t, step, candidate_frames, m_options.loop_probability_threshold);
+					csv, stream.name, size_t(frame), r.t, step, candidate_frames, hypotheses);
 			}
 			sum.places = fabmap.places();
 			summaries.push_back(sum);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/fabmap/FabMap.h>
+#include <placerec/fabmap/LoopHypothesisRule.h>
 
 #include <iosfwd>
 #include <optional>
@@ -29,8 +30,8 @@ struct FabMapStreamSummary
  *   stream,frame,timestamp_s,update,place,new_place_probability,rank,
  *   candidate_place,candidate_frame,probability,log_likelihood,tentative_loop
  * where `update` is added / merged / repeat, `place` the place the frame
- * belongs to afterwards, and `tentative_loop` is 1 on the best candidate
- * when it reaches the loop threshold. */
+ * belongs to afterwards, and `tentative_loop` is 1 on the candidates that
+ * are a tentative loop's hypotheses (LoopHypothesisRule). */
 class FabMapStage
 {
    public:
@@ -52,7 +53,8 @@ class FabMapStage
 		std::string computed_vocabulary_id;
 	};
 
-	FabMapStage(std::vector<Stream> streams, FabMapOptions options, double max_time_difference_s);
+	FabMapStage(
+		std::vector<Stream> streams, FabMapOptions options, LoopHypothesisRule hypotheses, double max_time_difference_s);
 
 	/** Reads the rawlog's appearance records and writes `csv_path`
 	 * atomically. `frame_times`: the frames' timestamps, in order. */
@@ -63,6 +65,7 @@ class FabMapStage
    private:
 	std::vector<Stream> m_streams;
 	FabMapOptions m_options;
+	LoopHypothesisRule m_hypotheses;
 	double m_max_dt_s;
 };
 

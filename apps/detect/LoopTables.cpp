@@ -2,6 +2,7 @@
 #include "LoopTables.h"
 
 #include <mrpt/core/format.h>
+#include <placerec/eval/RunFolder.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,10 +12,6 @@ namespace placerec
 {
 namespace
 {
-const char* kLoopsHeader =
-	"query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,roll_deg,"
-	"pitch_deg,yaw_deg\n";
-
 /** A reason never breaks the CSV: commas become semicolons. */
 std::string csvText(std::string s)
 {
@@ -51,18 +48,19 @@ const char* placeUpdateName(PlaceUpdate u)
 LoopsCsv::LoopsCsv(std::string path) : m_path(std::move(path)), m_partial(m_path + ".partial")
 {
 	openOrThrow(m_out, m_partial);
-	m_out << kLoopsHeader << std::flush;
+	m_out << kLoopsCsvHeader << "\n" << std::flush;
 }
 
 void LoopsCsv::row(
 	size_t query, size_t match, const std::vector<double>& times, const std::string& stream, double probability,
-	size_t inliers, bool accepted, const std::string& reason, const mrpt::math::TPose3D& p)
+	size_t inliers, bool accepted, const std::string& reason, const mrpt::math::TPose3D& p, size_t hypotheses,
+	size_t rank, ScanCheck scan)
 {
 	const double deg = 180 / M_PI;
 	m_out << mrpt::format(
-		"%zu,%zu,%.6f,%.6f,%s,%.9g,%zu,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", query, match, times.at(query),
+		"%zu,%zu,%.6f,%.6f,%s,%.9g,%zu,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%s\n", query, match, times.at(query),
 		times.at(match), stream.c_str(), probability, inliers, accepted ? 1 : 0, csvText(reason).c_str(), p.x, p.y,
-		p.z, p.roll * deg, p.pitch * deg, p.yaw * deg);
+		p.z, p.roll * deg, p.pitch * deg, p.yaw * deg, hypotheses, rank, scanCheckName(scan));
 }
 
 void LoopsCsv::add(const FrameResult& f, const std::vector<double>& times)
@@ -73,14 +71,14 @@ void LoopsCsv::add(const FrameResult& f, const std::vector<double>& times)
 		{
 			const auto& v = s.loop->verification;
 			row(s.loop->query_frame, s.loop->match_frame, times, s.stream, s.loop->probability, v.inliers,
-				v.accepted, v.reason, v.T_match_query);
+				v.accepted, v.reason, v.T_match_query, s.loop->hypotheses.size(), s.loop->rank, s.loop->scan);
 			any = true;
 		}
 	if (f.fused)
 	{
 		const auto& l = *f.fused;
 		row(l.query_frame, l.match_frame, times, "fused", l.probability, l.inliers, true, "accepted (" + l.streams + ")",
-			l.T_match_query);
+			l.T_match_query, 0, 0, l.scan);
 		any = true;
 	}
 	if (any) m_out.flush();
@@ -108,10 +106,12 @@ CandidatesCsv::~CandidatesCsv()
 	std::filesystem::remove(m_tmp, ec);
 }
 
-void CandidatesCsv::add(const FrameResult& f, double threshold)
+void CandidatesCsv::add(const FrameResult& f)
 {
 	for (const auto& s : f.streams)
-		if (s.has_sensor) writeCandidateRows(m_out, s.stream, f.frame, f.timestamp_s, s.step, s.candidate_frames, threshold);
+		if (s.has_sensor)
+			writeCandidateRows(
+				m_out, s.stream, f.frame, f.timestamp_s, s.step, s.candidate_frames, s.loop ? s.loop->hypotheses.size() : 0);
 	if (!m_out) throw std::runtime_error(m_tmp + ": write failed");
 }
 
@@ -121,10 +121,9 @@ const char* const kCandidatesHeader =
 
 void writeCandidateRows(
 	std::ostream& out, const std::string& stream, size_t frame, double timestamp_s, const FabMapStep& step,
-	const std::vector<size_t>& candidate_frames, double loop_threshold)
+	const std::vector<size_t>& candidate_frames, size_t hypotheses)
 {
 	const auto& q = step.query;
-	const bool loop = bool(q.tentativeLoop(loop_threshold));
 	const std::string head = mrpt::format(
 		"%s,%zu,%.6f,%s,%u,%.9g,", stream.c_str(), frame, timestamp_s, placeUpdateName(step.update), step.place,
 		q.new_place_probability);
@@ -135,7 +134,7 @@ void writeCandidateRows(
 		out << head
 			<< mrpt::format(
 				   "%zu,%u,%zu,%.9g,%.6f,%d\n", k + 1, c.place, candidate_frames.at(k), c.probability,
-				   c.log_likelihood, k == 0 && loop ? 1 : 0);
+				   c.log_likelihood, k < hypotheses ? 1 : 0);
 	}
 }
 

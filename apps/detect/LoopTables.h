@@ -10,8 +10,12 @@ namespace placerec
 {
 /** loops.csv, one row per tentative loop (a stream's, then the fused one):
  *   query_frame,match_frame,query_time,match_time,stream,probability,
- *   inliers,accepted,reason,x,y,z,roll_deg,pitch_deg,yaw_deg
- * the pose being T_match_query (CPose3D's yaw, pitch, roll). Rows are
+ *   inliers,accepted,reason,x,y,z,roll_deg,pitch_deg,yaw_deg,hypotheses,
+ *   hypothesis_rank,scan_check
+ * the pose being T_match_query (CPose3D's yaw, pitch, roll), probability
+ * the hypotheses' summed posterior, hypothesis_rank the chosen one's rank
+ * among FAB-MAP's candidates and scan_check what the scans said of it
+ * (kLoopsCsvHeader, RunFolder.h). Rows are
  * flushed as loops are found into loops.csv.partial, renamed to loops.csv
  * by commit(): an interrupted run leaves what it found in the .partial
  * file and an earlier run's loops.csv untouched. */
@@ -27,7 +31,7 @@ class LoopsCsv
    private:
 	void row(size_t query, size_t match, const std::vector<double>& times, const std::string& stream,
 			 double probability, size_t inliers, bool accepted, const std::string& reason,
-			 const mrpt::math::TPose3D& pose);
+			 const mrpt::math::TPose3D& pose, size_t hypotheses, size_t rank, ScanCheck scan);
 
 	std::string m_path, m_partial;
 	std::ofstream m_out;
@@ -43,7 +47,7 @@ class CandidatesCsv
    public:
 	explicit CandidatesCsv(std::string path);
 	~CandidatesCsv();
-	void add(const FrameResult& frame, double loop_threshold);
+	void add(const FrameResult& frame);
 	void commit();
 
    private:
@@ -59,9 +63,10 @@ const char* placeUpdateName(PlaceUpdate u);
 extern const char* const kCandidatesHeader;
 /** The candidates.csv rows of one query of `stream` at `frame`: one per
  * candidate, `candidate_frames[k]` the frame that created candidate k's
- * place (a query without candidates: one row of rank 0). */
+ * place (a query without candidates: one row of rank 0); the first
+ * `hypotheses` candidates are marked as a tentative loop's hypotheses. */
 void writeCandidateRows(
 	std::ostream& out, const std::string& stream, size_t frame, double timestamp_s, const FabMapStep& step,
-	const std::vector<size_t>& candidate_frames, double loop_threshold);
+	const std::vector<size_t>& candidate_frames, size_t hypotheses);
 
 }  // namespace placerec

@@ -61,7 +61,7 @@ bool EvalApp::initialize(const std::vector<std::string>& args, std::ostream& out
 	m_options.load(*cfg);
 	LoopDetectionOptions loops;
 	loops.load(*cfg);
-	m_and_frame_tolerance = loops.and_frame_tolerance;
+	m_fusion = loops;
 	if (cl.has("threshold")) m_options.loop_threshold = parseProbability(cl.get("threshold"), "--threshold");
 	for (const auto& t : splitList(cl.get("thresholds"))) m_sweep.push_back(parseProbability(t, "--thresholds"));
 	return true;
@@ -76,10 +76,11 @@ int EvalApp::run(std::ostream& out)
 	const Trajectory truth = readTumTrajectory(gt);
 	fs::create_directories(m_out_dir);
 
-	m_evaluation = evaluateRun(run, truth, m_options, m_and_frame_tolerance);
+	m_evaluation = evaluateRun(run, truth, m_options, m_fusion);
 	const Evaluation& e = m_evaluation;
 	const std::string name = fs::path(run.rawlog.empty() ? m_run_dir : run.rawlog).filename().string();
-	const std::string table = evaluationTable(e);
+	const std::string table = evaluationTable(e) + "\nWhere recall is lost (revisit queries by the direction they were driven):\n\n" +
+							  recallBreakdownTable(e);
 	char head[256];
 	std::snprintf(head, sizeof head,
 				  "%s: %zu frames, %zu with a revisit available; at FAB-MAP threshold %.9g, true within %g m\n\n",
@@ -112,7 +113,7 @@ int EvalApp::run(std::ostream& out)
 		{
 			EvaluationOptions o = m_options;
 			o.loop_threshold = t;
-			at.push_back(evaluateRun(run, truth, o, m_and_frame_tolerance));
+			at.push_back(evaluateRun(run, truth, o, m_fusion));
 		}
 		const std::string sweep = thresholdSweepTable(at);
 		writeTextFileAtomically(m_out_dir + "/threshold_sweep.md", [&](std::ostream& o) { o << sweep; });

@@ -26,7 +26,7 @@ class EvalApp
    private:
 	std::string m_run_dir, m_ground_truth, m_out_dir, m_config;
 	EvaluationOptions m_options;
-	int m_and_frame_tolerance = 3;
+	LoopDetectionOptions m_fusion;
 	std::vector<double> m_sweep;
 	Evaluation m_evaluation;
 };

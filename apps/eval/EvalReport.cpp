@@ -75,6 +75,19 @@ std::string evaluationTable(const Evaluation& e)
 	return o.str();
 }
 
+std::string recallBreakdownTable(const Evaluation& e)
+{
+	std::ostringstream o;
+	o << "| stream | revisits driven | revisit queries | best candidate true | true in top " << e.options.breakdown_top_k
+	  << " | tentative loop true | accepted true |\n|---|---|---|---|---|---|---|\n";
+	auto cell = [](size_t n, size_t of) { return std::to_string(n) + " (" + percent(of ? double(n) / double(of) : 0) + ")"; };
+	for (const auto& b : e.breakdown)
+		o << "| " << title(b.stream) << " | " << revisitDirectionName(b.direction) << " | " << b.revisit_queries << " | "
+		  << cell(b.best_candidate_true, b.revisit_queries) << " | " << cell(b.top_k_true, b.revisit_queries) << " | "
+		  << cell(b.tentative_true, b.revisit_queries) << " | " << cell(b.accepted_true, b.revisit_queries) << " |\n";
+	return o.str();
+}
+
 std::string thresholdSweepTable(const std::vector<Evaluation>& evaluations)
 {
 	if (evaluations.empty()) return {};
@@ -131,6 +144,18 @@ void writeEvaluationJson(const std::string& path, const Evaluation& e, const std
 						  i ? "," : "", jsonEscape(c.name).c_str(), c.loops.size(), c.true_positives, c.false_positives,
 						  c.unknown, c.correct_transforms, c.wrong_transforms, c.reverse_true_positives, c.revisit_queries,
 						  c.recalled_queries, c.recall(), c.precision(), max_t, max_r);
+			o << buf;
+		}
+		o << "\n  ],\n  \"recall_breakdown\": [";
+		for (size_t i = 0; i < e.breakdown.size(); i++)
+		{
+			const auto& b = e.breakdown[i];
+			std::snprintf(buf, sizeof buf,
+						  "%s\n    {\"stream\": \"%s\", \"direction\": \"%s\", \"revisit_queries\": %zu, "
+						  "\"best_candidate_true\": %zu, \"top_k\": %d, \"top_k_true\": %zu, \"tentative_true\": %zu, "
+						  "\"accepted_true\": %zu}",
+						  i ? "," : "", jsonEscape(b.stream).c_str(), revisitDirectionName(b.direction), b.revisit_queries,
+						  b.best_candidate_true, e.options.breakdown_top_k, b.top_k_true, b.tentative_true, b.accepted_true);
 			o << buf;
 		}
 		o << "\n  ],\n  \"curves\": [";

@@ -13,6 +13,11 @@ namespace placerec
  * the streams, OR and AND. */
 std::string evaluationTable(const Evaluation& e);
 
+/** Where recall is lost, per stream and direction: the revisit queries
+ * and how many had a true place as FAB-MAP's best candidate, among its
+ * best k, as a tentative loop and as an accepted loop (Markdown). */
+std::string recallBreakdownTable(const Evaluation& e);
+
 /** One row per evaluation (each at its options' loop_threshold): the
  * table's columns as "true / false, recall". */
 std::string thresholdSweepTable(const std::vector<Evaluation>& evaluations);

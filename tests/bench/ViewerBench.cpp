@@ -3,6 +3,7 @@
 // 5 m, one in ten closing a loop): drawing the top view, which the window
 // redraws on every zoom, pan and selection; and loading the run.
 #include <benchmark/benchmark.h>
+#include <placerec/eval/RunFolder.h>
 
 #include <opencv2/core.hpp>
 
@@ -25,8 +26,7 @@ struct LargeRun
 	{
 		std::ofstream frames(dir.file("frames.csv")), loops(dir.file("loops.csv")), tum(dir.file("trajectory_optimized.txt"));
 		frames << "frame,timestamp_s,lidar_points,lidar_model,stereo_image,odom_x,odom_y,odom_z,gt_x,gt_y,gt_z\n";
-		loops << "query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,"
-				 "roll_deg,pitch_deg,yaw_deg\n";
+		loops << kLoopsCsvHeader << "\n";
 		char line[256];
 		for (int f = 0; f < kFrames; f++)
 		{
@@ -40,7 +40,7 @@ struct LargeRun
 			{
 				for (const char* stream : {"lidar", "fused"})
 				{
-					std::snprintf(line, sizeof line, "%d,%d,%.6f,%.6f,%s,0.999,30,%d,x,0,0,0,0,0,0\n", f, f % 2000, 0.5 * f,
+					std::snprintf(line, sizeof line, "%d,%d,%.6f,%.6f,%s,0.999,30,%d,x,0,0,0,0,0,0,1,1,refined\n", f, f % 2000, 0.5 * f,
 								  0.5 * (f % 2000), stream, f % 30 ? 1 : 0);
 					loops << line;
 				}

@@ -40,7 +40,7 @@ std::string loopRow(size_t q, size_t m, const char* stream, double p, bool accep
 {
 	const mrpt::math::TPose3D T = (mrpt::poses::CPose3D(truePose(q)) - mrpt::poses::CPose3D(truePose(m))).asTPose();
 	char row[256];
-	std::snprintf(row, sizeof row, "%zu,%zu,%.3f,%.3f,%s,%.9g,20,%d,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", q, m,
+	std::snprintf(row, sizeof row, "%zu,%zu,%.3f,%.3f,%s,%.9g,20,%d,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,1,1,refined\n", q, m,
 				  10.0 * double(q), 10.0 * double(m), stream, p, accepted ? 1 : 0, accepted ? "" : "too few inliers",
 				  T.x + offset_m, T.y, T.z, T.roll * 180 / M_PI, T.pitch * 180 / M_PI, T.yaw * 180 / M_PI);
 	return row;
@@ -57,9 +57,7 @@ std::string candidateRow(size_t q, int rank, size_t m, double p)
 	return row;
 }
 
-const char* kLoopsHeader =
-	"query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,roll_deg,pitch_deg,"
-	"yaw_deg\n";
+const std::string kLoopsHeader = std::string(kLoopsCsvHeader) + "\n";
 
 /** The hand-made run folder. */
 void writeRun(const test::TempDir& dir)
@@ -83,7 +81,7 @@ void writeRun(const test::TempDir& dir)
 	candidates += candidateRow(0, 0, 0, 0);
 	candidates += candidateRow(5, 1, 4, 0.999) + candidateRow(5, 2, 0, 0.0005);
 	candidates += candidateRow(6, 1, 3, 0.999);
-	candidates += candidateRow(7, 1, 0, 0.9999);
+	candidates += candidateRow(7, 1, 0, 0.9999) + candidateRow(7, 2, 2, 0.00005);
 	candidates += candidateRow(8, 1, 1, 0.7);
 	candidates += candidateRow(9, 1, 0, 0.3);
 	test::writeFile(dir.file("candidates.csv"), candidates);
@@ -181,9 +179,9 @@ TEST(Evaluation, CurvesStepAtEachDistinctProbability)
 	EXPECT_EQ(point(orc, 0.999).true_positives, 3u);
 	EXPECT_DOUBLE_EQ(point(orc, 0.999).recall, 0.5);
 	const PrCurve& andc = curve(e, "AND, verified");
-	ASSERT_EQ(andc.points.size(), 2u);
-	EXPECT_EQ(point(andc, 0.95).positives, 2u) << "frame 7: the streams' matches 2 frames apart fuse";
-	EXPECT_EQ(point(andc, 0.95).true_positives, 1u);
+	ASSERT_EQ(andc.points.size(), 1u) << "frame 7: the streams' matches are 40 m apart, not one place";
+	EXPECT_EQ(point(andc, 0.995).positives, 1u);
+	EXPECT_EQ(point(andc, 0.995).true_positives, 1u);
 }
 
 TEST(RunFolder, ReadsTheReportAndRefusesWhatIsNotARun)
@@ -221,4 +219,34 @@ TEST(RunFolder, ReadsTheReportAndRefusesWhatIsNotARun)
 
 	std::filesystem::rename(dir.file("loops.csv"), dir.file("loops.csv.partial"));
 	EXPECT_NE(message(dir.path()).find("the run was interrupted"), std::string::npos);
+}
+
+TEST(Evaluation, TheRecallBreakdownShowsWhereEachStreamLosesRevisits)
+{
+	const Evaluation e = evaluateHandMadeRun();
+	ASSERT_EQ(e.revisit_directions.size(), 4u);
+	for (const auto d : e.revisit_directions) EXPECT_EQ(d, RevisitDirection::Reverse) << "frames 6-9 drive back";
+	ASSERT_EQ(e.breakdown.size(), 4u) << "two streams, two directions";
+	const RecallBreakdown* video = nullptr;
+	const RecallBreakdown* lidar = nullptr;
+	for (const auto& b : e.breakdown)
+	{
+		if (b.direction == RevisitDirection::Same)
+		{
+			EXPECT_EQ(b.revisit_queries, 0u);
+			EXPECT_EQ(b.best_candidate_true + b.top_k_true + b.tentative_true + b.accepted_true, 0u);
+			continue;
+		}
+		(b.stream == "video" ? video : lidar) = &b;
+	}
+	ASSERT_TRUE(video && lidar);
+	EXPECT_EQ(video->revisit_queries, 4u);
+	EXPECT_EQ(video->best_candidate_true, 3u) << "6, 8 and 9; 7's best is 41 m away";
+	EXPECT_EQ(video->top_k_true, 4u) << "7's second candidate is its place";
+	EXPECT_EQ(video->tentative_true, 1u) << "6 (7's loop is false, 8 and 9 have none)";
+	EXPECT_EQ(video->accepted_true, 1u);
+	EXPECT_EQ(lidar->revisit_queries, 4u);
+	EXPECT_EQ(lidar->best_candidate_true, 0u) << "no lidar candidates in this run";
+	EXPECT_EQ(lidar->tentative_true, 3u) << "6, 8 and 9 (7's is below the threshold)";
+	EXPECT_EQ(lidar->accepted_true, 2u) << "9's was rejected";
 }

@@ -36,7 +36,7 @@ class FieldValues : public OptionsVisitor
 	void integer(const char* k, int& v, int, int, const char*) override { values[k] = std::to_string(v); }
 	void flag(const char* k, bool& v, const char*) override { values[k] = v ? "1" : "0"; }
 	void text(const char* k, std::string& v, const char*) override { values[k] = v; }
-	void choice(const char* k, std::string& v, std::initializer_list<const char*>, const char*) override
+	void choice(const char* k, std::string& v, const std::vector<std::string>&, const char*) override
 	{
 		values[k] = v;
 	}
@@ -57,10 +57,10 @@ class Perturb : public OptionsVisitor
 	}
 	void flag(const char*, bool& v, const char*) override { v = !v; }
 	void text(const char* k, std::string& v, const char*) override { v = std::string("label_") + k; }
-	void choice(const char*, std::string& v, std::initializer_list<const char*> allowed, const char*) override
+	void choice(const char*, std::string& v, const std::vector<std::string>& allowed, const char*) override
 	{
 		// The last allowed value that differs from the current one.
-		for (const char* a : allowed)
+		for (const std::string& a : allowed)
 			if (v != a) v = a;
 	}
 };

@@ -4,6 +4,7 @@
 // scans.
 #include <gtest/gtest.h>
 #include <placerec/core/SplitMix64.h>
+#include <placerec/verify/ScanRefinement.h>
 #include <placerec/verify/ScanRegistration.h>
 
 using namespace placerec;
@@ -98,4 +99,94 @@ TEST(ScanRegistration, UnrelatedScansDoNotOverlap)
 	const ScanRegistrationResult r = registerScans(other, match, Eigen::Isometry3d::Identity());
 	EXPECT_LT(r.overlap, 0.5) << "overlap " << r.overlap;
 	EXPECT_FALSE(registerScans({}, match, Eigen::Isometry3d::Identity()).converged);
+}
+
+namespace
+{
+/** A straight road between two long fences (no poles, no cross walls):
+ * every surface normal is vertical or across the road. */
+std::vector<Eigen::Vector3f> corridor(uint64_t seed)
+{
+	SplitMix64 rng{seed};
+	auto noise = [&] { return float((double(rng.below(1000001)) / 1e6 - 0.5) * 0.04); };
+	std::vector<Eigen::Vector3f> pts;
+	for (float x = -30; x <= 30; x += 0.3f)
+	{
+		for (float y = -6; y <= 6; y += 0.3f) pts.emplace_back(x, y, -1.8f + noise());
+		for (float z = -1.8f; z <= 0; z += 0.3f)
+		{
+			pts.emplace_back(x, 6 + noise(), z);
+			pts.emplace_back(x, -6 + noise(), z);
+		}
+	}
+	return pts;
+}
+}  // namespace
+
+TEST(ScanRefinement, ACorridorIsDegenerateAlongItsAxisAndAStreetCornerIsNot)
+{
+	// Along the corridor the scans can slide: the registration "succeeds"
+	// from a start 8 m off, with full overlap, and pins nothing down.
+	const auto match = corridor(1);
+	const auto query = seenFrom(corridor(2), pose(0.5, 0.2, 0, 0.01, 0, 0));
+	const ScanRegistrationResult slid = registerScans(query, match, pose(8.5, 0.2, 0, 0.01, 0, 0));
+	ASSERT_TRUE(slid.converged);
+	EXPECT_GT(slid.overlap, 0.8) << "overlap alone accepts the slid corridor";
+	const auto [weak, direction] = weakestTranslationConstraint(slid.hessian, slid.pairs);
+	EXPECT_LT(weak, 1e-3);
+	EXPECT_GT(std::abs(direction.x()), 0.99) << "the weak direction is the corridor's axis: " << direction.transpose();
+
+	const auto corner = street(1);
+	const ScanRegistrationResult good =
+		registerScans(seenFrom(street(2), pose(2.3, -0.6, 0, 0.1, 0, 0)), corner, pose(2.0, -0.4, 0, 0.08, 0, 0));
+	const double strong = weakestTranslationConstraint(good.hessian, good.pairs).first;
+	EXPECT_GT(strong, 0.02) << "the side wall at x = 18 m constrains the street's axis";
+
+	// The refinement refuses the slid corridor once a constraint is required,
+	// and accepts the corner.
+	VerificationOptions o;
+	o.scan_min_constraint = 0.01;
+	o.scan_min_structure_overlap = 0;  // the fences are under the structure height: degeneracy alone here
+	VerificationResult v;
+	v.accepted = true;
+	v.T_match_query = toTPose(pose(8.5, 0.2, 0, 0.01, 0, 0));
+	const ScanRefinementResult r = refineWithScanRegistration(v, query, match, o);
+	EXPECT_EQ(r.check, ScanCheck::Degenerate);
+	EXPECT_FALSE(v.accepted);
+	EXPECT_NE(v.reason.find("degenerate"), std::string::npos) << v.reason;
+	VerificationResult c;
+	c.accepted = true;
+	c.T_match_query = toTPose(pose(2.0, -0.4, 0, 0.08, 0, 0));
+	EXPECT_EQ(refineWithScanRegistration(c, seenFrom(street(2), pose(2.3, -0.6, 0, 0.1, 0, 0)), corner, o).check,
+			  ScanCheck::Refined);
+	EXPECT_TRUE(c.accepted);
+	EXPECT_NE(c.reason.find("scan-refined"), std::string::npos) << c.reason;
+}
+
+TEST(ScanRefinement, AStreetWhoseStructureDiffersIsRefusedThoughItsRoadOverlaps)
+{
+	// The same road, but the walls and poles of another street: the road
+	// alone overlaps, the structure above it does not.
+	const auto match = street(1);
+	std::vector<Eigen::Vector3f> other;
+	for (const auto& p : seenFrom(street(2), pose(0.5, 0, 0, 0, 0, 0)))
+		if (p.z() < 0.5) other.push_back(p);
+	for (float x = -25; x <= 25; x += 0.3f)
+		for (float z = 0.6f; z <= 6; z += 0.3f) other.emplace_back(x, 3.0f + 0.4f * std::sin(x), z);
+	VerificationOptions o;
+	VerificationResult v;
+	v.accepted = true;
+	v.T_match_query = toTPose(pose(0.5, 0, 0, 0, 0, 0));
+	const ScanRefinementResult r = refineWithScanRegistration(v, other, match, o);
+	EXPECT_EQ(r.check, ScanCheck::NoOverlap) << v.reason;
+	EXPECT_LT(r.structure_overlap, o.scan_min_structure_overlap);
+	EXPECT_FALSE(v.accepted);
+	EXPECT_NE(v.reason.find("scenes differ"), std::string::npos) << v.reason;
+
+	VerificationResult same;
+	same.accepted = true;
+	same.T_match_query = toTPose(pose(0.5, 0, 0, 0, 0, 0));
+	const ScanRefinementResult ok = refineWithScanRegistration(same, seenFrom(street(2), pose(0.5, 0, 0, 0, 0, 0)), match, o);
+	EXPECT_EQ(ok.check, ScanCheck::Refined) << same.reason;
+	EXPECT_GT(ok.structure_overlap, 0.8);
 }

@@ -3,6 +3,7 @@
 // loop list, the top view's geometry, its picture's colours where the
 // frames are, and bad input.
 #include <gtest/gtest.h>
+#include <placerec/eval/RunFolder.h>
 #include <placerec/io/InputError.h>
 
 #include <opencv2/core.hpp>
@@ -34,11 +35,11 @@ void writeRun(const test::TempDir& dir, bool with_trajectory = true)
 	test::writeFile(dir.file("frames.csv"), frames);
 	if (with_trajectory) test::writeFile(dir.file("trajectory_optimized.txt"), tum);
 	test::writeFile(dir.file("loops.csv"),
-					"query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,"
-					"roll_deg,pitch_deg,yaw_deg\n"
-					"4,0,40,0,lidar,0.999,30,1,accepted,1,0,0,0,0,0\n"
-					"4,0,40,0,fused,0.999,30,1,accepted (lidar),1,0,0,0,0,0\n"
-					"5,1,50,10,video,0.995,4,0,too few inliers (4 < 12),0,0,0,0,0,0\n");
+					std::string(kLoopsCsvHeader) +
+						"\n"
+						"4,0,40,0,lidar,0.999,30,1,accepted,1,0,0,0,0,0,1,1,refined\n"
+						"4,0,40,0,fused,0.999,30,1,accepted (lidar),1,0,0,0,0,0,0,0,refined\n"
+						"5,1,50,10,video,0.995,4,0,too few inliers (4 < 12),0,0,0,0,0,0,1,1,not_run\n");
 	test::writeFile(dir.file("report.json"), "{\n  \"rawlog\": \"" + dir.file("gone.rawlog") + "\"\n}\n");
 }
 

@@ -59,6 +59,17 @@ class VideoFeatures : public StreamFeatures
 		if (!f.stereo) return std::nullopt;
 		return m_x.extract(f.stereo->left).descriptors;
 	}
+	PinholeCamera cameraOf(const StereoPair& pair) const
+	{
+		PinholeCamera c;
+		c.pixel_sigma_px = m_options.keypoint_sigma_px;
+		c.fx = pair.fx;
+		c.fy = pair.fy;
+		c.cx = pair.cx;
+		c.cy = pair.cy;
+		c.T_vehicle_camera = mrpt::poses::CPose3D(pair.left_camera_pose_on_vehicle).getHomogeneousMatrixVal<mrpt::math::CMatrixDouble44>().asEigen();
+		return c;
+	}
 	std::optional<StreamFrameFeatures> extract(const SensorFrame& f) const override
 	{
 		if (!f.stereo) return std::nullopt;
@@ -82,7 +93,10 @@ class VideoFeatures : public StreamFeatures
 			out.located.descriptors.row(Eigen::Index(r)) = left.descriptors.row(Eigen::Index(p.left_index));
 			out.located.positions.push_back(p.point_vehicle);
 			out.located.covariances.push_back(p.covariance_vehicle);
+			const cv::Point2f& px = left.keypoints[p.left_index].pt;
+			out.located.pixels.emplace_back(px.x, px.y);
 		}
+		out.located.camera = cameraOf(*f.stereo);
 		out.descriptors = std::move(left.descriptors);
 		return out;
 	}

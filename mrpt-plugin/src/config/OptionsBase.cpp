@@ -132,11 +132,11 @@ void Loader::text(const char* key, std::string& value, const char*)
 
 void Loader::choice(
 	const char* key, std::string& value,
-	std::initializer_list<const char*> allowed, const char*)
+	const std::vector<std::string>& allowed, const char*)
 {
 	std::string s;
 	if (!raw(key, s)) return;
-	std::vector<std::string> valid(allowed.begin(), allowed.end());
+	const std::vector<std::string>& valid = allowed;
 	if (std::find(valid.begin(), valid.end(), s) == valid.end())
 		fail(key, "'" + s + "' is not one of: " + joined(valid));
 	value = s;
@@ -172,9 +172,9 @@ void Saver::text(const char* key, std::string& value, const char* doc)
 
 void Saver::choice(
 	const char* key, std::string& value,
-	std::initializer_list<const char*> allowed, const char* doc)
+	const std::vector<std::string>& allowed, const char* doc)
 {
-	std::vector<std::string> valid(allowed.begin(), allowed.end());
+	const std::vector<std::string>& valid = allowed;
 	m_c.write(
 		m_section, key, value, -1, -1,
 		std::string(doc) + " (one of: " + joined(valid) + ")");

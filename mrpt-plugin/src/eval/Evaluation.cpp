@@ -47,10 +47,13 @@ struct Truth
 		j.rotation_error_deg = t.rotation_error_deg;
 		j.correct_transform = j.true_place && t.known && t.translation_error_m <= o.max_translation_error_m &&
 							  t.rotation_error_deg <= o.max_rotation_error_deg;
-		const mrpt::poses::CPose3D relative = mrpt::poses::CPose3D(*poses[query]) - mrpt::poses::CPose3D(*poses[match]);
-		const double turned_deg = std::abs(relative.yaw()) * 180 / M_PI;
-		j.reverse = j.true_place && turned_deg > o.reverse_angle_deg;
+		j.reverse = j.true_place && headingDifferenceDeg(query, match) > o.reverse_angle_deg;
 		return j;
+	}
+	double headingDifferenceDeg(size_t a, size_t b) const
+	{
+		const mrpt::poses::CPose3D relative = mrpt::poses::CPose3D(*poses[a]) - mrpt::poses::CPose3D(*poses[b]);
+		return std::abs(relative.yaw()) * 180 / M_PI;
 	}
 };
 
@@ -87,7 +90,7 @@ using RowsByQuery = std::map<size_t, std::vector<const RunLoop*>>;
 /** The detector's fusion over one query frame's stream rows. */
 std::optional<FusedLoop> fuse(
 	const std::vector<const RunLoop*>& rows, const std::vector<std::string>& streams, const std::string& mode,
-	int tolerance, double threshold)
+	const LoopDetectionOptions& fusion, double threshold)
 {
 	std::vector<StreamFrameResult> results;
 	for (const auto& s : streams)
@@ -105,27 +108,27 @@ std::optional<FusedLoop> fuse(
 				l.verification.accepted = row->accepted;
 				l.verification.T_match_query = row->T_match_query;
 				l.verification.inliers = row->inliers;
+				l.scan = row->scan_check;
 				r.loop = l;
 			}
 		results.push_back(std::move(r));
 	}
-	LoopDetectionOptions o;
+	LoopDetectionOptions o = fusion;
 	o.fusion = mode;
-	o.and_frame_tolerance = tolerance;
 	return fuseStreamLoops(results, o);
 }
 
 /** Loops accepted at `threshold`: a stream's own, or fused ("or", "and"). */
 std::vector<JudgedLoop> acceptedLoops(
-	const RowsByQuery& rows, const std::vector<std::string>& streams, const std::string& column, int tolerance,
-	double threshold, const Truth& truth)
+	const RowsByQuery& rows, const std::vector<std::string>& streams, const std::string& column,
+	const LoopDetectionOptions& fusion, double threshold, const Truth& truth)
 {
 	std::vector<JudgedLoop> out;
 	for (const auto& [query, list] : rows)
 	{
 		if (column == "OR" || column == "AND")
 		{
-			const auto f = fuse(list, streams, column == "OR" ? "or" : "and", tolerance, threshold);
+			const auto f = fuse(list, streams, column == "OR" ? "or" : "and", fusion, threshold);
 			if (f) out.push_back(truth.judge(f->query_frame, f->match_frame, f->probability, f->T_match_query));
 			continue;
 		}
@@ -164,7 +167,55 @@ PrCurve curveOf(std::string name, std::vector<std::tuple<double, size_t, bool>> 
 	}
 	return c;
 }
+
+/** Evaluation::breakdown of one stream. */
+std::vector<RecallBreakdown> breakdownOf(
+	const std::string& stream, const Evaluation& e, const RunFolder& run, const RowsByQuery& rows, const Truth& truth)
+{
+	// Per query frame: the stages its candidates and loops reached.
+	struct Reached
+	{
+		bool best = false, top_k = false, tentative = false, accepted = false;
+	};
+	std::map<size_t, Reached> reached;
+	const size_t k = size_t(e.options.breakdown_top_k);
+	for (const auto& c : run.candidates)
+		if (c.stream == stream && c.rank >= 1 && c.candidate_frame && truth.truePlace(c.frame, *c.candidate_frame))
+		{
+			if (c.rank == 1) reached[c.frame].best = true;
+			if (c.rank <= k) reached[c.frame].top_k = true;
+		}
+	for (const auto& [query, list] : rows)
+		for (const RunLoop* row : list)
+			if (row->stream == stream && row->probability >= e.options.loop_threshold &&
+				truth.truePlace(query, row->match_frame))
+			{
+				reached[query].tentative = true;
+				if (row->accepted) reached[query].accepted = true;
+			}
+	std::vector<RecallBreakdown> out(2);
+	out[0].direction = RevisitDirection::Same;
+	out[1].direction = RevisitDirection::Reverse;
+	for (auto& b : out) b.stream = stream;
+	for (size_t i = 0; i < e.revisit_queries.size(); i++)
+	{
+		RecallBreakdown& b = out[e.revisit_directions[i] == RevisitDirection::Same ? 0 : 1];
+		b.revisit_queries++;
+		const auto it = reached.find(e.revisit_queries[i]);
+		if (it == reached.end()) continue;
+		b.best_candidate_true += it->second.best;
+		b.top_k_true += it->second.top_k;
+		b.tentative_true += it->second.tentative;
+		b.accepted_true += it->second.accepted;
+	}
+	return out;
+}
 }  // namespace
+
+const char* revisitDirectionName(RevisitDirection d)
+{
+	return d == RevisitDirection::Same ? "same direction" : "reverse";
+}
 
 double ColumnEvaluation::precision() const
 {
@@ -212,21 +263,30 @@ std::vector<size_t> Evaluation::missedRevisits() const
 }
 
 Evaluation evaluateRun(
-	const RunFolder& run, const Trajectory& ground_truth, const EvaluationOptions& options, int and_frame_tolerance)
+	const RunFolder& run, const Trajectory& ground_truth, const EvaluationOptions& options,
+	const LoopDetectionOptions& fusion)
 {
 	Evaluation e;
 	e.options = options;
 	for (const auto& f : run.frames) e.truth.push_back(ground_truth.interpolate(f.timestamp_s, 1.0));
 	Truth truth{options, e.truth, ground_truth, run, std::vector<char>(run.frames.size(), 0)};
 
-	// Revisits: an earlier frame, outside the exclusion window, in reach.
+	// Revisits: an earlier frame, outside the exclusion window, in reach;
+	// the nearest one tells the direction it was driven in.
 	for (size_t q = 0; q < run.frames.size(); q++)
 	{
 		if (!e.truth[q]) continue;
-		for (size_t m = 0; m < q && !truth.revisit[q]; m++)
-			if (run.frames[q].timestamp_s - run.frames[m].timestamp_s >= options.exclusion_window_s && truth.truePlace(q, m))
-				truth.revisit[q] = 1;
-		if (truth.revisit[q]) e.revisit_queries.push_back(q);
+		std::optional<size_t> nearest;
+		for (size_t m = 0; m < q; m++)
+			if (run.frames[q].timestamp_s - run.frames[m].timestamp_s >= options.exclusion_window_s &&
+				truth.truePlace(q, m) && (!nearest || truth.distance(q, m) < truth.distance(q, *nearest)))
+				nearest = m;
+		if (!nearest) continue;
+		truth.revisit[q] = 1;
+		e.revisit_queries.push_back(q);
+		e.revisit_directions.push_back(
+			truth.headingDifferenceDeg(q, *nearest) > options.reverse_angle_deg ? RevisitDirection::Reverse
+																				 : RevisitDirection::Same);
 	}
 
 	const std::vector<std::string> streams = run.streams();
@@ -234,16 +294,19 @@ Evaluation evaluateRun(
 	for (const auto& l : run.loops) (l.stream == "fused" ? fused_rows : stream_rows)[l.query_frame].push_back(&l);
 	const double threshold = options.loop_threshold;
 	for (const auto& s : streams)
-		e.columns.push_back(countColumn(s, acceptedLoops(stream_rows, streams, s, and_frame_tolerance, threshold, truth), truth));
+		e.columns.push_back(countColumn(s, acceptedLoops(stream_rows, streams, s, fusion, threshold, truth), truth));
 	for (const char* fused : {"OR", "AND"})
 		e.columns.push_back(
-			countColumn(fused, acceptedLoops(stream_rows, streams, fused, and_frame_tolerance, threshold, truth), truth));
+			countColumn(fused, acceptedLoops(stream_rows, streams, fused, fusion, threshold, truth), truth));
 	std::vector<JudgedLoop> run_loops;
 	for (const auto& [query, list] : fused_rows)
 		for (const RunLoop* row : list)
 			if (row->accepted && row->probability >= threshold)
 				run_loops.push_back(truth.judge(row->query_frame, row->match_frame, row->probability, row->T_match_query));
 	e.columns.push_back(countColumn("run", run_loops, truth));
+
+	for (const auto& s : streams)
+		for (auto& b : breakdownOf(s, e, run, stream_rows, truth)) e.breakdown.push_back(std::move(b));
 
 	// Curves: FAB-MAP's best candidate alone, then with verification.
 	for (const auto& s : streams)
@@ -272,7 +335,7 @@ Evaluation evaluateRun(
 			for (const RunLoop* row : list) levels.push_back(row->probability);
 			std::sort(levels.begin(), levels.end(), std::greater<>());
 			for (double level : levels)
-				if (const auto f = fuse(list, streams, fused == std::string("OR") ? "or" : "and", and_frame_tolerance, level))
+				if (const auto f = fuse(list, streams, fused == std::string("OR") ? "or" : "and", fusion, level))
 				{
 					verified.emplace_back(level, query, truth.truePlace(query, f->match_frame));
 					break;

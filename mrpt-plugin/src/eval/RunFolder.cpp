@@ -107,6 +107,9 @@ std::string reportString(const std::string& json, const std::string& key)
 }
 }  // namespace
 
+const char* const kLoopsCsvHeader =
+	"query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,roll_deg,pitch_deg,yaw_deg,hypotheses,hypothesis_rank,scan_check";
+
 std::vector<std::string> RunFolder::streams() const
 {
 	std::vector<std::string> out;
@@ -146,9 +149,7 @@ RunFolder readRunFolder(const std::string& dir)
 											 ? "missing: the run was interrupted (loops.csv.partial holds what it found)"
 											 : "missing (a run without a model has no loops)");
 	{
-		CsvReader csv(loops.string(),
-					  "query_frame,match_frame,query_time,match_time,stream,probability,inliers,accepted,reason,x,y,z,"
-					  "roll_deg,pitch_deg,yaw_deg");
+		CsvReader csv(loops.string(), kLoopsCsvHeader);
 		while (csv.next())
 		{
 			RunLoop l;
@@ -164,6 +165,11 @@ RunFolder readRunFolder(const std::string& dir)
 			const double d = M_PI / 180;
 			l.T_match_query = mrpt::math::TPose3D(
 				csv.real(9), csv.real(10), csv.real(11), csv.real(14) * d, csv.real(13) * d, csv.real(12) * d);
+			l.hypotheses = csv.index(15);
+			l.hypothesis_rank = csv.index(16);
+			const auto check = parseScanCheck(csv.text(17));
+			if (!check) csv.fail("field 18 '" + csv.text(17) + "' is not a scan check");
+			l.scan_check = *check;
 			if (l.query_frame >= run.frames.size() || l.match_frame >= run.frames.size())
 				csv.fail("frame " + std::to_string(std::max(l.query_frame, l.match_frame)) + " is not in frames.csv");
 			run.loops.push_back(l);

@@ -4,6 +4,7 @@
 #include <placerec/verify/ScanRefinement.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -29,20 +30,21 @@ FusedLoop fromStream(const StreamFrameResult& s)
 	f.T_match_query = s.loop->verification.T_match_query;
 	f.information = s.loop->verification.information;
 	f.inliers = s.loop->verification.inliers;
+	f.scan = s.loop->scan;
 	return f;
 }
 
-/** Halfway between two poses: mean translation, rotation by slerp. */
-mrpt::math::TPose3D midpoint(const mrpt::math::TPose3D& a, const mrpt::math::TPose3D& b)
+/** How far apart two loops of one query put their match frames: the
+ * query seen from each, T_a_query * T_b_query^-1 is match b in match a. */
+double matchSeparation(const mrpt::math::TPose3D& a, const mrpt::math::TPose3D& b)
 {
-	const mrpt::poses::CPose3D pa(a), pb(b);
-	const Eigen::Quaterniond qa(pa.getRotationMatrix().asEigen()), qb(pb.getRotationMatrix().asEigen());
-	const Eigen::Matrix3d r = qa.slerp(0.5, qb).toRotationMatrix();
-	mrpt::math::CMatrixDouble33 rot;
-	rot = r;
-	const mrpt::math::CVectorFixedDouble<3> t(
-		std::array<double, 3>{(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2}.data());
-	return mrpt::poses::CPose3D::FromRotationAndTranslation(rot, t).asTPose();
+	return (mrpt::poses::CPose3D(a) + (-mrpt::poses::CPose3D(b))).norm();
+}
+
+/** The scans contradict a video loop (the fusion leaves it out). */
+bool scansContradict(const StreamLoop& l)
+{
+	return l.scan == ScanCheck::NoOverlap || l.scan == ScanCheck::Disagrees;
 }
 }  // namespace
 
@@ -58,6 +60,11 @@ std::optional<FusedLoop> fuseStreamLoops(
 			if (s->stream == options.fusion) return fromStream(*s);
 		return std::nullopt;
 	}
+	if (options.fused_scan_check)
+		accepted.erase(std::remove_if(accepted.begin(), accepted.end(), [](const StreamFrameResult* s) {
+						   return s->stream == "video" && scansContradict(*s->loop);
+					   }),
+					   accepted.end());
 	if (options.fusion == "or")
 	{
 		const StreamFrameResult* best = nullptr;
@@ -70,17 +77,15 @@ std::optional<FusedLoop> fuseStreamLoops(
 	if (accepted.size() < 2) return std::nullopt;
 	const auto& a = *accepted[0]->loop;
 	const auto& b = *accepted[1]->loop;
-	const size_t gap = a.match_frame > b.match_frame ? a.match_frame - b.match_frame : b.match_frame - a.match_frame;
-	if (gap > size_t(options.and_frame_tolerance)) return std::nullopt;
-	FusedLoop f = fromStream(a.probability >= b.probability ? *accepted[0] : *accepted[1]);
+	if (matchSeparation(a.verification.T_match_query, b.verification.T_match_query) > options.and_max_distance_m)
+		return std::nullopt;
+	// One estimate: the scan-refined one (both streams' refinements register
+	// the same scans), else the more probable stream's, with its match frame.
+	const StreamFrameResult* chosen = a.probability >= b.probability ? accepted[0] : accepted[1];
+	if (a.scanRefined() != b.scanRefined()) chosen = a.scanRefined() ? accepted[0] : accepted[1];
+	FusedLoop f = fromStream(*chosen);
 	f.streams = accepted[0]->stream + "+" + accepted[1]->stream;
 	f.probability = std::min(a.probability, b.probability);
-	// The two transforms are estimates of one relative pose; when the match
-	// frames differ, the average refers to the more probable stream's frame
-	// (consecutive frames of one place are a few metres apart at most, inside
-	// the tolerance this fusion is for).
-	f.T_match_query = midpoint(a.verification.T_match_query, b.verification.T_match_query);
-	f.information = a.verification.information + b.verification.information;
 	f.inliers = a.verification.inliers + b.verification.inliers;
 	return f;
 }
@@ -97,11 +102,15 @@ struct LoopDetector::StreamState
 
 	/** The verification options with the stream's own inlier count. */
 	GeometricVerifier verifier;
+	/** The stream's features come from the scans (lidar): registering the
+	 * scans is part of its own decision. */
+	bool decides_with_scans = false;
 
 	StreamState(StreamModel m, const FabMapOptions& o, const VerificationOptions& v)
 		: model(std::move(m)),
 		  fabmap(model.fabmap, o, FabMapVariant::InvertedIndex2),
-		  verifier(v.forStream(model.stream()))
+		  verifier(v.forStream(model.stream())),
+		  decides_with_scans(model.stream() == "lidar")
 	{
 	}
 };
@@ -161,26 +170,81 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 	for (const auto& c : r.step.query.candidates) r.candidate_frames.push_back(s.place_frame.at(c.place));
 	r.fabmap_ms = msSince(t0);
 
-	const auto tentative = r.step.query.tentativeLoop(s.fabmap.options().loop_probability_threshold);
-	if (!tentative) return r;
+	const auto hypotheses =
+		m_options.hypothesisRule(s.fabmap.options().loop_probability_threshold).hypotheses(r.step.query);
+	if (hypotheses.empty()) return r;
 	t0 = std::chrono::steady_clock::now();
 	StreamLoop loop;
 	loop.query_frame = frame.index;
-	loop.match_frame = s.place_frame.at(tentative->place);
-	loop.probability = tentative->probability;
-	loop.verification = s.verifier.verify(*r.located, *s.place_features.at(tentative->place));
+	loop.probability = LoopHypothesisRule::mass(hypotheses);
+	for (const auto& h : hypotheses)
+	{
+		LoopHypothesis v;
+		v.match_frame = s.place_frame.at(h.place);
+		v.probability = h.probability;
+		v.verification = s.verifier.verify(*r.located, *s.place_features.at(h.place));
+		loop.hypotheses.push_back(std::move(v));
+	}
+	// Until the scans have had their say (process()): the first.
+	const auto& first = loop.hypotheses.front();
+	loop.match_frame = first.match_frame;
+	loop.match_probability = first.probability;
+	loop.verification = first.verification;
 	r.loop = std::move(loop);
 	r.verification_ms = msSince(t0);
 	return r;
 }
 
-
-void LoopDetector::refineWithScans(StreamLoop& loop, const Cloud& query) const
+void LoopDetector::chooseHypothesis(StreamLoop& loop, bool decides_with_scans, const Cloud* query) const
 {
-	const auto it = m_place_clouds.find(loop.match_frame);
-	if (it == m_place_clouds.end()) return;
-	loop.scan_overlap = refineWithScanRegistration(loop.verification, query, *it->second, m_verification);
-	loop.scan_refined = loop.verification.accepted;
+	std::vector<size_t> order;
+	for (size_t k = 0; k < loop.hypotheses.size(); k++)
+		if (loop.hypotheses[k].verification.accepted) order.push_back(k);
+	std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+		return loop.hypotheses[a].verification.inliers > loop.hypotheses[b].verification.inliers;
+	});
+	auto take = [&](size_t k, const VerificationResult& v) {
+		loop.rank = k + 1;
+		loop.match_frame = loop.hypotheses[k].match_frame;
+		loop.match_probability = loop.hypotheses[k].probability;
+		loop.verification = v;
+	};
+	const size_t best = order.empty() ? 0 : order.front();
+	take(best, loop.hypotheses[best].verification);
+	loop.scan = ScanCheck::NotRun;
+	if (order.empty() || !query || !m_verification.scan_refinement) return;
+	// The accepted hypotheses by inliers: a stream that decides with its
+	// scans takes the first they refine; the others take their best and
+	// let the scans refine it where they can.
+	std::optional<std::pair<size_t, VerificationResult>> first_failure;
+	for (size_t k : order)
+	{
+		const auto it = m_place_clouds.find(loop.hypotheses[k].match_frame);
+		if (it == m_place_clouds.end())
+		{
+			if (!decides_with_scans) return;
+			continue;
+		}
+		VerificationResult v = loop.hypotheses[k].verification;
+		const ScanRefinementResult r = refineWithScanRegistration(v, *query, *it->second, m_verification);
+		if (r.check == ScanCheck::Refined || !decides_with_scans)
+		{
+			if (r.check == ScanCheck::Refined)
+				take(k, v);
+			else
+				loop.verification.reason += "; scans not used: " + v.reason;
+			loop.scan = r.check;
+			loop.scan_overlap = r.overlap;
+			return;
+		}
+		if (!first_failure)
+		{
+			first_failure.emplace(k, v);
+			loop.scan = r.check;
+			loop.scan_overlap = r.overlap;
+		}
+	}
+	if (first_failure) take(first_failure->first, first_failure->second);
 }
 
 void LoopDetector::checkAgainstOdometry(StreamLoop& loop) const
@@ -250,13 +314,12 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 	const auto& vo = m_verification;
 	std::shared_ptr<const Cloud> cloud;
 	if (vo.scan_refinement && frame.lidar)
-	{
 		cloud = std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m));
-		for (auto& s : out.streams)
-			if (s.loop && s.loop->verification.accepted) refineWithScans(*s.loop, *cloud);
+	for (size_t k = 0; k < out.streams.size(); k++)
+		if (out.streams[k].loop) chooseHypothesis(*out.streams[k].loop, m_streams[k]->decides_with_scans, cloud.get());
+	if (cloud)
 		for (const auto& s : out.streams)
 			if (s.has_sensor && s.step.update == PlaceUpdate::AddedNewPlace) m_place_clouds[frame.index] = cloud;
-	}
 	for (auto& s : out.streams)
 		if (s.loop && s.loop->verification.accepted) checkAgainstOdometry(*s.loop);
 

@@ -2,13 +2,20 @@
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/core/SplitMix64.h>
 #include <placerec/verify/GeometricVerifier.h>
+#include <placerec/verify/ProjectionVerifier.h>
+
+#include "VerificationGates.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <tuple>
 
 namespace placerec
 {
@@ -102,7 +109,35 @@ mrpt::math::CMatrixDouble66 informationOf(const std::vector<Eigen::Vector3d>& mo
 	}
 	return toMrptInformation(A / variance);
 }
+
+/** The information of the pose from points with covariances: sum of
+ * J^T S^-1 J, S the match's residual covariance (both points' errors and
+ * the inlier floor), in (translation, rotation vector) order. A far stereo
+ * point fixes little along its ray; many of them along similar rays leave
+ * the pose undetermined along the rays, which this shows and the residual
+ * alone does not. */
+Eigen::Matrix<double, 6, 6> weightedInformation(
+	const std::vector<Eigen::Vector3d>& moved, const std::vector<Eigen::Matrix3d>& residual_covariances)
+{
+	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+	for (size_t k = 0; k < moved.size(); k++)
+	{
+		const auto& p = moved[k];
+		Eigen::Matrix<double, 3, 6> J;
+		J.leftCols<3>().setIdentity();
+		J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+		A += J.transpose() * residual_covariances[k].inverse() * J;
+	}
+	return A;
+}
 }  // namespace
+
+std::pair<double, double> largestSigmas(const Eigen::Matrix<double, 6, 6>& information)
+{
+	const Eigen::Matrix<double, 6, 6> C = information.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> t(C.topLeftCorner<3, 3>()), r(C.bottomRightCorner<3, 3>());
+	return {std::sqrt(std::max(0.0, t.eigenvalues()(2))), std::sqrt(std::max(0.0, r.eigenvalues()(2))) * 180 / M_PI};
+}
 
 Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& p)
 {
@@ -130,10 +165,55 @@ mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>&
 	return I;
 }
 
+void applyVerificationGates(VerificationResult& res, const VerificationOptions& o, bool uncertain)
+{
+	const auto& p = res.T_match_query;
+	const double translation = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+	if (res.inliers < size_t(o.min_inliers))
+		res.reason = "too few inliers (" + std::to_string(res.inliers) + " < " + std::to_string(o.min_inliers) + ")";
+	else if (double(res.rival_inliers) >= o.max_rival_ratio * double(res.ransac_inliers))
+		res.reason = "ambiguous (a transform " + std::to_string(int(o.rival_distance_m)) + "+ m away has " +
+					 std::to_string(res.rival_inliers) + " inliers, the best " + std::to_string(res.ransac_inliers) + ")";
+	else if (double(res.inliers) < o.min_inlier_ratio * double(res.matches))
+		res.reason = "inlier ratio too low (" + std::to_string(res.inliers) + " of " + std::to_string(res.matches) + ")";
+	else if (translation > o.max_translation_m)
+		res.reason = "translation too large (" + std::to_string(translation) + " m)";
+	else if (std::abs(p.roll) * 180 / M_PI > o.max_roll_deg)
+		res.reason = "roll too large (" + std::to_string(p.roll * 180 / M_PI) + " deg)";
+	else if (std::abs(p.pitch) * 180 / M_PI > o.max_pitch_deg)
+		res.reason = "pitch too large (" + std::to_string(p.pitch * 180 / M_PI) + " deg)";
+	else if (uncertain && (res.translation_sigma_m > o.max_translation_sigma_m ||
+						   res.rotation_sigma_deg > o.max_rotation_sigma_deg))
+	{
+		char why[120];
+		std::snprintf(why, sizeof why, "transform undetermined (sigma %.2f m, %.2f deg)", res.translation_sigma_m,
+					  res.rotation_sigma_deg);
+		res.reason = why;
+	}
+	else
+	{
+		res.accepted = true;
+		char why[120];
+		std::snprintf(why, sizeof why, "accepted (sigma %.2f m, %.2f deg)", res.translation_sigma_m, res.rotation_sigma_deg);
+		res.reason = uncertain ? std::string(why) : std::string("accepted");
+	}
+}
+
 VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const LocatedFeatures& match) const
 {
-	VerificationResult res;
 	const auto pairs = matchDescriptors(query, match, m_opts.ratio, m_opts.mutual);
+	const bool projectable = query.camera && query.pixels.size() == query.size();
+	if (!projectable || m_opts.stereo_verification == StereoVerification::Points)
+		return verifyPoints(query, match, pairs);
+	VerificationResult projected = verifyByProjection(query, match, pairs, m_opts);
+	if (m_opts.stereo_verification == StereoVerification::Projection || projected.accepted) return projected;
+	return verifyPoints(query, match, pairs);
+}
+
+VerificationResult GeometricVerifier::verifyPoints(
+	const LocatedFeatures& query, const LocatedFeatures& match, const std::vector<std::pair<size_t, size_t>>& pairs) const
+{
+	VerificationResult res;
 	res.matches = pairs.size();
 	if (pairs.size() < 3 || pairs.size() < size_t(m_opts.min_inliers))
 	{
@@ -270,30 +350,21 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	}
 	const double mean2 = sum2 / total_weight;
 	res.residual_m = std::sqrt(mean2);
-	// Per-axis variance of the residuals, floored at 1 cm so that a perfect
-	// fit does not claim infinite certainty.
-	res.information = informationOf(moved, std::max(mean2 / 3.0, 1e-4));
-
-	const auto& p = res.T_match_query;
-	const double translation = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-	if (res.inliers < size_t(m_opts.min_inliers))
-		res.reason = "too few inliers (" + std::to_string(res.inliers) + " < " + std::to_string(m_opts.min_inliers) + ")";
-	else if (double(res.rival_inliers) >= m_opts.max_rival_ratio * double(res.ransac_inliers))
-		res.reason = "ambiguous (a transform " + std::to_string(int(m_opts.rival_distance_m)) + "+ m away has " +
-					 std::to_string(res.rival_inliers) + " inliers, the best " + std::to_string(res.ransac_inliers) + ")";
-	else if (double(res.inliers) < m_opts.min_inlier_ratio * double(res.matches))
-		res.reason = "inlier ratio too low (" + std::to_string(res.inliers) + " of " + std::to_string(res.matches) + ")";
-	else if (translation > m_opts.max_translation_m)
-		res.reason = "translation too large (" + std::to_string(translation) + " m)";
-	else if (std::abs(p.roll) * 180 / M_PI > m_opts.max_roll_deg)
-		res.reason = "roll too large (" + std::to_string(p.roll * 180 / M_PI) + " deg)";
-	else if (std::abs(p.pitch) * 180 / M_PI > m_opts.max_pitch_deg)
-		res.reason = "pitch too large (" + std::to_string(p.pitch * 180 / M_PI) + " deg)";
-	else
+	if (uncertain)
 	{
-		res.accepted = true;
-		res.reason = "accepted";
+		std::vector<Eigen::Matrix3d> S;
+		for (size_t k : best)
+			S.push_back(T.linear() * cq[k] * T.linear().transpose() + cm[k] + floor_variance * Eigen::Matrix3d::Identity());
+		const Eigen::Matrix<double, 6, 6> A = weightedInformation(moved, S);
+		res.information = toMrptInformation(A);
+		std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
 	}
+	else
+		// Per-axis variance of the residuals, floored at 1 cm so that a
+		// perfect fit does not claim infinite certainty.
+		res.information = informationOf(moved, std::max(mean2 / 3.0, 1e-4));
+
+	applyVerificationGates(res, m_opts, uncertain);
 	return res;
 }
 

@@ -4,9 +4,12 @@
 #include <placerec/verify/ScanRefinement.h>
 #include <placerec/verify/ScanRegistration.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 namespace placerec
 {
@@ -24,38 +27,94 @@ std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double vo
 	return voxelThin(vehicle, voxel_m);
 }
 
-double refineWithScanRegistration(
+const char* scanCheckName(ScanCheck c)
+{
+	switch (c)
+	{
+		case ScanCheck::NotRun: return "not_run";
+		case ScanCheck::Refined: return "refined";
+		case ScanCheck::NoOverlap: return "no_overlap";
+		case ScanCheck::Disagrees: return "disagrees";
+		case ScanCheck::Degenerate: return "degenerate";
+	}
+	return "?";
+}
+
+std::optional<ScanCheck> parseScanCheck(const std::string& name)
+{
+	for (ScanCheck c :
+		 {ScanCheck::NotRun, ScanCheck::Refined, ScanCheck::NoOverlap, ScanCheck::Disagrees, ScanCheck::Degenerate})
+		if (name == scanCheckName(c)) return c;
+	return std::nullopt;
+}
+
+std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
+	const Eigen::Matrix<double, 6, 6>& H, size_t pairs)
+{
+	if (pairs == 0) return {0.0, Eigen::Vector3d::UnitX()};
+	// The translation's information with the rotation marginalised out
+	// (Schur complement): a slide that a small rotation can absorb is no
+	// constraint.
+	const Eigen::Matrix3d Htt = H.topLeftCorner<3, 3>(), Htr = H.topRightCorner<3, 3>(), Hrr = H.bottomRightCorner<3, 3>();
+	const Eigen::Matrix3d marginal = Htt - Htr * Hrr.ldlt().solve(Htr.transpose());
+	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(marginal);
+	return {std::max(0.0, eig.eigenvalues()(0)) / double(pairs), eig.eigenvectors().col(0)};
+}
+
+ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const VerificationOptions& o)
 {
+	ScanRefinementResult out;
 	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
 	const ScanRegistrationResult reg = registerScans(query, match, initial);
 	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;
 	const double moved_m = correction.translation().norm();
 	const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;
-	char why[160];
+	out.overlap = reg.overlap;
+	out.structure_overlap = reg.structure_overlap;
+	std::tie(out.weakest_constraint, out.weakest_direction) = weakestTranslationConstraint(reg.hessian, reg.pairs);
+	char why[200];
 	if (!reg.converged || reg.overlap < o.scan_min_overlap)
 	{
+		out.check = ScanCheck::NoOverlap;
 		std::snprintf(why, sizeof why, "scans do not overlap (%.2f after ICP)", reg.overlap);
-		v.accepted = false;
-		v.reason = why;
-		return reg.overlap;
 	}
-	if (moved_m > o.scan_max_correction_m || turned_deg > o.scan_max_correction_deg)
+	else if (reg.structure_overlap < o.scan_min_structure_overlap)
 	{
+		out.check = ScanCheck::NoOverlap;
+		std::snprintf(why, sizeof why, "scenes differ (structure overlap %.2f after ICP, road included %.2f)",
+					  reg.structure_overlap, reg.overlap);
+	}
+	else if (out.weakest_constraint < o.scan_min_constraint)
+	{
+		out.check = ScanCheck::Degenerate;
+		std::snprintf(
+			why, sizeof why, "scan registration degenerate (constraint %.4f along %.2f %.2f %.2f)",
+			out.weakest_constraint, out.weakest_direction.x(), out.weakest_direction.y(), out.weakest_direction.z());
+	}
+	else if (moved_m > o.scan_max_correction_m || turned_deg > o.scan_max_correction_deg)
+	{
+		out.check = ScanCheck::Disagrees;
 		std::snprintf(
 			why, sizeof why, "scans disagree with the features (ICP moved %.2f m, %.1f deg)", moved_m, turned_deg);
-		v.accepted = false;
-		v.reason = why;
-		return reg.overlap;
 	}
-	v.T_match_query = toTPose(reg.T_match_query);
-	// Floored at 2 cm, as the features' residuals are at 1 cm.
-	const double sigma = std::max(reg.rms_m, 0.02);
-	v.information = toMrptInformation(reg.hessian / (sigma * sigma));
-	std::snprintf(why, sizeof why, "accepted (scan-refined, overlap %.2f)", reg.overlap);
+	else
+	{
+		out.check = ScanCheck::Refined;
+		v.T_match_query = toTPose(reg.T_match_query);
+		// Floored at 2 cm, as the features' residuals are at 1 cm.
+		const double sigma = std::max(reg.rms_m, 0.02);
+		v.information = toMrptInformation(reg.hessian / (sigma * sigma));
+		std::snprintf(
+			why, sizeof why, "accepted (scan-refined, overlap %.2f, structure %.2f, constraint %.3f)", reg.overlap,
+			reg.structure_overlap, out.weakest_constraint);
+		v.reason = why;
+		return out;
+	}
+	v.accepted = false;
 	v.reason = why;
-	return reg.overlap;
+	return out;
 }
 
 }  // namespace placerec

@@ -98,16 +98,24 @@ ScanRegistrationResult registerScans(
 		out.rms_m = std::sqrt(sum2 / double(pairs));
 		if (f >= 0.5 && x.head<3>().norm() < 1e-4 && x.tail<3>().norm() < 1e-5) break;
 	}
-	// Overlap at the final pairing distance.
-	size_t close = 0;
+	// Overlap at the final pairing distance, of all points and of the
+	// structure above the road.
+	size_t close = 0, structure = 0, structure_close = 0;
 	for (const auto& qf : query)
 	{
 		const Eigen::Vector3f qs = (T * qf.cast<double>()).cast<float>();
 		size_t j;
 		float d2;
-		if (tree.knnSearch(qs.data(), 1, &j, &d2) == 1 && d2 <= p.final_distance_m * p.final_distance_m) close++;
+		const bool near = tree.knnSearch(qs.data(), 1, &j, &d2) == 1 && d2 <= p.final_distance_m * p.final_distance_m;
+		close += near;
+		if (qf.z() > p.structure_height_m)
+		{
+			structure++;
+			structure_close += near;
+		}
 	}
 	out.overlap = double(close) / double(query.size());
+	out.structure_overlap = structure ? double(structure_close) / double(structure) : 0.0;
 	out.T_match_query = T;
 	out.converged = true;
 	return out;

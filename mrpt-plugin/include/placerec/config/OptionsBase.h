@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include <utility>
 
 namespace placerec
 {
@@ -36,7 +37,24 @@ class OptionsVisitor
 	/** A string restricted to `allowed` values. */
 	virtual void choice(
 		const char* key, std::string& value,
-		std::initializer_list<const char*> allowed, const char* doc) = 0;
+		const std::vector<std::string>& allowed, const char* doc) = 0;
+	/** An enumeration, spelled in the file by the given names. */
+	template <class E>
+	void enumeration(
+		const char* key, E& value,
+		std::initializer_list<std::pair<const char*, E>> names, const char* doc)
+	{
+		std::vector<std::string> spelled;
+		std::string text;
+		for (const auto& [name, e] : names)
+		{
+			spelled.emplace_back(name);
+			if (e == value) text = name;
+		}
+		choice(key, text, spelled, doc);
+		for (const auto& [name, e] : names)
+			if (text == name) value = e;
+	}
 };
 
 /** Runs the load, save and key-listing visitors (OptionsBase.cpp). */
@@ -62,7 +80,7 @@ class Loader : public OptionsVisitor
 	void flag(const char*, bool&, const char*) override;
 	void text(const char*, std::string&, const char*) override;
 	void choice(
-		const char*, std::string&, std::initializer_list<const char*>,
+		const char*, std::string&, const std::vector<std::string>&,
 		const char*) override;
 
    private:
@@ -85,7 +103,7 @@ class Saver : public OptionsVisitor
 	void flag(const char*, bool&, const char*) override;
 	void text(const char*, std::string&, const char*) override;
 	void choice(
-		const char*, std::string&, std::initializer_list<const char*>,
+		const char*, std::string&, const std::vector<std::string>&,
 		const char*) override;
 
    private:
@@ -114,7 +132,7 @@ class KeyLister : public OptionsVisitor
 		keys.emplace_back(k);
 	}
 	void choice(
-		const char* k, std::string&, std::initializer_list<const char*>,
+		const char* k, std::string&, const std::vector<std::string>&,
 		const char*) override
 	{
 		keys.emplace_back(k);

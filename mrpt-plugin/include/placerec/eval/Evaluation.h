@@ -4,6 +4,7 @@
 #include <placerec/core/Trajectory.h>
 #include <placerec/eval/EvaluationOptions.h>
 #include <placerec/eval/RunFolder.h>
+#include <placerec/pipeline/LoopDetectionOptions.h>
 
 #include <Eigen/Core>
 
@@ -60,13 +61,38 @@ struct PrCurve
 	double maxF1() const;
 };
 
+/** How a revisit query was driven relative to the earlier visit of its
+ * place (the nearest earlier frame outside the exclusion window). */
+enum class RevisitDirection
+{
+	Same,	 ///< headings within EvaluationOptions::reverse_angle_deg
+	Reverse	 ///< headings further apart: the place seen the other way
+};
+const char* revisitDirectionName(RevisitDirection d);
+
+/** Where one stream loses recall on the revisit queries driven one way:
+ * each count is of those queries, and each stage needs a true place. */
+struct RecallBreakdown
+{
+	std::string stream;
+	RevisitDirection direction = RevisitDirection::Same;
+	size_t revisit_queries = 0;
+	size_t best_candidate_true = 0;	 ///< FAB-MAP's best candidate
+	size_t top_k_true = 0;	///< among its best breakdown_top_k candidates
+	size_t tentative_true = 0;	///< a tentative loop (loops.csv, at loop_threshold)
+	size_t accepted_true = 0;	///< an accepted loop
+};
+
 struct Evaluation
 {
 	EvaluationOptions options;
 	/** Per frame (frames.csv order): its ground-truth pose, when known. */
 	std::vector<std::optional<mrpt::math::TPose3D>> truth;
-	/** Query frames with a revisit available. */
+	/** Query frames with a revisit available, and how each was driven. */
 	std::vector<size_t> revisit_queries;
+	std::vector<RevisitDirection> revisit_directions;
+	/** Per stream, same direction then reverse. */
+	std::vector<RecallBreakdown> breakdown;
 	/** The streams, then "OR", "AND", and "run" (the run's fused loops, as
 	 * its fusion setting made them). */
 	std::vector<ColumnEvaluation> columns;
@@ -82,11 +108,11 @@ struct Evaluation
 
 /** Judges a run against the ground truth. OR and AND are recomputed from
  * the streams' rows of loops.csv with the detector's own fusion
- * (fuseStreamLoops; AND within `and_frame_tolerance` frames), so one run
- * evaluates every fusion. Frames whose time the ground truth does not cover
+ * (fuseStreamLoops with `fusion`'s rules; a row's scan check is read back
+ * from its reason), so one run evaluates every fusion. Frames whose time the ground truth does not cover
  * (gaps over 1 s) count nowhere. */
 Evaluation evaluateRun(
 	const RunFolder& run, const Trajectory& ground_truth, const EvaluationOptions& options,
-	int and_frame_tolerance = 3);
+	const LoopDetectionOptions& fusion = {});
 
 }  // namespace placerec

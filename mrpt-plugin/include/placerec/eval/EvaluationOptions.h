@@ -26,6 +26,9 @@ struct EvaluationOptions : public OptionsBase<EvaluationOptions>
 	/** A true loop is "reverse" when the two frames' headings differ by
 	 * more than this. */
 	double reverse_angle_deg = 90.0;
+	/** The recall breakdown counts a revisit query whose true place is
+	 * among FAB-MAP's best this many candidates. */
+	int breakdown_top_k = 5;
 
 	template <class V>
 	void visitFields(V& v)
@@ -36,6 +39,7 @@ struct EvaluationOptions : public OptionsBase<EvaluationOptions>
 		v.real("exclusion_window_s", exclusion_window_s, 0.0, 1e9, "seconds");
 		v.real("loop_threshold", loop_threshold, 0.0, 1.0, "FAB-MAP probability");
 		v.real("reverse_angle_deg", reverse_angle_deg, 0.0, 180.0, "degrees");
+		v.integer("breakdown_top_k", breakdown_top_k, 1, 1000, "candidates");
 	}
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <mrpt/math/TPose3D.h>
+#include <placerec/verify/ScanCheck.h>
 
 #include <optional>
 #include <string>
@@ -16,6 +17,10 @@ struct RunFrame
 	double timestamp_s = 0;
 };
 
+/** loops.csv's header (without its newline): the detector writes it, the
+ * evaluator and the viewer read it. */
+extern const char* const kLoopsCsvHeader;
+
 /** One row of loops.csv: a stream's tentative loop and its verification,
  * or (stream "fused") a loop the run handed to SLAM. */
 struct RunLoop
@@ -28,6 +33,10 @@ struct RunLoop
 	bool accepted = false;
 	std::string reason;
 	mrpt::math::TPose3D T_match_query;
+	/** The hypotheses the stream verified, the chosen one's rank (0 on a
+	 * fused row) and what the scans said of it. */
+	size_t hypotheses = 0, hypothesis_rank = 0;
+	ScanCheck scan_check = ScanCheck::NotRun;
 };
 
 /** One row of candidates.csv: a candidate place of a stream's query (rank

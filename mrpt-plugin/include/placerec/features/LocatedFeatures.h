@@ -4,10 +4,21 @@
 #include <Eigen/Core>
 #include <Eigen/StdVector>
 
+#include <optional>
 #include <vector>
 
 namespace placerec
 {
+/** A rectified pinhole camera on the vehicle: intrinsics (pixels) and the
+ * camera's pose in the vehicle frame (z forward, x right, y down). */
+struct PinholeCamera
+{
+	double fx = 0, fy = 0, cx = 0, cy = 0;
+	Eigen::Matrix4d T_vehicle_camera = Eigen::Matrix4d::Identity();
+	/** A feature's position error in the image (pixels, one sigma). */
+	double pixel_sigma_px = 0.5;
+};
+
 /** A frame's features as verification needs them: one descriptor per row
  * and the feature's 3-D position in the vehicle frame (stereo-triangulated
  * SIFT, or a VD-LSD salient point). */
@@ -20,6 +31,12 @@ struct LocatedFeatures
 	 * (lidar points). Stereo points have one: their depth error grows with
 	 * the square of the depth. */
 	std::vector<Eigen::Matrix3f, Eigen::aligned_allocator<Eigen::Matrix3f>> covariances;
+	/** Stereo features: where each was seen in the camera's (left, rectified)
+	 * image, and that camera; empty for lidar points. A feature's pixel is
+	 * known far better than its triangulated depth: verification projects
+	 * the other frame's points into this image (2D-3D). */
+	std::vector<Eigen::Vector2f> pixels;
+	std::optional<PinholeCamera> camera;
 
 	size_t size() const { return positions.size(); }
 };

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/config/OptionsBase.h>
+#include <placerec/fabmap/LoopHypothesisRule.h>
 
 #include <string>
 
@@ -17,29 +18,50 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	 * probable one's transform); and: only when both verify a loop to the
 	 * same place; video / lidar: that stream alone. */
 	std::string fusion = "or";
-	/** AND: the two streams' match frames may differ by this many frames
-	 * (consecutive frames show the same place). */
-	int and_frame_tolerance = 3;
+	/** AND: the two streams' match frames are one place when the verified
+	 * transforms put them at most this far apart (the query seen from
+	 * each match: T_lidar_match_query * T_video_match_query^-1). No pose
+	 * prior is needed, and two loops to places a street apart never fuse. */
+	double and_max_distance_m = 3.0;
+	/** OR and AND leave out a video loop whose scans were registered and
+	 * contradict it (ScanCheck::NoOverlap or Disagrees): the fused decision
+	 * uses both sensors, the video stream's own uses its features alone. */
+	bool fused_scan_check = true;
 	/** Run the two streams' features of a frame on two threads. */
 	bool parallel_streams = true;
-	/** Odometry gate: where both frames have an odometry pose, a loop is
-	 * rejected when its transform and the odometry's relative pose differ
-	 * by more than odometry_gate_m plus odometry_gate_per_m of the distance
-	 * driven between the two frames (odometry drifts, but not that much: a
-	 * place that merely looks like one 80 m away is refused). 0 and 0: off. */
-	double odometry_gate_m = 5.0;
-	double odometry_gate_per_m = 0.03;
-	/** ... or whose rotation differs from the odometry's by more than this
-	 * (a place seen the other way round is not the same place seen this way:
-	 * symmetric streets fool the features, not a gyro). 180: off. */
-	double odometry_gate_deg = 30.0;
+	/** Multi-hypothesis verification (LoopHypothesisRule): each stream
+	 * verifies up to this many of FAB-MAP's best candidates ... */
+	int max_hypotheses = 5;
+	/** ... whose posterior reaches this; the query is a tentative loop when
+	 * they reach [fabmap] loop_probability_threshold together, and the
+	 * verified hypothesis with the most inliers is the loop. */
+	double hypothesis_floor = 0.01;
+	/** Odometry gate, off by default (the verifier decides): where both
+	 * frames have an odometry pose, a loop is rejected when its transform
+	 * and the odometry's relative pose differ by more than odometry_gate_m
+	 * plus odometry_gate_per_m of the distance driven between the two
+	 * frames. 0 and 0: off. */
+	double odometry_gate_m = 0.0;
+	double odometry_gate_per_m = 0.0;
+	/** ... or whose rotation differs from the odometry's by more than this.
+	 * 180: off. */
+	double odometry_gate_deg = 180.0;
+
+	/** The rule that picks a stream's hypotheses (FabMap.h). */
+	LoopHypothesisRule hypothesisRule(double loop_probability_threshold) const
+	{
+		return {loop_probability_threshold, hypothesis_floor, size_t(max_hypotheses)};
+	}
 
 	template <class V>
 	void visitFields(V& v)
 	{
 		v.choice("fusion", fusion, {"or", "and", "video", "lidar"}, "how streams combine");
-		v.integer("and_frame_tolerance", and_frame_tolerance, 0, 1000, "frames");
+		v.real("and_max_distance_m", and_max_distance_m, 0.0, 1000.0, "metres between the match frames");
+		v.flag("fused_scan_check", fused_scan_check, "fusion leaves out video loops the scans contradict");
 		v.flag("parallel_streams", parallel_streams, "one thread per stream");
+		v.integer("max_hypotheses", max_hypotheses, 1, 100, "candidates verified per stream and frame");
+		v.real("hypothesis_floor", hypothesis_floor, 0.0, 1.0, "FAB-MAP posterior");
 		v.real("odometry_gate_m", odometry_gate_m, 0.0, 1e6, "metres");
 		v.real("odometry_gate_per_m", odometry_gate_per_m, 0.0, 10.0, "of the distance driven");
 		v.real("odometry_gate_deg", odometry_gate_deg, 0.0, 180.0, "degrees");

@@ -5,6 +5,7 @@
 #include <placerec/fabmap/FabMap.h>
 #include <placerec/pipeline/LoopDetectionOptions.h>
 #include <placerec/verify/GeometricVerifier.h>
+#include <placerec/verify/ScanRefinement.h>
 
 #include <map>
 #include <memory>
@@ -23,17 +24,38 @@ struct StreamModel
 	const std::string stream() const { return words->features().stream(); }
 };
 
-/** A tentative loop of one stream (FAB-MAP's best place reached the loop
- * threshold) and what geometric verification made of it. */
+/** One of a tentative loop's hypotheses (LoopHypothesisRule) and what
+ * the stream's own geometric verification made of it. */
+struct LoopHypothesis
+{
+	size_t match_frame = 0;
+	double probability = 0;	 ///< FAB-MAP's posterior of its place
+	VerificationResult verification;
+};
+
+/** A tentative loop of one stream (FAB-MAP's best places reached the loop
+ * threshold together) and what verification made of it: the chosen
+ * hypothesis (the accepted one with the most inliers, else the first). */
 struct StreamLoop
 {
 	size_t query_frame = 0, match_frame = 0;
+	/** The hypotheses' summed posterior (the loop threshold applies to it). */
 	double probability = 0;
-	/** After the scan refinement, when it ran: its transform and
-	 * information replace the features' ones. */
+	/** The chosen hypothesis: its rank (1: FAB-MAP's best), posterior and
+	 * verification. After the scan refinement, when it succeeded, its
+	 * transform and information replace the features' ones. */
+	size_t rank = 1;
+	double match_probability = 0;
 	VerificationResult verification;
-	bool scan_refined = false;
+	/** Every hypothesis verified, best first. */
+	std::vector<LoopHypothesis> hypotheses;
+	/** What registering the scans said of the chosen hypothesis. The lidar
+	 * stream's decision includes it; the video stream's is its features'
+	 * alone (an accepted video loop keeps its own transform when the scans
+	 * fail), and the fusion may use it (LoopDetectionOptions). */
+	ScanCheck scan = ScanCheck::NotRun;
 	double scan_overlap = 0;
+	bool scanRefined() const { return scan == ScanCheck::Refined; }
 };
 
 /** What one stream did with a frame. */
@@ -65,6 +87,8 @@ struct FusedLoop
 	/** MRPT's order (x, y, z, yaw, pitch, roll). */
 	mrpt::math::CMatrixDouble66 information;
 	size_t inliers = 0;
+	/** What the scans said of the estimate handed on. */
+	ScanCheck scan = ScanCheck::NotRun;
 };
 
 struct FrameResult
@@ -76,10 +100,15 @@ struct FrameResult
 };
 
 /** Fuses one frame's stream results (exposed for tests): `or` takes either
- * stream's accepted loop, the more probable where both have one; `and`
- * needs both, their match frames within the tolerance, and averages the two
- * transforms (mean translation, rotation halfway along the arc) and adds
- * their information; `video` / `lidar` take that stream's alone. */
+ * stream's accepted loop, the more probable where both have one (a video
+ * loop whose scans were registered and contradict it is left out when
+ * LoopDetectionOptions::fused_scan_check); `and` needs both, their match
+ * frames one place (LoopDetectionOptions::and_max_distance_m by the two
+ * verified transforms), and hands on one estimate, not an average: the
+ * scan-refined one where there is one (both streams' refinements register
+ * the same two scans: one measurement, its information counted once),
+ * else the more probable stream's; `video` / `lidar` take that stream's
+ * alone. */
 std::optional<FusedLoop> fuseStreamLoops(
 	const std::vector<StreamFrameResult>& streams, const LoopDetectionOptions& options);
 
@@ -117,8 +146,10 @@ class LoopDetector
 	struct StreamState;
 	using Cloud = std::vector<Eigen::Vector3f>;
 	StreamFrameResult processStream(StreamState& s, const SensorFrame& frame) const;
-	/** VerificationOptions::scan_refinement of an accepted loop. */
-	void refineWithScans(StreamLoop& loop, const Cloud& query) const;
+	/** Chooses a tentative loop's hypothesis: the accepted ones by inliers,
+	 * the first whose scans agree where the stream decides with its scans
+	 * (lidar); the scans refine the video stream's choice where they can. */
+	void chooseHypothesis(StreamLoop& loop, bool decides_with_scans, const Cloud* query) const;
 	/** LoopDetectionOptions::odometry_gate_* of an accepted loop. */
 	void checkAgainstOdometry(StreamLoop& loop) const;
 

@@ -30,13 +30,27 @@ struct VerificationResult
 	 * rival_angle_deg from it whose inliers are mostly (two thirds) other
 	 * matches than the best one's. */
 	size_t ransac_inliers = 0, rival_inliers = 0;
-	/** RMS distance of the inliers after the least-squares fit, metres. */
-	double residual_m = 0;
+	/** RMS distance of the inliers after the least-squares fit, metres
+	 * (3D-3D), or their RMS reprojection error, pixels (2D-3D). */
+	double residual_m = 0, reprojection_rms_px = 0;
 	/** Of T_match_query, in MRPT's order (x, y, z, yaw, pitch, roll): the
 	 * Gauss-Newton information of the inliers' point-to-point residuals,
-	 * scaled by their measured variance. */
+	 * scaled by their measured variance; for points with covariances
+	 * (stereo), the sum of J^T S^-1 J over the inliers, S their residual's
+	 * covariance. */
 	mrpt::math::CMatrixDouble66 information;
+	/** Points with covariances (stereo): one sigma of the transform along
+	 * its least determined translation and rotation directions, from that
+	 * information (0 for points without covariances). */
+	double translation_sigma_m = 0, rotation_sigma_deg = 0;
+	/** 2D-3D: how much of the query image's width the inliers span (10% to
+	 * 90% of their columns). */
+	double image_spread = 0;
 };
+
+/** One sigma along the least determined translation and rotation
+ * directions of a pose's 6x6 information (translation, rotation order). */
+std::pair<double, double> largestSigmas(const Eigen::Matrix<double, 6, 6>& information);
 
 /** Feature matches between two frames: mutual nearest neighbours in
  * descriptor space passing Lowe's ratio test. Pairs (query, match). */
@@ -73,11 +87,21 @@ class GeometricVerifier
    public:
 	explicit GeometricVerifier(VerificationOptions options) : m_opts(std::move(options)) {}
 
+	/** Stereo features with their pixels (LocatedFeatures::pixels) are
+	 * verified as VerificationOptions::stereo_verification says: by their
+	 * 3-D points, by projecting the match's points into the query's image
+	 * (ProjectionVerifier.h), or by projection where it accepts and the
+	 * points otherwise. */
 	VerificationResult verify(const LocatedFeatures& query, const LocatedFeatures& match) const;
 
 	const VerificationOptions& options() const { return m_opts; }
 
    private:
+	/** 3D-3D: RANSAC over rigid transforms of the matched points. */
+	VerificationResult verifyPoints(
+		const LocatedFeatures& query, const LocatedFeatures& match,
+		const std::vector<std::pair<size_t, size_t>>& pairs) const;
+
 	VerificationOptions m_opts;
 };
 

@@ -3,6 +3,7 @@
 
 #include <placerec/core/LidarCloud.h>
 #include <placerec/verify/GeometricVerifier.h>
+#include <placerec/verify/ScanCheck.h>
 
 #include <vector>
 
@@ -12,13 +13,35 @@ namespace placerec
  * one point per voxel of `voxel_m`. */
 std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m);
 
+struct ScanRefinementResult
+{
+	ScanCheck check = ScanCheck::NotRun;
+	double overlap = 0;
+	/** The weakest translation direction's constraint: the smallest
+	 * eigenvalue of the point-to-plane information of the translation (the
+	 * rotation marginalised out) per pair of points, i.e. the mean squared
+	 * component of the surface normals along that direction (1: every
+	 * normal along it; 0: the scans can slide along it freely, as on a
+	 * straight road between fences). */
+	double weakest_constraint = 0;
+	Eigen::Vector3d weakest_direction = Eigen::Vector3d::Zero();
+	/** ScanRegistrationResult::structure_overlap. */
+	double structure_overlap = 0;
+};
+
+/** The weakest translation constraint of a point-to-plane registration
+ * from its J^T J (translation, rotation vector order) over `pairs`. */
+std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
+	const Eigen::Matrix<double, 6, 6>& hessian, size_t pairs);
+
 /** VerificationOptions::scan_refinement of an accepted verification: ICP
- * of the query scan to the match scan from its T_match_query. Accepted
- * still: the transform and information are ICP's and the reason says
- * "scan-refined"; otherwise `v` is rejected, saying whether the scans did
- * not overlap or ICP moved the transform beyond the correction limits.
- * Returns the scans' overlap after ICP. */
-double refineWithScanRegistration(
+ * of the query scan to the match scan from its T_match_query. Refined:
+ * `v`'s transform and information become ICP's and its reason says
+ * "scan-refined"; otherwise `v` is rejected, its reason saying whether the
+ * scans, or the structure above the road, did not overlap, ICP moved the transform beyond the correction
+ * limits, or the registration is degenerate (weakest constraint under
+ * scan_min_constraint: ICP may have slid along the road). */
+ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const VerificationOptions& options);
 

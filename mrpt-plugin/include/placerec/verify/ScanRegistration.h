@@ -17,6 +17,10 @@ struct ScanRegistrationParams
 	double start_distance_m = 1.5, final_distance_m = 0.4;
 	/** Neighbours for each match point's normal. */
 	int normal_neighbours = 8;
+	/** Query points higher than this in their vehicle frame are
+	 * structure (walls, poles, trees) for ScanRegistrationResult's
+	 * structure_overlap; the road below is the same everywhere. */
+	double structure_height_m = 0.5;
 };
 
 struct ScanRegistrationResult
@@ -27,6 +31,8 @@ struct ScanRegistrationResult
 	 * as a fraction of the query points, and their RMS point-to-plane
 	 * distance. */
 	double overlap = 0, rms_m = 0;
+	/** The overlap of the query's structure points alone. */
+	double structure_overlap = 0;
 	size_t pairs = 0;
 	int iterations = 0;
 	/** J^T J of the last iteration's point-to-plane residuals, in

@@ -5,6 +5,14 @@
 
 namespace placerec
 {
+/** How a stereo loop's transform is found and verified. */
+enum class StereoVerification
+{
+	Points,		 ///< 3D-3D: the two frames' triangulated points
+	Projection,	 ///< 2D-3D: the match's points projected into the query's image
+	Either		 ///< projection where it accepts, else the points
+};
+
 /** Geometric verification of a tentative loop (the paper's section III-B)
  * and the ground-vehicle gates that reject implausible transforms. */
 struct VerificationOptions : public OptionsBase<VerificationOptions>
@@ -36,6 +44,18 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	double max_rival_ratio = 0.6;
 	double rival_distance_m = 2.0;
 	double rival_angle_deg = 10.0;
+	/** Points with covariances (stereo): rejected when the transform is
+	 * this uncertain (one sigma) along its least determined translation or
+	 * rotation direction: far features along similar rays fit many
+	 * transforms, and an inlier count does not show it. */
+	double max_translation_sigma_m = 1e6;
+	double max_rotation_sigma_deg = 180.0;
+	/** Stereo loops: how they are verified, and for the 2D-3D verification
+	 * the reprojection error (pixels) within which a match supports a pose
+	 * (the match's depth error moves its projection too: a point 40 m away
+	 * known to 5 m, seen from 2 m aside, lands about 3 px off). */
+	StereoVerification stereo_verification = StereoVerification::Projection;
+	double reprojection_threshold_px = 3.0;
 	/** Seed of RANSAC's sampling (results are reproducible). */
 	int seed = 1;
 	/** Where both frames have a lidar scan, an accepted loop's transform is
@@ -46,8 +66,19 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	bool scan_refinement = true;
 	double scan_voxel_m = 0.3;
 	double scan_min_overlap = 0.5;
+	/** ... or when the structure above the road (query points 0.5 m up:
+	 * walls, poles, trees) overlaps less than this: every road overlaps
+	 * every other, and a symmetric junction or a repeated street matched
+	 * the wrong way round still overlaps 0.5 - 0.8 road included (measured
+	 * on simulated drives: false loops' structure 0.31 - 0.50, true loops'
+	 * 0.81 - 0.98). */
+	double scan_min_structure_overlap = 0.65;
 	double scan_max_correction_m = 2.0;
 	double scan_max_correction_deg = 5.0;
+	/** ... or when the registration is degenerate: its weakest translation
+	 * direction's constraint (ScanRefinementResult::weakest_constraint, the
+	 * mean squared normal component along it) is under this. */
+	double scan_min_constraint = 0.005;
 
 	/** These options as the stream uses them (its own min_inliers). */
 	VerificationOptions forStream(const std::string& stream) const
@@ -73,12 +104,21 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("max_rival_ratio", max_rival_ratio, 0.0, 10.0, "of the best support; above 1: off");
 		v.real("rival_distance_m", rival_distance_m, 0.0, 1000.0, "metres");
 		v.real("rival_angle_deg", rival_angle_deg, 0.0, 180.0, "degrees");
+		v.real("max_translation_sigma_m", max_translation_sigma_m, 0.0, 1e6, "metres, one sigma");
+		v.real("max_rotation_sigma_deg", max_rotation_sigma_deg, 0.0, 180.0, "degrees, one sigma");
+		v.enumeration("stereo_verification", stereo_verification,
+				 {{"points", StereoVerification::Points}, {"projection", StereoVerification::Projection},
+				  {"either", StereoVerification::Either}},
+				 "stereo loops' geometry");
+		v.real("reprojection_threshold_px", reprojection_threshold_px, 0.1, 100.0, "pixels");
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
 		v.flag("scan_refinement", scan_refinement, "refine accepted loops by ICP of the scans");
 		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");
 		v.real("scan_min_overlap", scan_min_overlap, 0.0, 1.0, "fraction of the query scan");
+		v.real("scan_min_structure_overlap", scan_min_structure_overlap, 0.0, 1.0, "fraction of the structure points");
 		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
+		v.real("scan_min_constraint", scan_min_constraint, 0.0, 1.0, "mean squared normal component");
 	}
 };
 
