@@ -165,6 +165,27 @@ mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>&
 	return I;
 }
 
+size_t bestRivalSupport(
+	const std::vector<SupportedHypothesis>& supported, const SupportedHypothesis& winner, size_t matches,
+	const VerificationOptions& o)
+{
+	std::vector<char> in_winner(matches, 0);
+	for (size_t k : winner.first) in_winner[k] = 1;
+	size_t rival = 0;
+	for (const auto& [in, T] : supported)
+	{
+		const Eigen::Isometry3d d = winner.second.inverse() * T;
+		if (d.translation().norm() <= o.rival_distance_m &&
+			Eigen::AngleAxisd(d.linear()).angle() <= o.rival_angle_deg * M_PI / 180)
+			continue;
+		size_t shared = 0;
+		for (size_t k : in) shared += size_t(in_winner[k]);
+		if (3 * shared > in.size()) continue;
+		rival = std::max(rival, in.size());
+	}
+	return rival;
+}
+
 void applyVerificationGates(VerificationResult& res, const VerificationOptions& o, bool uncertain)
 {
 	const auto& p = res.T_match_query;
@@ -271,7 +292,7 @@ VerificationResult GeometricVerifier::verifyPoints(
 	// rotation), give a hypothesis; the one most matches support wins.
 	SplitMix64 rng{uint64_t(m_opts.seed) * 0x2545F4914F6CDD1Dull + 1};
 	// Every hypothesis with support: the best one, and its best rival.
-	std::vector<std::pair<std::vector<size_t>, Eigen::Isometry3d>> supported;
+	std::vector<SupportedHypothesis> supported;
 	for (int it = 0; it < m_opts.ransac_iterations; it++)
 	{
 		const size_t a = rng.below(q.size()), b = rng.below(q.size()), c = rng.below(q.size());
@@ -292,25 +313,8 @@ VerificationResult GeometricVerifier::verifyPoints(
 	const auto& winner = *std::max_element(
 		supported.begin(), supported.end(), [](const auto& a, const auto& b) { return a.first.size() < b.first.size(); });
 	std::vector<size_t> best = winner.first;
-	// The best rival: the most supported hypothesis far from the best one
-	// and supported by other matches (another pole of a fence, the next tree
-	// of an avenue). A noisy copy of the best one shares its inliers.
-	{
-		std::vector<char> in_winner(q.size(), 0);
-		for (size_t k : winner.first) in_winner[k] = 1;
-		for (const auto& [in, T] : supported)
-		{
-			const Eigen::Isometry3d d = winner.second.inverse() * T;
-			if (d.translation().norm() <= m_opts.rival_distance_m &&
-				Eigen::AngleAxisd(d.linear()).angle() <= m_opts.rival_angle_deg * M_PI / 180)
-				continue;
-			size_t shared = 0;
-			for (size_t k : in) shared += size_t(in_winner[k]);
-			if (3 * shared > in.size()) continue;
-			res.rival_inliers = std::max(res.rival_inliers, in.size());
-		}
-		res.ransac_inliers = winner.first.size();
-	}
+	res.rival_inliers = bestRivalSupport(supported, winner, q.size(), m_opts);
+	res.ransac_inliers = winner.first.size();
 	// Least squares on the inliers, re-scored until the set stops growing.
 	Eigen::Isometry3d T;
 	for (int round = 0; round < 5; round++)

@@ -79,12 +79,12 @@ VerificationResult verifyByProjection(
 	const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
 	const double thr2 = o.reprojection_threshold_px * o.reprojection_threshold_px;
 	auto scoreInliers = [&](const Eigen::Isometry3d& T_cm) {
-		std::vector<int> in;
+		std::vector<size_t> in;
 		for (size_t k = 0; k < pairs.size(); k++)
 		{
 			const Projection p = project(cam, T_cm, match.positions[pairs[k].second].cast<double>());
 			if (p.in_front && (p.pixel - query.pixels[pairs[k].first].cast<double>()).squaredNorm() < thr2)
-				in.push_back(int(k));
+				in.push_back(k);
 		}
 		return in;
 	};
@@ -98,16 +98,27 @@ VerificationResult verifyByProjection(
 		T.translation() << tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2);
 		return T;
 	};
+	// T_match_query from the camera's pose in the match frame, and back.
 	auto toQuery = [&](const Eigen::Isometry3d& T_cm) { return Eigen::Isometry3d(T_cm.inverse() * T_vehicle_camera.inverse()); };
+	auto toCamera = [&](const Eigen::Isometry3d& T_mq) { return Eigen::Isometry3d((T_mq * T_vehicle_camera).inverse()); };
 
 	// RANSAC over three-match camera poses (P3P, up to four each), as the
 	// 3D-3D verification does over rigid transforms: every supported pose
 	// is kept for the rival test.
 	SplitMix64 rng{uint64_t(o.seed) * 0x2545F4914F6CDD1Dull + 3};
-	std::vector<std::pair<std::vector<int>, Eigen::Isometry3d>> supported;
+	std::vector<SupportedHypothesis> supported;  // T_match_query, as 3D-3D's
 	std::vector<cv::Mat> rvecs, tvecs;
+	// Samples: ransac_iterations at most, and no more than 99.9% confidence
+	// of one all-inlier sample needs at the best inlier ratio so far (at
+	// least 300, so that a rival has had its chance to be sampled).
+	size_t best_support = 0;
 	for (int it = 0; it < o.ransac_iterations; it++)
 	{
+		if (it >= 300 && best_support > 0)
+		{
+			const double w = double(best_support) / double(pairs.size());
+			if (double(it) > std::log(1e-3) / std::log(std::max(1e-12, 1 - w * w * w))) break;
+		}
 		const size_t a = rng.below(pairs.size()), b = rng.below(pairs.size()), c = rng.below(pairs.size());
 		if (a == b || b == c || a == c) continue;
 		const std::vector<cv::Point3f> ob{object[a], object[b], object[c]};
@@ -118,7 +129,8 @@ VerificationResult verifyByProjection(
 		{
 			const Eigen::Isometry3d T = toEigen(rvecs[size_t(k)], tvecs[size_t(k)]);
 			auto in = scoreInliers(T);
-			if (in.size() >= 4) supported.emplace_back(std::move(in), T);
+			best_support = std::max(best_support, in.size());
+			if (in.size() >= 4) supported.emplace_back(std::move(in), toQuery(T));
 		}
 	}
 	if (supported.empty())
@@ -128,44 +140,27 @@ VerificationResult verifyByProjection(
 	}
 	const auto& winner = *std::max_element(
 		supported.begin(), supported.end(), [](const auto& x, const auto& y) { return x.first.size() < y.first.size(); });
-	// The best rival: a pose far from the winner's, supported mostly by
-	// other matches (the facade one window along).
-	{
-		std::vector<char> in_winner(pairs.size(), 0);
-		for (int k : winner.first) in_winner[size_t(k)] = 1;
-		const Eigen::Isometry3d best_query = toQuery(winner.second);
-		for (const auto& [in, T] : supported)
-		{
-			const Eigen::Isometry3d d = best_query.inverse() * toQuery(T);
-			if (d.translation().norm() <= o.rival_distance_m &&
-				Eigen::AngleAxisd(d.linear()).angle() <= o.rival_angle_deg * M_PI / 180)
-				continue;
-			size_t shared = 0;
-			for (int k : in) shared += size_t(in_winner[size_t(k)]);
-			if (3 * shared > in.size()) continue;
-			res.rival_inliers = std::max(res.rival_inliers, in.size());
-		}
-		res.ransac_inliers = winner.first.size();
-	}
+	res.rival_inliers = bestRivalSupport(supported, winner, pairs.size(), o);
+	res.ransac_inliers = winner.first.size();
 	// Levenberg-Marquardt on the reprojection error of the inliers,
 	// re-scored until the set stops growing.
 	cv::Mat rvec, tvec;
 	{
+		const Eigen::Isometry3d T_cm = toCamera(winner.second);
 		cv::Matx33d R;
-		cv::eigen2cv(Eigen::Matrix3d(winner.second.linear()), R);
+		cv::eigen2cv(Eigen::Matrix3d(T_cm.linear()), R);
 		cv::Rodrigues(R, rvec);
-		tvec = (cv::Mat_<double>(3, 1) << winner.second.translation().x(), winner.second.translation().y(),
-				winner.second.translation().z());
+		tvec = (cv::Mat_<double>(3, 1) << T_cm.translation().x(), T_cm.translation().y(), T_cm.translation().z());
 	}
-	std::vector<int> best = winner.first;
+	std::vector<size_t> best = winner.first;
 	for (int round = 0; round < 3; round++)
 	{
 		std::vector<cv::Point3f> ob;
 		std::vector<cv::Point2f> im;
-		for (int k : best)
+		for (size_t k : best)
 		{
-			ob.push_back(object[size_t(k)]);
-			im.push_back(image[size_t(k)]);
+			ob.push_back(object[k]);
+			im.push_back(image[k]);
 		}
 		cv::solvePnPRefineLM(ob, im, K, cv::noArray(), rvec, tvec);
 		auto in = scoreInliers(toEigen(rvec, tvec));
@@ -190,9 +185,9 @@ VerificationResult verifyByProjection(
 	{
 		Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
 		Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-		for (int k : best)
+		for (size_t k : best)
 		{
-			const auto& [qi, mj] = pairs[size_t(k)];
+			const auto& [qi, mj] = pairs[k];
 			const Eigen::Vector3d X = match.positions[mj].cast<double>();
 			const Projection p = project(cam, T_cm, X);
 			if (!p.in_front) continue;
@@ -220,7 +215,7 @@ VerificationResult verifyByProjection(
 		// Inliers at the weighted pose: within the reprojection threshold
 		// widened by each match's own pixel covariance (chi-square, 2 dof,
 		// 99%).
-		std::vector<int> in;
+		std::vector<size_t> in;
 		for (size_t k = 0; k < pairs.size(); k++)
 		{
 			const Eigen::Vector3d X = match.positions[pairs[k].second].cast<double>();
@@ -229,7 +224,7 @@ VerificationResult verifyByProjection(
 			const Eigen::Vector2d r = p.pixel - query.pixels[pairs[k].first].cast<double>();
 			const Eigen::Matrix2d S = pixelCovariance(projectionJacobian(cam, p.in_camera), pairs[k].second) +
 									  (thr2 / 9.21) * Eigen::Matrix2d::Identity();
-			if (r.dot(S.inverse() * r) < 9.21) in.push_back(int(k));
+			if (r.dot(S.inverse() * r) < 9.21) in.push_back(k);
 		}
 		if (in.size() >= best.size()) best = std::move(in);
 	}
@@ -239,7 +234,7 @@ VerificationResult verifyByProjection(
 	const Eigen::Isometry3d T_match_query = toQuery(T_camera_match);
 	res.T_match_query = toTPose(T_match_query);
 	res.inliers = best.size();
-	for (int k : best) res.inlier_pairs.push_back(pairs[size_t(k)]);
+	for (size_t k : best) res.inlier_pairs.push_back(pairs[k]);
 
 	// Information of a left perturbation d of T_match_query: a match point X
 	// is seen by the camera at T_camera_match * X, and perturbing
@@ -249,9 +244,9 @@ VerificationResult verifyByProjection(
 	const Eigen::Matrix3d R_cm = T_camera_match.linear();
 	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
 	double sum2 = 0;
-	for (int k : best)
+	for (size_t k : best)
 	{
-		const auto& [qi, mj] = pairs[size_t(k)];
+		const auto& [qi, mj] = pairs[k];
 		const Eigen::Vector3d X = match.positions[mj].cast<double>();
 		const Projection p = project(cam, T_camera_match, X);
 		const Eigen::Matrix<double, 2, 3> Jp = projectionJacobian(cam, p.in_camera);
@@ -273,7 +268,7 @@ VerificationResult verifyByProjection(
 	// How much of the image the inliers cover: the spread of their pixels
 	// (the 10% to 90% range across the image, as a fraction of its width).
 	std::vector<float> xs;
-	for (int k : best) xs.push_back(query.pixels[pairs[size_t(k)].first].x());
+	for (size_t k : best) xs.push_back(query.pixels[pairs[k].first].x());
 	std::sort(xs.begin(), xs.end());
 	if (!xs.empty()) res.image_spread = double(xs[xs.size() * 9 / 10] - xs[xs.size() / 10]) / (2 * cam.cx);
 	applyVerificationGates(res, o, true);

@@ -3,6 +3,10 @@
 
 #include <placerec/verify/GeometricVerifier.h>
 
+#include <Eigen/Geometry>
+#include <utility>
+#include <vector>
+
 namespace placerec
 {
 /** The gates every verification of a loop passes, whichever geometry fitted
@@ -10,5 +14,18 @@ namespace placerec
  * translation, roll and pitch, and (`uncertain`: points with covariances)
  * a determined transform. Sets `accepted` and `reason`. */
 void applyVerificationGates(VerificationResult& res, const VerificationOptions& options, bool uncertain);
+
+/** A RANSAC hypothesis: the matches that support it and its T_match_query. */
+using SupportedHypothesis = std::pair<std::vector<size_t>, Eigen::Isometry3d>;
+
+/** The support of `winner`'s best rival among `supported`: the most
+ * supported hypothesis farther than rival_distance_m or rival_angle_deg
+ * from it whose supporting matches are mostly (two thirds) other matches
+ * than the winner's (another pole of a fence, the next tree of an avenue,
+ * the facade one window along; a noisy copy of the winner shares its
+ * inliers). `matches`: how many matches the hypotheses index. */
+size_t bestRivalSupport(
+	const std::vector<SupportedHypothesis>& supported, const SupportedHypothesis& winner, size_t matches,
+	const VerificationOptions& options);
 
 }  // namespace placerec
