@@ -136,9 +136,8 @@ void Loader::choice(
 {
 	std::string s;
 	if (!raw(key, s)) return;
-	const std::vector<std::string>& valid = allowed;
-	if (std::find(valid.begin(), valid.end(), s) == valid.end())
-		fail(key, "'" + s + "' is not one of: " + joined(valid));
+	if (std::find(allowed.begin(), allowed.end(), s) == allowed.end())
+		fail(key, "'" + s + "' is not one of: " + joined(allowed));
 	value = s;
 }
 
@@ -174,10 +173,9 @@ void Saver::choice(
 	const char* key, std::string& value,
 	const std::vector<std::string>& allowed, const char* doc)
 {
-	const std::vector<std::string>& valid = allowed;
 	m_c.write(
 		m_section, key, value, -1, -1,
-		std::string(doc) + " (one of: " + joined(valid) + ")");
+		std::string(doc) + " (one of: " + joined(allowed) + ")");
 }
 
 }  // namespace placerec::options_detail

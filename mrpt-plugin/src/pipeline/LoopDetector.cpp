@@ -188,7 +188,6 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 	// Until the scans have had their say (process()): the first.
 	const auto& first = loop.hypotheses.front();
 	loop.match_frame = first.match_frame;
-	loop.match_probability = first.probability;
 	loop.verification = first.verification;
 	r.loop = std::move(loop);
 	r.verification_ms = msSince(t0);
@@ -206,7 +205,6 @@ void LoopDetector::chooseHypothesis(StreamLoop& loop, bool decides_with_scans, c
 	auto take = [&](size_t k, const VerificationResult& v) {
 		loop.rank = k + 1;
 		loop.match_frame = loop.hypotheses[k].match_frame;
-		loop.match_probability = loop.hypotheses[k].probability;
 		loop.verification = v;
 	};
 	const size_t best = order.empty() ? 0 : order.front();

@@ -91,20 +91,25 @@ Eigen::Isometry3d fitRigidTransform(
 	return T;
 }
 
+Eigen::Matrix<double, 3, 6> movedPointJacobian(const Eigen::Vector3d& p)
+{
+	Eigen::Matrix<double, 3, 6> J;
+	J.leftCols<3>().setIdentity();
+	J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+	return J;
+}
+
 namespace
 {
-
 /** The information of the pose from point-to-point residuals: J^T J /
- * sigma^2 with J = [I, -[T q]x] for a left perturbation (translation,
- * rotation vector), reordered to MRPT's (x, y, z, yaw, pitch, roll). */
+ * sigma^2 (movedPointJacobian), reordered to MRPT's (x, y, z, yaw, pitch,
+ * roll). */
 mrpt::math::CMatrixDouble66 informationOf(const std::vector<Eigen::Vector3d>& moved, double variance)
 {
 	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
 	for (const auto& p : moved)
 	{
-		Eigen::Matrix<double, 3, 6> J;
-		J.leftCols<3>().setIdentity();
-		J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+		const Eigen::Matrix<double, 3, 6> J = movedPointJacobian(p);
 		A += J.transpose() * J;
 	}
 	return toMrptInformation(A / variance);
@@ -122,10 +127,7 @@ Eigen::Matrix<double, 6, 6> weightedInformation(
 	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
 	for (size_t k = 0; k < moved.size(); k++)
 	{
-		const auto& p = moved[k];
-		Eigen::Matrix<double, 3, 6> J;
-		J.leftCols<3>().setIdentity();
-		J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+		const Eigen::Matrix<double, 3, 6> J = movedPointJacobian(moved[k]);
 		A += J.transpose() * residual_covariances[k].inverse() * J;
 	}
 	return A;

@@ -193,10 +193,7 @@ VerificationResult verifyByProjection(
 			if (!p.in_front) continue;
 			const Eigen::Matrix<double, 2, 3> Jp = projectionJacobian(cam, p.in_camera);
 			// Perturbing the camera pose on the left: c' = c + dt + dw x c.
-			Eigen::Matrix<double, 3, 6> Jc;
-			Jc.leftCols<3>().setIdentity();
-			Jc.rightCols<3>() = -skew(p.in_camera);
-			const Eigen::Matrix<double, 2, 6> J = Jp * Jc;
+			const Eigen::Matrix<double, 2, 6> J = Jp * movedPointJacobian(p.in_camera);
 			const Eigen::Matrix2d W = pixelCovariance(Jp, mj).inverse();
 			const Eigen::Vector2d r = p.pixel - query.pixels[qi].cast<double>();
 			H += J.transpose() * W * J;
@@ -228,8 +225,7 @@ VerificationResult verifyByProjection(
 		}
 		if (in.size() >= best.size()) best = std::move(in);
 	}
-	auto cameraFromMatch = [&] { return T_cm; };
-	const Eigen::Isometry3d T_camera_match = cameraFromMatch();
+	const Eigen::Isometry3d& T_camera_match = T_cm;
 	// T_match_query: the query's vehicle in the match's vehicle frame.
 	const Eigen::Isometry3d T_match_query = toQuery(T_camera_match);
 	res.T_match_query = toTPose(T_match_query);
@@ -254,29 +250,18 @@ VerificationResult verifyByProjection(
 		Jc.leftCols<3>() = -R_cm;
 		Jc.rightCols<3>() = R_cm * skew(X);
 		const Eigen::Matrix<double, 2, 6> J = Jp * Jc;
-		// The pixel's variance: the keypoint's, and the match point's own
-		// error as the query camera sees it.
-		Eigen::Matrix2d S = key_var * Eigen::Matrix2d::Identity();
-		if (match.covariances.size() == match.size())
-			S += Jp * R_cm * match.covariances[mj].cast<double>() * R_cm.transpose() * Jp.transpose();
-		A += J.transpose() * S.inverse() * J;
+		A += J.transpose() * pixelCovariance(Jp, mj).inverse() * J;
 		sum2 += (p.pixel - query.pixels[qi].cast<double>()).squaredNorm();
 	}
 	res.reprojection_rms_px = best.empty() ? 0 : std::sqrt(sum2 / double(best.size()));
 	res.information = toMrptInformation(A);
 	std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
-	// How much of the image the inliers cover: the spread of their pixels
-	// (the 10% to 90% range across the image, as a fraction of its width).
-	std::vector<float> xs;
-	for (size_t k : best) xs.push_back(query.pixels[pairs[k].first].x());
-	std::sort(xs.begin(), xs.end());
-	if (!xs.empty()) res.image_spread = double(xs[xs.size() * 9 / 10] - xs[xs.size() / 10]) / (2 * cam.cx);
 	applyVerificationGates(res, o, true);
 	if (res.accepted)
 	{
 		char why[160];
-		std::snprintf(why, sizeof why, "accepted (2D-3D; sigma %.2f m, %.2f deg; %.2f px; spread %.2f)",
-					  res.translation_sigma_m, res.rotation_sigma_deg, res.reprojection_rms_px, res.image_spread);
+		std::snprintf(why, sizeof why, "accepted (2D-3D; sigma %.2f m, %.2f deg; %.2f px)", res.translation_sigma_m,
+					  res.rotation_sigma_deg, res.reprojection_rms_px);
 		res.reason = why;
 	}
 	return res;

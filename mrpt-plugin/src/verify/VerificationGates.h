@@ -15,6 +15,10 @@ namespace placerec
  * a determined transform. Sets `accepted` and `reason`. */
 void applyVerificationGates(VerificationResult& res, const VerificationOptions& options, bool uncertain);
 
+/** d(T q) / d(left perturbation of T) at the moved point p = T q, in
+ * (translation, rotation vector) order: [I, -[p]x]. */
+Eigen::Matrix<double, 3, 6> movedPointJacobian(const Eigen::Vector3d& p);
+
 /** A RANSAC hypothesis: the matches that support it and its T_match_query. */
 using SupportedHypothesis = std::pair<std::vector<size_t>, Eigen::Isometry3d>;
 

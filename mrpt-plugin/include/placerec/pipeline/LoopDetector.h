@@ -45,7 +45,6 @@ struct StreamLoop
 	 * verification. After the scan refinement, when it succeeded, its
 	 * transform and information replace the features' ones. */
 	size_t rank = 1;
-	double match_probability = 0;
 	VerificationResult verification;
 	/** Every hypothesis verified, best first. */
 	std::vector<LoopHypothesis> hypotheses;
@@ -56,6 +55,8 @@ struct StreamLoop
 	ScanCheck scan = ScanCheck::NotRun;
 	double scan_overlap = 0;
 	bool scanRefined() const { return scan == ScanCheck::Refined; }
+	/** FAB-MAP's posterior of the chosen hypothesis's place. */
+	double matchProbability() const { return hypotheses.at(rank - 1).probability; }
 };
 
 /** What one stream did with a frame. */

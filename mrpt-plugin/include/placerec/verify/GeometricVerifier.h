@@ -43,9 +43,6 @@ struct VerificationResult
 	 * its least determined translation and rotation directions, from that
 	 * information (0 for points without covariances). */
 	double translation_sigma_m = 0, rotation_sigma_deg = 0;
-	/** 2D-3D: how much of the query image's width the inliers span (10% to
-	 * 90% of their columns). */
-	double image_spread = 0;
 };
 
 /** One sigma along the least determined translation and rotation
