@@ -31,7 +31,7 @@ const char* kUsage =
 	"A loop is true when its frames' ground-truth positions are within\n"
 	"[evaluation] true_distance_m (8 m); its transform is reported against 1 m / 5 deg.\n"
 	"--threshold: the FAB-MAP probability the tables count at ([evaluation]\n"
-	"loop_threshold, 0.99); a run made at a lower threshold can be judged at any\n"
+	"loop_threshold, 0.5); a run made at a lower threshold can be judged at any\n"
 	"threshold above it.\n";
 
 double parseProbability(const std::string& s, const std::string& option)

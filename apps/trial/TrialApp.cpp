@@ -41,7 +41,7 @@ const char* kUsage =
 	"default; the default model is trained on seeds 2 and 3):\n"
 	"  urban, rural  simulate the drive (DIR/drive), run placerec-detect at FAB-MAP\n"
 	"                threshold --sweep-from (0.5; DIR/run), evaluate at [evaluation]\n"
-	"                loop_threshold (0.99) and across a sweep of thresholds (DIR/eval)\n"
+	"                loop_threshold (0.5) and across a sweep of thresholds (DIR/eval)\n"
 	"  lighting      simulate the loop once an hour (--hours, 9..21; DIR/drives), then\n"
 	"                for each hour detect over the map run (its own drive at 11:59) followed by that\n"
 	"                hour's run: DIR/lighting.md, lighting.json, lighting.png\n";

@@ -1,8 +1,11 @@
 /* Multi-sensor place recognition (placerec). */
 // FAB-MAP at scale, one core: Chow-Liu training for a 10,000-word
 // vocabulary, and FAB-MAP 2.0 queries against maps of 1,000 to 100,000
-// places, with index memory per place. Synthetic appearance vectors with
-// Zipf-distributed words, ~300 words a frame (SyntheticAppearance.h).
+// places, with index memory per place and the filter's calibration at that
+// size: the mean new-place probability of scenes not in the map, and for
+// revisits how often the best candidate is the right place and its mean
+// posterior. Synthetic appearance vectors with Zipf-distributed words, ~300
+// words a frame (SyntheticAppearance.h).
 #include <benchmark/benchmark.h>
 #include <placerec/fabmap/FabMap.h>
 
@@ -39,15 +42,17 @@ struct Map
 	test::SyntheticScenes scenes{kWords, kElementsPerPlace, 7};
 };
 
-Map& mapOf(uint32_t places)
+Map& mapOf(uint32_t places, NewPlaceModel new_place_model)
 {
-	static std::map<uint32_t, std::unique_ptr<Map>> maps;
-	auto& m = maps[places];
+	static std::map<std::pair<uint32_t, NewPlaceModel>, std::unique_ptr<Map>> maps;
+	auto& m = maps[{places, new_place_model}];
 	if (!m)
 	{
 		m = std::make_unique<Map>();
 		m->scenes.useZipfWords();
-		m->fabmap = std::make_unique<FabMap>(model(), FabMapOptions{}, FabMapVariant::InvertedIndex2);
+		FabMapOptions options;
+		options.new_place_model = new_place_model;
+		m->fabmap = std::make_unique<FabMap>(model(), options, FabMapVariant::InvertedIndex2);
 		for (uint32_t p = 0; p < places; p++)
 		{
 			m->places.push_back(m->scenes.makePlace());
@@ -68,9 +73,31 @@ static void BM_ChowLiuTraining_10kWords_3kFrames(benchmark::State& state)
 }
 BENCHMARK(BM_ChowLiuTraining_10kWords_3kFrames)->Unit(benchmark::kSecond)->Iterations(1);
 
+/** Calibration counters, from queries outside the timing. */
+void reportCalibration(benchmark::State& state, Map& m)
+{
+	constexpr int kQueries = 200;
+	double new_place = 0, revisit_top1 = 0, revisit_posterior = 0;
+	for (int i = 0; i < kQueries; i++)
+	{
+		new_place += m.fabmap->query(m.scenes.observe(m.scenes.makePlace())).new_place_probability;
+		const uint32_t place = uint32_t((i * 104729u) % m.places.size());
+		const FabMapQuery q = m.fabmap->query(m.scenes.observe(m.places[place]));
+		if (!q.candidates.empty() && q.candidates.front().place == place)
+		{
+			revisit_top1 += 1;
+			revisit_posterior += q.candidates.front().probability;
+		}
+	}
+	state.counters["unseen_new_place_p"] = new_place / kQueries;
+	state.counters["revisit_top1"] = revisit_top1 / kQueries;
+	state.counters["revisit_top1_posterior"] = revisit_top1 > 0 ? revisit_posterior / revisit_top1 : 0.0;
+}
+
+/** Arguments: places in the map, NewPlaceModel. */
 static void BM_FabMap2Query(benchmark::State& state)
 {
-	Map& m = mapOf(uint32_t(state.range(0)));
+	Map& m = mapOf(uint32_t(state.range(0)), NewPlaceModel(state.range(1)));
 	// Revisits of random places of the map, prepared outside the timing.
 	std::vector<WordIds> queries;
 	for (int i = 0; i < 64; i++) queries.push_back(m.scenes.observe(m.places[(i * 7919) % m.places.size()]));
@@ -78,7 +105,12 @@ static void BM_FabMap2Query(benchmark::State& state)
 	for (auto _ : state) benchmark::DoNotOptimize(m.fabmap->query(queries[i++ % queries.size()]));
 	state.counters["places"] = double(m.fabmap->places());
 	state.counters["index_bytes_per_place"] = double(m.fabmap->indexMemoryBytes()) / m.fabmap->places();
+	reportCalibration(state, m);
 }
-BENCHMARK(BM_FabMap2Query)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FabMap2Query)
+	->ArgNames({"places", "new_place_model"})
+	->ArgsProduct({{1000, 10000, 100000},
+				   {int64_t(NewPlaceModel::SampledLogNormal), int64_t(NewPlaceModel::SampledMean)}})
+	->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -167,11 +167,11 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		HeldOutWorld{"urban", 101, 1360, 0.45, 0.25}, HeldOutWorld{"urban", 102, 1360, 0.45, 0.25},
-		HeldOutWorld{"urban", 103, 1360, 0.45, 0.25}, HeldOutWorld{"urban", 104, 1360, 0.45, 0.25},
-		HeldOutWorld{"urban", 105, 1360, 0.45, 0.25}, HeldOutWorld{"rural", 201, 2400, 0.07, 0.02},
-		HeldOutWorld{"rural", 202, 2400, 0.07, 0.02}, HeldOutWorld{"rural", 203, 2400, 0.07, 0.02},
-		HeldOutWorld{"rural", 204, 2400, 0.07, 0.02}, HeldOutWorld{"rural", 205, 2400, 0.07, 0.02}),
+		HeldOutWorld{"urban", 101, 1360, 0.50, 0.33}, HeldOutWorld{"urban", 102, 1360, 0.50, 0.33},
+		HeldOutWorld{"urban", 103, 1360, 0.50, 0.33}, HeldOutWorld{"urban", 104, 1360, 0.50, 0.33},
+		HeldOutWorld{"urban", 105, 1360, 0.50, 0.33}, HeldOutWorld{"rural", 201, 2400, 0.08, 0.09},
+		HeldOutWorld{"rural", 202, 2400, 0.08, 0.09}, HeldOutWorld{"rural", 203, 2400, 0.08, 0.09},
+		HeldOutWorld{"rural", 204, 2400, 0.08, 0.09}, HeldOutWorld{"rural", 205, 2400, 0.08, 0.09}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

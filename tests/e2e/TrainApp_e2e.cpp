@@ -164,11 +164,14 @@ TEST(DetectWithFabMap, WritesEveryCandidateAndFindsTheRevisits)
 	ASSERT_EQ(train("fabmap --rawlog " + dir.file("train.rawlog") + " --stream video --out " + dir.file("v.fabmap"), out), 0)
 		<< out;
 	const auto route = writeDriveWithAppearances(dir.file("drive.rawlog"), scenes, "vocab-A");
+	// Appearance records have nothing to verify: FAB-MAP is the judge here,
+	// at the paper's threshold (the default 0.5 leaves it to verification).
+	writeFile(dir.file("paper.ini"), "[fabmap]\nloop_probability_threshold = 0.99\n");
 
 	ASSERT_EQ(
 		runCommand(
 			binPath("placerec-detect") + " --rawlog " + dir.file("drive.rawlog") + " --fabmap-video " +
-				dir.file("v.fabmap") + " --out " + dir.file("run"),
+				dir.file("v.fabmap") + " --config " + dir.file("paper.ini") + " --out " + dir.file("run"),
 			out),
 		0)
 		<< out;

@@ -92,7 +92,9 @@ Evaluation evaluateHandMadeRun()
 {
 	const test::TempDir dir;
 	writeRun(dir);
-	return evaluateRun(readRunFolder(dir.path()), groundTruth(), EvaluationOptions{});
+	EvaluationOptions options;
+	options.loop_threshold = 0.99;	// the hand-made run's loops straddle it
+	return evaluateRun(readRunFolder(dir.path()), groundTruth(), options);
 }
 
 const CurvePoint& point(const PrCurve& c, double threshold)

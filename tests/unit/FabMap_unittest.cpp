@@ -92,7 +92,8 @@ TEST(FabMap, BothVariantsGiveTheSamePosterior)
 {
 	SyntheticScenes scenes(kV, 30, 2);
 	const auto model = trainedModel(scenes);
-	for (const char* npm : {"sampling", "mean_field"})
+	for (const NewPlaceModel npm :
+		 {NewPlaceModel::SampledMean, NewPlaceModel::SampledLogNormal, NewPlaceModel::MeanField})
 	{
 		FabMapOptions o = optionsForTests();
 		o.new_place_model = npm;
@@ -109,8 +110,8 @@ TEST(FabMap, BothVariantsGiveTheSamePosterior)
 		{
 			const WordIds z = scenes.observe(places[k]);
 			const FabMapQuery a = one.query(z), b = two.query(z);
-			EXPECT_NEAR(a.new_place_log_likelihood, b.new_place_log_likelihood, 1e-6) << npm;
-			EXPECT_NEAR(a.new_place_probability, b.new_place_probability, 1e-9) << npm;
+			EXPECT_NEAR(a.new_place_log_likelihood, b.new_place_log_likelihood, 1e-6) << int(npm);
+			EXPECT_NEAR(a.new_place_probability, b.new_place_probability, 1e-9) << int(npm);
 			ASSERT_EQ(a.candidates.size(), b.candidates.size());
 			for (size_t i = 0; i < a.candidates.size(); i++)
 			{
@@ -165,6 +166,50 @@ TEST(FabMap, RevisitsAreConfidentAtTheRightPlaceAndNewPlacesAreNew)
 	std::sort(fresh.begin(), fresh.end());
 	EXPECT_LE(false_loops, 1);
 	EXPECT_GT(fresh[fresh.size() / 2], 0.9) << "median new-place probability of unseen places";
+}
+
+// The sampled mean of p(Z | L) over S training places is ruled by its few
+// largest terms; a map of N >> S places samples that tail better, so with it
+// the new-place probability of unseen scenes falls as the map grows. The
+// log-normal expectation does not depend on S: unseen scenes stay mostly new while
+// revisits keep their place and their confidence. Its Gaussian fit needs
+// log-likelihoods that are sums of many words' terms: Zipf-distributed
+// words, ~300 a frame, as the FAB-MAP benchmark's (and real) frames.
+TEST(FabMap, TheLogNormalNewPlaceModelStaysCalibratedAsTheMapOutgrowsItsSamples)
+{
+	constexpr uint32_t kWords = 10000;
+	SyntheticScenes scenes(kWords, 350, 9);
+	scenes.useZipfWords();
+	std::vector<WordIds> training;
+	for (int p = 0; p < 600; p++) training.push_back(scenes.observe(scenes.makePlace()));
+	const auto model = std::make_shared<const FabMapModel>(learnFabMapModel(training, kWords, 1.0, 50));
+	std::vector<WordIds> places;
+	for (int p = 0; p < 2000; p++) places.push_back(scenes.makePlace());
+	std::vector<WordIds> map_frames, unseen, revisits;
+	for (const auto& place : places) map_frames.push_back(scenes.observe(place));
+	for (int k = 0; k < 40; k++) unseen.push_back(scenes.observe(scenes.makePlace()));
+	for (int k = 0; k < 40; k++) revisits.push_back(scenes.observe(places[size_t(k) * 47]));
+	double mean_new_place[2] = {0, 0};
+	for (const NewPlaceModel npm : {NewPlaceModel::SampledMean, NewPlaceModel::SampledLogNormal})
+	{
+		FabMapOptions o = optionsForTests();
+		o.new_place_model = npm;
+		FabMap fm(model, o, FabMapVariant::InvertedIndex2);
+		for (const auto& z : map_frames) fm.addPlace(z);
+		double& mean = mean_new_place[npm == NewPlaceModel::SampledLogNormal];
+		for (const auto& z : unseen) mean += fm.query(z).new_place_probability / double(unseen.size());
+		if (npm != NewPlaceModel::SampledLogNormal) continue;
+		for (size_t k = 0; k < revisits.size(); k++)
+		{
+			const auto loop = fm.query(revisits[k]).tentativeLoop(0.99);
+			ASSERT_TRUE(loop) << "revisit " << k;
+			EXPECT_EQ(loop->place, k * 47);
+		}
+	}
+	// Measured: 0.81 log-normal, 0.06 sampled mean (40 places a sample; the
+	// FAB-MAP benchmark's 100 places a sample: 0.86 and 0.09).
+	EXPECT_GE(mean_new_place[1], 0.75) << "log-normal, 2,000 places, 50 samples";
+	EXPECT_LE(mean_new_place[0], 0.2) << "the sampled mean lags";
 }
 
 TEST(FabMap, RecentPlacesAreNotCandidates)

@@ -10,10 +10,13 @@
 #include <placerec/config/GpsOptions.h>
 #include <placerec/config/LidarReadingOptions.h>
 #include <placerec/config/StereoReadingOptions.h>
+#include <placerec/eval/EvaluationOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/FabMapTrainingOptions.h>
 #include <placerec/features/SiftOptions.h>
 #include <placerec/features/VdLsdOptions.h>
+#include <placerec/pipeline/LoopDetectionOptions.h>
+#include <placerec/verify/VerificationOptions.h>
 
 #include <map>
 
@@ -81,7 +84,7 @@ class OptionsRoundTrip : public ::testing::Test
 using AllOptions =
 	::testing::Types<FrameGroupingOptions, LidarReadingOptions, StereoReadingOptions, GpsOptions, FabMapOptions,
 					 FabMapTrainingOptions, VdLsdOptions, VocabularyTrainingOptions, SiftOptions,
-					 QuantisationOptions>;
+					 QuantisationOptions, VerificationOptions, LoopDetectionOptions, EvaluationOptions>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, SaveThenLoadGivesEveryFieldBackExactly)
@@ -203,6 +206,12 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	VocabularyTrainingOptions w;
 	SiftOptions x;
 	QuantisationOptions qo;
+	VerificationOptions vo;
+	LoopDetectionOptions lo;
+	EvaluationOptions eo;
+	vo.load(*cfg);
+	lo.load(*cfg);
+	eo.load(*cfg);
 	g.load(*cfg);
 	l.load(*cfg);
 	s.load(*cfg);
@@ -223,6 +232,9 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 	EXPECT_EQ(valuesOf(p), valuesOf(GpsOptions{}));
 	EXPECT_EQ(valuesOf(f), valuesOf(FabMapOptions{}));
 	EXPECT_EQ(valuesOf(t), valuesOf(FabMapTrainingOptions{}));
+	EXPECT_EQ(valuesOf(vo), valuesOf(VerificationOptions{}));
+	EXPECT_EQ(valuesOf(lo), valuesOf(LoopDetectionOptions{}));
+	EXPECT_EQ(valuesOf(eo), valuesOf(EvaluationOptions{}));
 	// Every section and every key of every struct appears in the shipped file.
 	std::vector<std::string> sections;
 	cfg->getAllSections(sections);
@@ -239,7 +251,10 @@ TEST(Options, ShippedConfigLoadsAndStatesTheBuiltInDefaults)
 			 {"vdlsd", v.validKeys()},
 			 {"vocabulary_training", w.validKeys()},
 			 {"sift", x.validKeys()},
-			 {"quantisation", qo.validKeys()}})
+			 {"quantisation", qo.validKeys()},
+			 {"verification", vo.validKeys()},
+			 {"loop_detection", lo.validKeys()},
+			 {"evaluation", eo.validKeys()}})
 	{
 		std::vector<std::string> present;
 		cfg->getAllKeys(section, present);

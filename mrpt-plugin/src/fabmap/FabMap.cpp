@@ -27,6 +27,21 @@ double logSumExp(const std::vector<double>& v)
 	return mx + std::log(s);
 }
 
+/** log E[p(Z | L)] over places from the log-likelihoods of sampled ones;
+ * see NewPlaceModel. */
+double sampledNewPlaceLogLikelihood(const std::vector<double>& ll, NewPlaceModel model)
+{
+	const double sampled_mean = logSumExp(ll) - std::log(double(ll.size()));
+	if (model != NewPlaceModel::SampledLogNormal) return sampled_mean;
+	double mean = 0;
+	for (double x : ll) mean += x;
+	mean /= double(ll.size());
+	double variance = 0;
+	for (double x : ll) variance += (x - mean) * (x - mean);
+	variance /= double(std::max<size_t>(1, ll.size() - 1));
+	return std::max(sampled_mean, mean + 0.5 * variance);
+}
+
 std::unique_ptr<PlaceLikelihoods> makePlaces(FabMapVariant variant, std::shared_ptr<const FabMapTerms> terms)
 {
 	return variant == FabMapVariant::Dense1 ? makeDenseFabMap1(std::move(terms))
@@ -41,10 +56,11 @@ FabMap::FabMap(std::shared_ptr<const FabMapModel> model, const FabMapOptions& op
 	m_terms = std::make_shared<FabMapTerms>(
 		m_model->tree, options.detector_true_positive, options.detector_false_positive);
 	m_places = makePlaces(variant, m_terms);
-	if (options.new_place_model == "sampling")
+	if (options.new_place_model != NewPlaceModel::MeanField)
 	{
 		if (m_model->new_place_samples.empty())
-			throw std::invalid_argument("new_place_model = sampling, but the model holds no new-place samples");
+			throw std::invalid_argument(
+				"new_place_model = sampling or sampling_lognormal, but the model holds no new-place samples");
 		m_samples = makePlaces(variant, m_terms);
 		for (const auto& s : m_model->new_place_samples) m_samples->addPlace(s);
 	}
@@ -61,7 +77,7 @@ FabMapQuery FabMap::query(const WordIds& z) const
 	{
 		std::vector<double> ll;
 		m_samples->logLikelihoods(q, ll);
-		out.new_place_log_likelihood = logSumExp(ll) - std::log(double(ll.size()));
+		out.new_place_log_likelihood = sampledNewPlaceLogLikelihood(ll, m_options.new_place_model);
 	}
 	else
 		out.new_place_log_likelihood = m_terms->meanFieldLogLikelihood(q);

@@ -21,8 +21,9 @@ struct EvaluationOptions : public OptionsBase<EvaluationOptions>
 	 * least this many seconds earlier, is within true_distance_m. */
 	double exclusion_window_s = 30.0;
 	/** The FAB-MAP probability threshold the tables count at: loops of a
-	 * run made with a lower threshold are counted only from this one up. */
-	double loop_threshold = 0.99;
+	 * run made with a lower threshold are counted only from this one up.
+	 * The detector's default ([fabmap] loop_probability_threshold). */
+	double loop_threshold = 0.5;
 	/** A true loop is "reverse" when the two frames' headings differ by
 	 * more than this. */
 	double reverse_angle_deg = 90.0;

@@ -5,6 +5,34 @@
 
 namespace placerec
 {
+/** How p(Z | new place) is estimated: the expectation of p(Z | L) over the
+ * places the world could hold. */
+enum class NewPlaceModel
+{
+	/** FAB-MAP's Monte-Carlo mean over the model's sampled training places.
+	 * log p(Z | L) of unrelated places spreads over several nats, so the
+	 * mean of S samples is ruled by its few largest terms and typically lies
+	 * well below the expectation; a map of N > S places samples that tail
+	 * better than the samples do, and the new-place probability of unseen
+	 * scenes falls as the map grows. */
+	SampledMean,
+	/** The expectation under a Gaussian fit of the samples' log-likelihoods,
+	 * exp(mean + variance / 2) (log p(Z | L) is a sum of many per-word
+	 * terms), or the sampled mean where that is larger (a sample close to the
+	 * query: a tail the fit misses). It does not depend on the sample count:
+	 * the new-place probability of unseen scenes falls far less as the map
+	 * grows (FAB-MAP benchmark, 1,000 samples: 0.99 / 0.94 / 0.86 at 1,000 /
+	 * 10,000 / 100,000 places, the sampled mean 0.58 / 0.29 / 0.09). Real
+	 * log-likelihoods' right tail is heavier than the fit's, so a map far
+	 * larger than the sample still outgrows it; and where a vocabulary
+	 * tells places apart weakly (the lidar stream's), the expectation is so
+	 * far above the sampled mean that revisits lose their confidence. Not
+	 * the default for that reason. */
+	SampledLogNormal,
+	/** One average place whose words have their prior probabilities. */
+	MeanField
+};
+
 /** FAB-MAP's detector model, place prior, new-place model and the handling
  * of repeated frames of one place. One instance per sensor stream. */
 struct FabMapOptions : public OptionsBase<FabMapOptions>
@@ -18,10 +46,8 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	double detector_false_positive = 0.005;
 	/** Prior probability that a frame shows a place not in the map. */
 	double new_place_prior = 0.9;
-	/** p(Z | new place): "sampling" averages the likelihood of the model's
-	 * sampled training places; "mean_field" uses one average place whose
-	 * words have their prior probabilities. */
-	std::string new_place_model = "sampling";
+	/** p(Z | new place); see NewPlaceModel. */
+	NewPlaceModel new_place_model = NewPlaceModel::SampledMean;
 	/** The last N places are not candidates: consecutive frames always look
 	 * alike, and are not loops. */
 	int exclude_recent_places = 5;
@@ -30,8 +56,12 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	 * the rest is uniform. 0 places: a uniform prior. */
 	int motion_spread_places = 0;
 	double motion_weight = 0.5;
-	/** A tentative loop needs a posterior above this (the paper: 0.99). */
-	double loop_probability_threshold = 0.99;
+	/** A tentative loop needs a posterior above this: 0.5, a revisit more
+	 * probable than a new place. The paper's 0.99 made FAB-MAP the judge;
+	 * here verification is (the lidar stream's by registering the whole
+	 * scans), and on held-out simulated worlds 0.5 found 2 - 11 more lidar
+	 * loops a world than 0.99 with no false one in lidar, OR or AND. */
+	double loop_probability_threshold = 0.5;
 	/** How many candidates each query reports. */
 	int top_candidates = 10;
 	/** Keyframes: a frame whose words overlap the last place's by more than
@@ -50,7 +80,12 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 		v.real("detector_true_positive", detector_true_positive, 1e-6, 0.999999, "p(z=1 | e=1)");
 		v.real("detector_false_positive", detector_false_positive, 1e-9, 0.5, "p(z=1 | e=0)");
 		v.real("new_place_prior", new_place_prior, 1e-6, 0.999999, "prior of a new place");
-		v.choice("new_place_model", new_place_model, {"sampling", "mean_field"}, "p(Z | new place)");
+		v.enumeration(
+			"new_place_model", new_place_model,
+			{{"sampling", NewPlaceModel::SampledMean},
+			 {"sampling_lognormal", NewPlaceModel::SampledLogNormal},
+			 {"mean_field", NewPlaceModel::MeanField}},
+			"p(Z | new place)");
 		v.integer("exclude_recent_places", exclude_recent_places, 0, 1000000, "places");
 		v.integer("motion_spread_places", motion_spread_places, 0, 1000, "places (0: uniform prior)");
 		v.real("motion_weight", motion_weight, 0.0, 1.0, "share of the prior following motion");

@@ -29,10 +29,17 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	double inlier_threshold_m = 0.5;
 	/** Fewer inliers: no loop. */
 	int min_inliers = 12;
-	/** The lidar stream's loops need this many: salient points of fences,
-	 * poles and kerbs repeat along a road, and on simulated rural roads loops
-	 * one frame (12 m) off the truth reached 13 and 14 inliers. */
-	int min_inliers_lidar = 15;
+	/** The lidar stream's loops need this many. Few: a lidar loop is decided
+	 * by the scan registration its feature transform seeds (the whole scan's
+	 * overlap, structure above the road and degeneracy, see below), which
+	 * tells a repeated street from the same street where 15 inliers did not
+	 * (salient points of fences, poles and kerbs repeat along a road: loops
+	 * 12 m off the truth reached 13 and 14). Measured on tuning worlds: true
+	 * revisits a few metres off the earlier pose often give 6 - 14 inliers.
+	 * Without scan refinement the features decide alone, and need
+	 * `min_inliers_lidar_unrefined`. */
+	int min_inliers_lidar = 6;
+	int min_inliers_lidar_unrefined = 15;
 	/** ... nor when the inliers are under this fraction of the matches. */
 	double min_inlier_ratio = 0.1;
 	/** Gates: a ground vehicle revisiting a place is near the earlier pose
@@ -84,7 +91,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	VerificationOptions forStream(const std::string& stream) const
 	{
 		VerificationOptions o = *this;
-		if (stream == "lidar") o.min_inliers = min_inliers_lidar;
+		if (stream == "lidar") o.min_inliers = scan_refinement ? min_inliers_lidar : min_inliers_lidar_unrefined;
 		return o;
 	}
 
@@ -96,7 +103,9 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.integer("ransac_iterations", ransac_iterations, 1, 10000000, "hypotheses");
 		v.real("inlier_threshold_m", inlier_threshold_m, 0.001, 100.0, "metres");
 		v.integer("min_inliers", min_inliers, 3, 1000000, "matches");
-		v.integer("min_inliers_lidar", min_inliers_lidar, 3, 1000000, "matches, lidar stream");
+		v.integer("min_inliers_lidar", min_inliers_lidar, 3, 1000000, "matches, lidar stream, scans decide");
+		v.integer("min_inliers_lidar_unrefined", min_inliers_lidar_unrefined, 3, 1000000,
+				  "matches, lidar stream, no scan refinement");
 		v.real("min_inlier_ratio", min_inlier_ratio, 0.0, 1.0, "of the matches");
 		v.real("max_translation_m", max_translation_m, 0.0, 1000.0, "metres");
 		v.real("max_roll_deg", max_roll_deg, 0.0, 180.0, "degrees");
