@@ -30,8 +30,11 @@ struct KittiSizeDrive
 
 	KittiSizeDrive()
 	{
-		// 80 frames, about 5 m apart (slower in corners): after the first block the route
-		// drives its first side again, so the last frames close loops.
+		// 80 frames, about 5 m apart (slower in corners). The drive does not
+		// come back to a place (no frame is within 8 m of one 10 or more
+		// frames earlier): every tentative loop is a false candidate that
+		// verification rejects, the verifiers' worst case (at the default
+		// configuration 62 video and 64 lidar tentative loops in 80 frames).
 		std::string out;
 		const std::string cmd = test::binPath("placerec-rawlog") +
 								" simulate --profile urban --seed 31 --length 160 --rate 2 --speed 10"
