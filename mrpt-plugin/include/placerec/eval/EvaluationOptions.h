@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/config/OptionsBase.h>
+#include <placerec/fabmap/FabMapOptions.h>
 
 namespace placerec
 {
@@ -23,7 +24,7 @@ struct EvaluationOptions : public OptionsBase<EvaluationOptions>
 	/** The FAB-MAP probability threshold the tables count at: loops of a
 	 * run made with a lower threshold are counted only from this one up.
 	 * The detector's default ([fabmap] loop_probability_threshold). */
-	double loop_threshold = 0.5;
+	double loop_threshold = FabMapOptions::kDefaultLoopProbabilityThreshold;
 	/** A true loop is "reverse" when the two frames' headings differ by
 	 * more than this. */
 	double reverse_angle_deg = 90.0;

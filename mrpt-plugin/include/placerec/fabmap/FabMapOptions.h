@@ -38,6 +38,8 @@ enum class NewPlaceModel
 struct FabMapOptions : public OptionsBase<FabMapOptions>
 {
 	static constexpr const char* kSection = "fabmap";
+	/** loop_probability_threshold's default (the evaluator counts at it). */
+	static constexpr double kDefaultLoopProbabilityThreshold = 0.5;
 
 	/** Detector model p(z|e): a word is detected with probability
 	 * `detector_true_positive` when its scene element is present, and
@@ -61,7 +63,7 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	 * here verification is (the lidar stream's by registering the whole
 	 * scans), and on held-out simulated worlds 0.5 found 2 - 11 more lidar
 	 * loops a world than 0.99 with no false one in lidar, OR or AND. */
-	double loop_probability_threshold = 0.5;
+	double loop_probability_threshold = kDefaultLoopProbabilityThreshold;
 	/** How many candidates each query reports. */
 	int top_candidates = 10;
 	/** Keyframes: a frame whose words overlap the last place's by more than

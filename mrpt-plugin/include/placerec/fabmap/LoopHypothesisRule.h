@@ -28,14 +28,12 @@ struct LoopHypothesisRule
 	std::vector<PlaceProbability> hypotheses(const FabMapQuery& q) const
 	{
 		std::vector<PlaceProbability> out;
-		double mass = 0;
 		for (const auto& c : q.candidates)
 		{
 			if (out.size() >= max_hypotheses || c.probability < floor) break;
 			out.push_back(c);
-			mass += c.probability;
 		}
-		if (out.empty() || mass < threshold) out.clear();
+		if (out.empty() || mass(out) < threshold) out.clear();
 		return out;
 	}
 	/** Their summed posterior (the tentative loop's probability). */
