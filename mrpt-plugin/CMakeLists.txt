@@ -90,10 +90,14 @@ add_library(placerec_sim SHARED
   src/sim/DriveSimulator.cpp
   src/sim/LidarSimulator.cpp
   src/sim/RayCaster.cpp
+  src/sim/RoadMap.cpp
   src/sim/Route.cpp
+  src/sim/RoutePlan.cpp
   src/sim/StereoRenderer.cpp
+  src/sim/StreetNetwork.cpp
   src/sim/Textures.cpp
   src/sim/World.cpp
+  src/sim/WorldMap.cpp
 )
 add_library(placerec::placerec_sim ALIAS placerec_sim)
 target_link_libraries(placerec_sim PUBLIC placerec mrpt::opengl

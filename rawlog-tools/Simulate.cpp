@@ -106,7 +106,7 @@ int simulate(const std::vector<std::string>& args, std::ostream& out)
 	out << "route: " << int(result.route_length_m) << " m, " << int(result.route_duration_s) << " s\n";
 	for (const auto& r : result.runs)
 		out << "wrote " << r.rawlog << ": " << r.frames << " frames; ground truth " << r.ground_truth << "\n";
-	out << "wrote " << result.world_json << "\n";
+	out << "wrote " << result.world_json << " and " << result.world_map << "\n";
 	return 0;
 }
 

@@ -28,18 +28,19 @@ add_custom_command(
           ${KITTI_DIR}/poses/00.txt
   COMMENT "Importing the sample drive (KITTI 00, 4 frames)")
 
-# The simulated sample: the whole urban route at its shortest (1.3 km: two
-# loops, one driven again in reverse, one again the same way), 0.9 frames
-# a second, HDL-64E at 0.5 degrees, JPEG stereo pairs; under 30 MB.
+# The simulated sample: seed 1's urban network and a route of about 1.3 km
+# planned over it (block loops, one driven again the other way, crossings),
+# 0.8 frames a second, HDL-64E at 0.5 degrees, JPEG stereo pairs; under
+# 30 MB.
 set(SIM_SAMPLE_DIR ${PLACEREC_SHARE_OUT}/sample/urban)
 add_custom_command(
   OUTPUT ${SIM_SAMPLE_DIR}/drive.rawlog
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_SAMPLE_DIR}
   COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile urban --seed 1
-          --length 1360 --rate 0.9 --speed 10 --azimuth-resolution 0.5
+          --length 1360 --rate 0.8 --speed 10 --azimuth-resolution 0.5
           --image-format jpg --out ${SIM_SAMPLE_DIR}
   DEPENDS placerec-rawlog
-  COMMENT "Simulating the sample drive (urban, about 170 frames)")
+  COMMENT "Simulating the sample drive (urban, about 160 frames)")
 
 # The default model placerec-detect loads: both streams' vocabularies and
 # FAB-MAP models, trained at build time on two simulated drives of seeds

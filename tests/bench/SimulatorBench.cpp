@@ -59,14 +59,14 @@ static void BM_StereoPair640x480Urban(benchmark::State& state)
 }
 BENCHMARK(BM_StereoPair640x480Urban)->Unit(benchmark::kMillisecond);
 
-// The whole tool: world, scene, then 40 frames written (PNG pairs, rawlog,
-// ground truth, world.json). frames_per_second counts the frames only,
-// setup_s is the world and scene set-up.
-static void BM_SimulateUrbanDrive40Frames(benchmark::State& state)
+// The whole tool, per profile: world, scene, then 40 frames written (PNG
+// pairs, rawlog, ground truth, world.json, world.png). frames_per_second
+// counts the frames only, setup_s is the world and scene set-up.
+static void BM_SimulateDrive40Frames(benchmark::State& state, Profile profile)
 {
 	test::TempDir tmp;
 	DriveOptions o;
-	o.profile = Profile::Urban;
+	o.profile = profile;
 	o.seed = 1;
 	o.out_dir = tmp.path();
 	double setup = 0;
@@ -87,6 +87,7 @@ static void BM_SimulateUrbanDrive40Frames(benchmark::State& state)
 	}
 	state.counters["setup_s"] = setup;
 }
-BENCHMARK(BM_SimulateUrbanDrive40Frames)->UseManualTime()->Iterations(2)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, urban, Profile::Urban)->UseManualTime()->Iterations(2)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, rural, Profile::Rural)->UseManualTime()->Iterations(2)->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

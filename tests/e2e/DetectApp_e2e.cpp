@@ -26,10 +26,10 @@ TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 	std::string out;
 	ASSERT_EQ(runCommand(binPath("placerec-detect") + " --out " + dir.file("run"), out), 0) << out;
 	EXPECT_EQ(defaultSampleRawlog(), std::string(PLACEREC_SIM_SAMPLE_RAWLOG));
-	EXPECT_NE(out.find("frames            170 (lidar+stereo 170, lidar only 0"), std::string::npos) << out;
-	EXPECT_NE(out.find("ground truth for 170 frames"), std::string::npos) << out;
+	EXPECT_NE(out.find("frames            159 (lidar+stereo 159, lidar only 0"), std::string::npos) << out;
+	EXPECT_NE(out.find("ground truth for 159 frames"), std::string::npos) << out;
 	const std::string csv = readFile(dir.file("run/frames.csv"));
-	EXPECT_EQ(lines(csv), 171u);
+	EXPECT_EQ(lines(csv), 160u);
 	EXPECT_NE(csv.find("\n0,1782043200.000000,"), std::string::npos) << csv.substr(0, 300);
 	EXPECT_NE(readFile(dir.file("run/report.json")).find("sample/urban/drive.rawlog"), std::string::npos);
 }

@@ -24,10 +24,10 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 {
 	TempDir dir;
 	std::string out;
-	// 60 frames, 11 m apart: the route drives its first side again from
-	// frame 39 on.
+	// 60 frames: seed 35's route drives streets of its first loop again,
+	// the same way, from about 195 m (frame 30) on (world.json's revisits).
 	ASSERT_EQ(runCommand(binPath("placerec-rawlog") +
-							 " simulate --profile urban --seed 23 --length 1360 --rate 0.9 --speed 10"
+							 " simulate --profile urban --seed 35 --length 1360 --rate 0.9 --speed 10"
 							 " --azimuth-resolution 0.5 --image-format jpg --max-frames 60 --out " +
 							 dir.file("d"),
 						 out),
@@ -56,7 +56,7 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 	std::cout << "CGraphSlamEngine: " << graph.nodeCount() << " nodes, " << graph.edgeCount() << " edges, "
 			  << erd->framesProcessed() << " frames, " << erd->loopsRegistered() << " loops\n";
 	EXPECT_GE(erd->framesProcessed(), 59u) << "all but the first frame, which precedes the first odometry record";
-	EXPECT_GE(erd->loopsRegistered(), 1u) << "the route drives its first side again after frame 39";
+	EXPECT_GE(erd->loopsRegistered(), 1u) << "the route drives streets again from frame 30";
 	EXPECT_GT(graph.nodeCount(), 40u);
 	EXPECT_EQ(graph.edgeCount(), graph.nodeCount() - 1 + erd->loopsRegistered());
 	// Each loop edge agrees with the optimised nodes it joins.

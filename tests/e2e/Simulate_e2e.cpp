@@ -43,7 +43,7 @@ TEST(SimulateTool, SameSeedGivesTheSameFilesByteForByte)
 		ASSERT_EQ(simulate("--profile rural --seed 21 " + kSmall + "--out " + tmp.file(run), out), 0) << out;
 	const auto a = filesUnder(tmp.file("a")), b = filesUnder(tmp.file("b"));
 	ASSERT_EQ(a.size(), b.size());
-	EXPECT_EQ(a.size(), 3u + 2 * 6);  // rawlog, truth, world.json, 6 stereo pairs
+	EXPECT_EQ(a.size(), 4u + 2 * 6);  // rawlog, truth, world.json, world.png, 6 stereo pairs
 	for (const auto& [name, bytes] : a)
 	{
 		ASSERT_TRUE(b.count(name)) << name;
@@ -100,7 +100,8 @@ TEST(SimulateTool, DriveReadsBackWithPairedFramesOdometryGpsAndTruth)
 		EXPECT_LT(std::hypot(fix.pose.x - gt->x, fix.pose.y - gt->y), 8.0);
 	}
 	const std::string world = readFile(tmp.file("world.json"));
-	for (const char* key : {"\"profile\": \"urban\"", "\"A-reversed\"", "\"twin_of\"", "\"elevation_deg\"", "\"runs\""})
+	for (const char* key : {"\"profile\": \"urban\"", "\"network\"", "\"roundabout\"", "\"revisits\"",
+							"\"opposite_direction\"", "\"twin_of\"", "\"elevation_deg\"", "\"runs\""})
 		EXPECT_NE(world.find(key), std::string::npos) << key;
 }
 

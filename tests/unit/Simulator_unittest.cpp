@@ -23,6 +23,20 @@ namespace
 {
 World urbanWorld(uint64_t seed = 7) { return generateWorld({Profile::Urban, seed, 3000}); }
 
+/** In the right-hand lane, 8 m into the world's longest straight street,
+ * facing along it: open road ahead for a few tens of metres. */
+mrpt::math::TPose3D onAStraightStreet(const World& w)
+{
+	const Street* best = nullptr;
+	for (const Street& s : w.network.streets)
+		if (s.points.size() == 2 && (!best || s.length() > best->length())) best = &s;
+	EXPECT_NE(best, nullptr);
+	const auto a = best->points.front(), b = best->points.back();
+	const double yaw = std::atan2(b[1] - a[1], b[0] - a[0]);
+	const double x = a[0] + 8 * std::cos(yaw) + 1.8 * std::sin(yaw), y = a[1] + 8 * std::sin(yaw) - 1.8 * std::cos(yaw);
+	return {x, y, 0, yaw, 0, 0};
+}
+
 double headingDifference(double a, double b)
 {
 	double d = std::fmod(std::abs(a - b), 2 * M_PI);
@@ -201,7 +215,7 @@ void expectExactPinholeStereo(const StereoRigOptions& rig, double rows_tolerance
 	StereoRenderer renderer(w, daylightAt(12), rig);
 	const mrpt::img::TCamera K = renderer.intrinsics();
 	EXPECT_NEAR(K.fx(), rig.width / 2.0 / std::tan(22.5 * M_PI / 180), 1e-9);
-	const mrpt::math::TPose3D vehicle{40, -1.8, 0, 0, 0, 0};
+	const mrpt::math::TPose3D vehicle = onAStraightStreet(w);
 	const mrpt::poses::CPose3D left = mrpt::poses::CPose3D(vehicle) + mrpt::poses::CPose3D(renderer.leftCameraOnVehicle());
 	// Markers at known depths, off the optical axis, seen by both cameras.
 	struct Case

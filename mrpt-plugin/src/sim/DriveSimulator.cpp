@@ -17,6 +17,7 @@
 #include <placerec/sim/DriveSimulator.h>
 #include <placerec/sim/Route.h>
 #include <placerec/sim/SimRandom.h>
+#include <placerec/sim/WorldMap.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -283,12 +284,41 @@ DriveRun driveOnce(const World& world, const Route& route, const LidarSimulator*
 	return run;
 }
 
+/** The street network: junctions, and each street's ends, width, surface
+ * and centre line. */
+void writeNetworkJson(std::ostream& j, const StreetNetwork& n)
+{
+	const auto degree = n.degrees();
+	j << "    \"network\": {\n      \"junctions\": [";
+	for (size_t i = 0; i < n.nodes.size(); i++)
+		j << (i ? ", " : "") << "{\"id\": " << i << ", \"at\": [" << num(n.nodes[i][0]) << ", " << num(n.nodes[i][1])
+		  << "], \"arms\": " << degree[i] << "}";
+	j << "],\n      \"roundabout\": ";
+	if (n.roundabout_radius_m > 0)
+		j << "{\"centre\": [" << num(n.roundabout_centre[0]) << ", " << num(n.roundabout_centre[1])
+		  << "], \"radius_m\": " << num(n.roundabout_radius_m) << "}";
+	else
+		j << "null";
+	j << ",\n      \"streets\": [\n";
+	for (size_t i = 0; i < n.streets.size(); i++)
+	{
+		const Street& s = n.streets[i];
+		j << "        {\"id\": " << i << ", \"from\": " << s.from << ", \"to\": " << s.to << ", \"width_m\": "
+		  << num(s.width_m) << ", \"surface\": \"" << (s.gravel ? "gravel" : "asphalt") << "\", \"one_way\": "
+		  << (s.one_way ? "true" : "false") << ", \"length_m\": " << num(s.length()) << ", \"points\": [";
+		for (size_t k = 0; k < s.points.size(); k++)
+			j << (k ? ", " : "") << "[" << num(s.points[k][0]) << ", " << num(s.points[k][1]) << "]";
+		j << "]}" << (i + 1 < n.streets.size() ? ",\n" : "\n");
+	}
+	j << "      ]\n    },\n";
+}
+
 void writeWorldJson(const std::string& path, const World& w, const Route& route, const DriveOptions& o,
 					const LidarSimulator* lidar, const SimulationResult& result)
 {
 	writeTextFileAtomically(path, [&](std::ostream& j)
 	{
-		j << "{\n  \"generator\": \"placerec-rawlog simulate\",\n  \"format_version\": 1,\n";
+		j << "{\n  \"generator\": \"placerec-rawlog simulate\",\n  \"format_version\": 2,\n";
 		j << "  \"profile\": \"" << profileName(o.profile) << "\",\n  \"seed\": " << o.seed << ",\n";
 		j << "  \"options\": {\"route_length_m\": " << num(o.route_length_m) << ", \"rate_hz\": " << num(o.rate_hz)
 		  << ", \"cruise_speed_mps\": " << num(cruiseSpeed(o)) << ", \"max_frames\": " << o.max_frames
@@ -300,9 +330,9 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 		j << "  \"frame\": \"x east, y north, z up, metres; vehicle x forward, y left, z up\",\n";
 		j << "  \"geodetic_origin\": [" << num(o.origin_latitude_deg) << ", " << num(o.origin_longitude_deg) << ", "
 		  << num(o.origin_height_m) << "],\n";
-		j << "  \"world\": {\n    \"block_m\": " << num(w.block_m) << ", \"blocks\": [" << w.blocks_x << ", "
-		  << w.blocks_y << "], \"road_width_m\": " << num(w.road_width_m) << ",\n    \"bounds\": [" << num(w.min_x)
+		j << "  \"world\": {\n    \"road_width_m\": " << num(w.road_width_m) << ",\n    \"bounds\": [" << num(w.min_x)
 		  << ", " << num(w.min_y) << ", " << num(w.max_x) << ", " << num(w.max_y) << "],\n";
+		writeNetworkJson(j, w.network);
 		j << "    \"terrain_waves\": [";
 		for (size_t i = 0; i < w.terrain.waves.size(); i++)
 		{
@@ -328,6 +358,12 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 		  << ",\n    \"waypoints\": [";
 		for (size_t i = 0; i < route.waypoints().size(); i++)
 			j << (i ? ", " : "") << "[" << num(route.waypoints()[i][0]) << ", " << num(route.waypoints()[i][1]) << "]";
+		j << "],\n    \"streets\": [";
+		for (size_t i = 0; i < route.plan().steps.size(); i++)
+		{
+			const DirectedStreet d = route.plan().steps[i];
+			j << (i ? ", " : "") << "[" << streetOf(d) << ", " << (isReversed(d) ? "true" : "false") << "]";
+		}
 		j << "],\n    \"legs\": [\n";
 		for (size_t i = 0; i < route.legs().size(); i++)
 		{
@@ -335,6 +371,18 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 			j << "      {\"name\": \"" << jsonEscape(l.name) << "\", \"note\": \"" << jsonEscape(l.note)
 			  << "\", \"start_m\": " << num(l.start_m) << ", \"end_m\": " << num(l.end_m) << "}"
 			  << (i + 1 < route.legs().size() ? ",\n" : "\n");
+		}
+		j << "    ],\n    \"revisits\": [\n";
+		const auto revisits = route.revisits();
+		for (size_t i = 0; i < revisits.size(); i++)
+		{
+			const RouteRevisit& r = revisits[i];
+			j << "      {\"kind\": \"" << revisitKindName(r.kind) << "\", \""
+			  << (r.kind == RevisitKind::Crossing ? "junction" : "street") << "\": " << r.where
+			  << ", \"start_m\": " << num(r.start_m) << ", \"end_m\": " << num(r.end_m)
+			  << ", \"earlier_start_m\": " << num(r.earlier_start_m) << ", \"earlier_end_m\": "
+			  << num(r.earlier_end_m) << ", \"gap_s\": " << num(r.gap_s) << "}"
+			  << (i + 1 < revisits.size() ? ",\n" : "\n");
 		}
 		j << "    ]\n  },\n  \"sensors\": {\n";
 		if (lidar)
@@ -436,6 +484,8 @@ SimulationResult simulateDrives(const DriveOptions& o, const std::function<void(
 		result.runs.push_back(driveOnce(world, route, lidar.get(), o, hours[i], i, hours.size(), progress));
 	result.world_json = (fs::path(o.out_dir) / "world.json").string();
 	writeWorldJson(result.world_json, world, route, o, lidar.get(), result);
+	result.world_map = (fs::path(o.out_dir) / "world.png").string();
+	writeWorldMap(result.world_map, world, route);
 	return result;
 }
 

@@ -67,12 +67,7 @@ void RayCaster::insert(uint32_t ref, double x0, double y0, double x1, double y1)
 		for (int i = i0; i <= i1; i++) m_cells[size_t(j) * m_nx + i].push_back(ref);
 }
 
-bool RayCaster::onRoad(double x, double y) const
-{
-	const double b = m_world.block_m, half = m_world.road_width_m / 2;
-	const double dx = std::abs(x - std::round(x / b) * b), dy = std::abs(y - std::round(y / b) * b);
-	return std::min(dx, dy) < half;
-}
+bool RayCaster::onRoad(double x, double y) const { return m_world.road_map.onRoad(x, y); }
 
 double RayCaster::primitiveHit(uint32_t ref, const double o[3], const double d[3], bool skip_foliage) const
 {

@@ -3,46 +3,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace placerec::sim
 {
-Route::Route(const World& world, double cruise_speed_mps) : m_world(world), m_speed(cruise_speed_mps)
+Route::Route(const World& world, double cruise_speed_mps)
+	: m_world(world), m_speed(cruise_speed_mps),
+	  m_plan(planRoute(world.network, world.profile, world.seed, world.route_length_m))
 {
-	// Block corners in grid units; loops are driven with right-hand
-	// traffic. A: blocks (0..2, 0..2) anticlockwise; B: blocks (2..4, 0..2)
-	// anticlockwise, whose west side is A's east side driven the other way.
-	using C = std::vector<std::array<int, 2>>;
-	if (world.profile == Profile::Lighting)
+	for (DirectedStreet d : m_plan.steps)
 	{
-		addLoop("A", "the loop driven once per hour", C{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {0, 0}});
+		const auto line = world.network.polyline(d);
+		m_step_marks.push_back(m_waypoints.empty() ? 0 : m_waypoints.size() - 1);
+		for (size_t i = m_waypoints.empty() ? 0 : 1; i < line.size(); i++) m_waypoints.push_back(line[i]);
 	}
-	else
-	{
-		addLoop("A", "first loop", C{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {0, 0}});
-		addLoop("connector", "A's first side again, same direction", C{{0, 0}, {2, 0}});
-		addLoop("B", "second loop; its west side is A's east side, opposite direction",
-				C{{2, 0}, {4, 0}, {4, 2}, {2, 2}, {2, 0}});
-		addLoop("A-reversed", "loop A driven the opposite way (reverse revisit)",
-				C{{2, 0}, {0, 0}, {0, 2}, {2, 2}, {2, 0}});
-		addLoop("B-again", "loop B again, same direction", C{{2, 0}, {4, 0}, {4, 2}, {2, 2}, {2, 0}});
-	}
+	if (m_waypoints.size() < 2)
+		throw std::runtime_error(std::string("the ") + profileName(world.profile) + " world of seed " +
+								 std::to_string(world.seed) + " has no drivable route");
 	const double lane = world.profile == Profile::Urban ? 1.8 : 1.5;
-	sample(lane, std::min(9.0, world.block_m / 5));
-}
-
-void Route::addLoop(const std::string& name, const std::string& note,
-					const std::vector<std::array<int, 2>>& corners)
-{
-	m_legs.push_back({name, note, 0, 0});
-	const std::array<double, 2> first{corners[0][0] * m_world.block_m, corners[0][1] * m_world.block_m};
-	const bool continues = !m_waypoints.empty() && m_waypoints.back() == first;
-	m_leg_marks.push_back(m_waypoints.size() - (continues ? 1 : 0));
-	for (const auto& c : corners)
-	{
-		const std::array<double, 2> p{c[0] * m_world.block_m, c[1] * m_world.block_m};
-		if (!m_waypoints.empty() && m_waypoints.back() == p) continue;
-		m_waypoints.push_back(p);
-	}
+	sample(lane, 8.0);
 }
 
 void Route::sample(double lane_offset_m, double corner_radius_m)
@@ -62,15 +42,14 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 		};
 		const auto din = i > 0 ? dirOf(i - 1, i) : dirOf(i, i + 1);
 		const auto dout = i + 1 < w.size() ? dirOf(i, i + 1) : din;
-		// Right-hand normals (dy, -dx); the corner is the sum of both offsets
-		// for a right angle, the single offset on a straight continuation.
+		// Right-hand normals (dy, -dx); the corner is where both offset lines
+		// meet (the mitre), capped for the sharpest turns.
 		const std::array<double, 2> nin{din[1], -din[0]}, nout{dout[1], -dout[0]};
 		const double dot = din[0] * dout[0] + din[1] * dout[1];
-		std::array<double, 2> p = w[i];
-		if (dot > 0.5)
-			p = {p[0] + nin[0] * lane_offset_m, p[1] + nin[1] * lane_offset_m};
-		else
-			p = {p[0] + (nin[0] + nout[0]) * lane_offset_m, p[1] + (nin[1] + nout[1]) * lane_offset_m};
+		const double mitre = dot > -0.8 ? std::min(3.0, 1 / std::sqrt((1 + dot) / 2)) : 1.0;
+		std::array<double, 2> m = dot > -0.8 ? std::array<double, 2>{nin[0] + nout[0], nin[1] + nout[1]} : nin;
+		const double mn = std::hypot(m[0], m[1]);
+		std::array<double, 2> p = {w[i][0] + m[0] / mn * mitre * lane_offset_m, w[i][1] + m[1] / mn * mitre * lane_offset_m};
 		lane_of_waypoint.push_back(lane.size());
 		lane.push_back(p);
 	}
@@ -82,6 +61,7 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 	auto emitLine = [&](std::array<double, 2> a, std::array<double, 2> b)
 	{
 		const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+		if (len < 1e-6 && !m_points.empty()) return;  // corners that meet
 		const int n = std::max(1, int(std::ceil(len / step)));
 		for (int k = (m_points.empty() ? 0 : 1); k <= n; k++)
 			m_points.push_back({a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n});
@@ -122,34 +102,85 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 			std::hypot(m_points[k][0] - m_points[k - 1][0], m_points[k][1] - m_points[k - 1][1]);
 	for (double& c : corner_at) c = m_cumulative[size_t(c)];
 
-	// Speed: cruising, down to 40% of it at a corner's apex.
-	m_time.assign(m_points.size(), 0.0);
-	size_t next_corner = 0;
-	for (size_t k = 1; k < m_points.size(); k++)
-	{
-		const double s = m_cumulative[k];
-		while (next_corner + 1 < corner_at.size() &&
-			   std::abs(corner_at[next_corner + 1] - s) < std::abs(corner_at[next_corner] - s))
-			next_corner++;
-		const double d = corner_at.empty() ? 1e9 : std::abs(corner_at[next_corner] - s);
-		const double v = m_speed * (1 - 0.6 * std::exp(-(d * d) / (2 * 12.0 * 12.0)));
-		m_time[k] = m_time[k - 1] + (s - m_cumulative[k - 1]) / v;
-	}
+	speedProfile();
 
-	// Leg spans in arc length: from the corner of each leg's first
-	// waypoint to the next leg's.
+	// Step and leg spans in arc length, from the apex of each one's first
+	// waypoint.
 	auto arcOfWaypoint = [&](size_t wi)
 	{
 		if (wi == 0) return 0.0;
 		if (wi + 1 >= w.size()) return length();
 		return corner_at[wi - 1];
 	};
-	for (size_t l = 0; l < m_legs.size(); l++)
+	m_step_start_m.clear();
+	for (size_t mark : m_step_marks) m_step_start_m.push_back(arcOfWaypoint(mark));
+	m_step_start_m.push_back(length());
+	m_legs.clear();
+	for (size_t l = 0; l < m_plan.legs.size(); l++)
 	{
-		const size_t last = l + 1 < m_legs.size() ? m_leg_marks[l + 1] : w.size() - 1;
-		m_legs[l].start_m = arcOfWaypoint(m_leg_marks[l]);
-		m_legs[l].end_m = arcOfWaypoint(last);
+		const size_t first = m_plan.legs[l].first_step;
+		const size_t next = l + 1 < m_plan.legs.size() ? m_plan.legs[l + 1].first_step : m_plan.steps.size();
+		m_legs.push_back({m_plan.legs[l].name, m_plan.legs[l].note, m_step_start_m[first], m_step_start_m[next]});
 	}
+}
+
+void Route::speedProfile()
+{
+	// Curvature from the heading change over about 2 m of path; the speed
+	// that keeps the lateral acceleration under 2 m/s^2, then limited by
+	// 1.5 m/s^2 of braking and acceleration.
+	const size_t n = m_points.size();
+	std::vector<double> heading(n, 0.0), v(n, m_speed);
+	for (size_t k = 0; k + 1 < n; k++)
+	{
+		const double dx = m_points[k + 1][0] - m_points[k][0], dy = m_points[k + 1][1] - m_points[k][1];
+		heading[k] = std::hypot(dx, dy) > 1e-9 ? std::atan2(dy, dx) : (k > 0 ? heading[k - 1] : 0.0);
+	}
+	if (n > 1) heading[n - 1] = heading[n - 2];
+	const size_t w = 4;
+	for (size_t k = 0; k < n; k++)
+	{
+		const size_t a = k >= w ? k - w : 0, b = std::min(n - 1, k + w);
+		const double ds = m_cumulative[b] - m_cumulative[a];
+		if (ds <= 0) continue;
+		const double curvature = std::abs(std::remainder(heading[b] - heading[a], 2 * M_PI)) / ds;
+		if (curvature > 1e-6) v[k] = std::clamp(std::sqrt(2.0 / curvature), 2.0, m_speed);
+	}
+	const double accel = 1.5;
+	for (size_t k = 1; k < n; k++)
+		v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2 * accel * (m_cumulative[k] - m_cumulative[k - 1])));
+	for (size_t k = n - 1; k-- > 0;)
+		v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2 * accel * (m_cumulative[k + 1] - m_cumulative[k])));
+	m_time.assign(n, 0.0);
+	for (size_t k = 1; k < n; k++) m_time[k] = m_time[k - 1] + (m_cumulative[k] - m_cumulative[k - 1]) / ((v[k - 1] + v[k]) / 2);
+}
+
+double Route::timeAt(double s) const
+{
+	if (s <= 0) return 0;
+	if (s >= length()) return duration();
+	const size_t k = sampleAfter(s);
+	const double seg = m_cumulative[k] - m_cumulative[k - 1];
+	const double f = seg > 0 ? (s - m_cumulative[k - 1]) / seg : 0;
+	return m_time[k - 1] + f * (m_time[k] - m_time[k - 1]);
+}
+
+std::vector<RouteRevisit> Route::revisits() const
+{
+	std::vector<RouteRevisit> out;
+	for (const PlannedRevisit& r : revisitsOf(m_world.network, m_plan))
+	{
+		RouteRevisit v{r.kind, r.where, m_step_start_m[r.step], m_step_start_m[r.step + 1],
+					   m_step_start_m[r.earlier_step], m_step_start_m[r.earlier_step + 1], 0};
+		if (r.kind == RevisitKind::Crossing)
+		{
+			v.end_m = v.start_m;
+			v.earlier_end_m = v.earlier_start_m;
+		}
+		v.gap_s = timeAt(v.start_m) - timeAt(v.earlier_end_m);
+		out.push_back(v);
+	}
+	return out;
 }
 
 double Route::arcLengthAt(double t_s) const

@@ -201,21 +201,38 @@ struct StereoRenderer::Impl
 		const double piece = gravel ? 6.0 : 18.0, lift = gravel ? 0.05 : 0.02;
 		auto set = mrpt::opengl::CSetOfTexturedTriangles::Create();
 		set->assignImage(toImage(roadTexture(gravel, world.road_width_m, piece, world.seed)));
-		for (const RoadSegment& r : world.roads)
+		for (const Street& r : world.network.streets)
 		{
-			const double len = std::hypot(r.x1 - r.x0, r.y1 - r.y0);
-			const double dx = (r.x1 - r.x0) / len, dy = (r.y1 - r.y0) / len;
-			const double hw = r.width_m / 2;
-			for (double t = 0; t < len - 1e-6; t += piece)
+			// A strip along the centre line, its cross-sections on the
+			// mitre of neighbouring pieces so that curves leave no gaps;
+			// straight pieces cut every `piece` metres (one texture repeat).
+			std::vector<std::array<double, 2>> line{r.points.front()};
+			for (size_t k = 1; k < r.points.size(); k++)
 			{
-				const double t1 = std::min(len, t + piece);
-				auto P = [&](double along, double side)
-				{
-					const double x = r.x0 + dx * along - dy * side, y = r.y0 + dy * along + dx * side;
-					return TPoint3Df(float(x), float(y), float(world.terrain.height(x, y) + lift));
-				};
+				const auto& a = r.points[k - 1];
+				const auto& b = r.points[k];
+				const int n = std::max(1, int(std::ceil(std::hypot(b[0] - a[0], b[1] - a[1]) / piece)));
+				for (int i = 1; i <= n; i++) line.push_back({a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n});
+			}
+			const double hw = r.width_m / 2;
+			std::vector<std::array<double, 2>> normal(line.size());
+			for (size_t k = 0; k < line.size(); k++)
+			{
+				const auto& p0 = line[k > 0 ? k - 1 : k];
+				const auto& p1 = line[k + 1 < line.size() ? k + 1 : k];
+				const double dx = p1[0] - p0[0], dy = p1[1] - p0[1], n = std::hypot(dx, dy);
+				normal[k] = {-dy / n, dx / n};
+			}
+			auto P = [&](size_t k, double side)
+			{
+				const double x = line[k][0] + normal[k][0] * side, y = line[k][1] + normal[k][1] * side;
+				return TPoint3Df(float(x), float(y), float(world.terrain.height(x, y) + lift));
+			};
+			for (size_t k = 1; k < line.size(); k++)
+			{
+				const double len = std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]);
 				// Across the road: v from the right edge (v=1) to the left (0).
-				texturedQuad(*set, P(t, -hw), P(t1, -hw), P(t1, hw), P(t, hw), 0, float((t1 - t) / piece), 0, 1);
+				texturedQuad(*set, P(k - 1, -hw), P(k, -hw), P(k, hw), P(k - 1, hw), 0, float(len / piece), 0, 1);
 			}
 		}
 		scene.insert(set);

@@ -1,11 +1,15 @@
 /* Multi-sensor place recognition (placerec). */
-// Procedural worlds: the urban street grid and the rural road grid. Every
-// number drawn comes from SimRandom streams of the seed, so a seed is a world.
+// Procedural worlds: the seed's street network, built up along both sides of
+// every street (town houses or farmsteads, kerbs, props). Every number drawn
+// comes from SimRandom streams of the seed, so a seed is a world. What may
+// stand where is decided by the road map (nothing on a carriageway) and an
+// occupancy raster (nothing inside something else), not by a grid.
 #include <placerec/sim/SimRandom.h>
 #include <placerec/sim/World.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 namespace placerec::sim
@@ -49,8 +53,6 @@ Profile parseProfile(const std::string& name)
 		"unknown profile '" + name + "' (valid: urban, rural, lighting)");
 }
 
-double minimumBlockSize(Profile p) { return p == Profile::Urban ? 40.0 : 100.0; }
-
 double Terrain::height(double x, double y) const
 {
 	double h = 0;
@@ -86,20 +88,76 @@ double Terrain::maxHeight() const
 
 namespace
 {
-/** A road's axis: where a distance along it, and an offset to its left,
- * put a thing beside the road. */
-struct RoadAxis
+/** A street's centre line by arc length: where a distance along it, and an
+ * offset to its left, put a thing beside the road, and which way it faces. */
+class StreetAxis
 {
-	explicit RoadAxis(const RoadSegment& s)
-		: x0(s.x0), y0(s.y0), length(std::hypot(s.x1 - s.x0, s.y1 - s.y0)),
-		  dx((s.x1 - s.x0) / length), dy((s.y1 - s.y0) / length)
+   public:
+	explicit StreetAxis(const Street& s) : m_points(s.points), m_cumulative{0}
+	{
+		for (size_t k = 1; k < m_points.size(); k++)
+			m_cumulative.push_back(m_cumulative.back() + std::hypot(m_points[k][0] - m_points[k - 1][0],
+																	  m_points[k][1] - m_points[k - 1][1]));
+	}
+	double length() const { return m_cumulative.back(); }
+	Point2 at(double t, double left) const
+	{
+		const size_t k = piece(t);
+		const double seg = m_cumulative[k + 1] - m_cumulative[k];
+		const double f = seg > 0 ? (t - m_cumulative[k]) / seg : 0;
+		const double dx = (m_points[k + 1][0] - m_points[k][0]) / seg, dy = (m_points[k + 1][1] - m_points[k][1]) / seg;
+		return {m_points[k][0] + f * (m_points[k + 1][0] - m_points[k][0]) - dy * left,
+				m_points[k][1] + f * (m_points[k + 1][1] - m_points[k][1]) + dx * left};
+	}
+	double yaw(double t) const
+	{
+		const size_t k = piece(t);
+		return std::atan2(m_points[k + 1][1] - m_points[k][1], m_points[k + 1][0] - m_points[k][0]);
+	}
+
+   private:
+	size_t piece(double t) const
+	{
+		const size_t k = size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), t) - m_cumulative.begin());
+		return std::clamp<size_t>(k, 1, m_points.size() - 1) - 1;
+	}
+	std::vector<Point2> m_points;
+	std::vector<double> m_cumulative;
+};
+
+/** Which square metres something already stands on. */
+class Occupancy
+{
+   public:
+	Occupancy(double x0, double y0, double x1, double y1)
+		: m_x0(x0), m_y0(y0), m_nx(int(std::ceil(x1 - x0)) + 1), m_ny(int(std::ceil(y1 - y0)) + 1),
+		  m_cells(size_t(m_nx) * size_t(m_ny), 0)
 	{
 	}
-	double x(double t, double left) const { return x0 + dx * t - dy * left; }
-	double y(double t, double left) const { return y0 + dy * t + dx * left; }
-	double yaw() const { return std::atan2(dy, dx); }
+	/** Whether the rectangle (centre, half sizes, yaw), grown by `margin`,
+	 * is free; marks it taken when `take`. */
+	bool rectangle(double cx, double cy, double hx, double hy, double yaw, double margin, bool take)
+	{
+		const double c = std::cos(yaw), s = std::sin(yaw);
+		hx += margin;
+		hy += margin;
+		for (int pass = 0; pass < (take ? 2 : 1); pass++)
+			for (double u = -hx; u <= hx + 1e-9; u += std::min(0.5, hx))
+				for (double v = -hy; v <= hy + 1e-9; v += std::min(0.5, hy))
+				{
+					const int i = int(std::floor(cx + c * u - s * v - m_x0)), j = int(std::floor(cy + s * u + c * v - m_y0));
+					if (i < 0 || j < 0 || i >= m_nx || j >= m_ny) continue;
+					uint8_t& cell = m_cells[size_t(j) * size_t(m_nx) + size_t(i)];
+					if (pass == 0 && cell) return false;
+					if (pass == 1) cell = 1;
+				}
+		return true;
+	}
 
-	double x0, y0, length, dx, dy;
+   private:
+	double m_x0, m_y0;
+	int m_nx, m_ny;
+	std::vector<uint8_t> m_cells;
 };
 
 /** Builds one world; member functions are the generation steps. */
@@ -119,28 +177,48 @@ class WorldBuilder
 		World& w = m_world;
 		w.profile = m_opts.profile;
 		w.seed = m_opts.seed;
+		w.route_length_m = m_opts.route_length_m;
 		const bool urban = m_opts.profile == Profile::Urban;
-		// The route (Route.cpp) drives 34 block sides in the urban and rural
-		// profiles and one 8-side loop in the lighting profile.
-		const double sides = m_opts.profile == Profile::Lighting ? 8.0 : 34.0;
-		w.block_m = std::max(minimumBlockSize(m_opts.profile), m_opts.route_length_m / sides);
 		w.road_width_m = urban ? 12.0 : 6.0;
-		w.min_x = -w.block_m;
-		w.min_y = -w.block_m;
-		w.max_x = (w.blocks_x + 1) * w.block_m;
-		w.max_y = (w.blocks_y + 1) * w.block_m;
+		w.network = generateStreetNetwork(m_opts.profile, m_opts.seed, m_opts.route_length_m);
+		// Built up to this far beyond the outermost streets.
+		const double margin = urban ? 45 : 70;
+		const auto b = w.network.bounds();
+		w.min_x = b[0] - margin;
+		w.min_y = b[1] - margin;
+		w.max_x = b[2] + margin;
+		w.max_y = b[3] + margin;
+		w.road_map = RoadMap(w.network, {w.min_x - 60, w.min_y - 60, w.max_x + 60, w.max_y + 60});
+		m_taken = std::make_unique<Occupancy>(w.min_x, w.min_y, w.max_x, w.max_y);
 		if (!urban) makeTerrain();
-		makeRoads();
+		roundaboutIsland(urban);
 		if (urban)
 			buildUrban();
 		else
 			buildRural();
 		makeTwins();
-		return w;
+		return std::move(m_world);
 	}
 
    private:
 	double ground(double x, double y) const { return m_world.terrain.height(x, y); }
+	double clearance(double x, double y) const { return m_world.road_map.clearance(x, y); }
+
+	/** Whether a rectangle (centre, half sizes, yaw) keeps `min_m` off
+	 * every carriageway: its outline sampled every metre, and its centre. */
+	bool offTheRoads(double cx, double cy, double hx, double hy, double yaw, double min_m) const
+	{
+		const double c = std::cos(yaw), s = std::sin(yaw);
+		if (clearance(cx, cy) < min_m) return false;
+		const double step_x = 2 * hx / std::max(1.0, std::ceil(2 * hx)), step_y = 2 * hy / std::max(1.0, std::ceil(2 * hy));
+		for (double u = -hx; u <= hx + 1e-9; u += step_x)
+			for (double v : {-hy, hy})
+				if (clearance(cx + c * u - s * v, cy + s * u + c * v) < min_m) return false;
+		for (double v = -hy; v <= hy + 1e-9; v += step_y)
+			for (double u : {-hx, hx})
+				if (clearance(cx + c * u - s * v, cy + s * u + c * v) < min_m) return false;
+		return true;
+	}
 
 	void makeTerrain()
 	{
@@ -156,24 +234,17 @@ class WorldBuilder
 		}
 	}
 
-	void makeRoads()
+	/** The roundabout's island: a raised kerb with a tree, kept free of
+	 * everything else. */
+	void roundaboutIsland(bool urban)
 	{
-		World& w = m_world;
-		const bool gravel = m_opts.profile != Profile::Urban;
-		for (int j = 0; j <= w.blocks_y; j++)
-			w.roads.push_back({w.min_x, j * w.block_m, w.max_x, j * w.block_m, w.road_width_m, gravel});
-		for (int i = 0; i <= w.blocks_x; i++)
-			w.roads.push_back({i * w.block_m, w.min_y, i * w.block_m, w.max_y, w.road_width_m, gravel});
-	}
-
-	/** Block (i, j)'s footprint inside the roads around it. */
-	void footprint(int i, int j, double& x0, double& y0, double& x1, double& y1) const
-	{
-		const double h = m_world.road_width_m / 2;
-		x0 = i * m_world.block_m + h;
-		x1 = (i + 1) * m_world.block_m - h;
-		y0 = j * m_world.block_m + h;
-		y1 = (j + 1) * m_world.block_m - h;
+		const StreetNetwork& n = m_world.network;
+		if (n.roundabout_radius_m <= 0) return;
+		const double r = n.roundabout_radius_m - 4.5;
+		const auto c = n.roundabout_centre;
+		m_taken->rectangle(c[0], c[1], r, r, 0, 0, true);
+		m_world.cylinders.push_back({c[0], c[1], 0, urban ? 0.15 : 0.1, r, Material::Kerb, {120, 140, 100}});
+		addTree(c[0], c[1], 0.15, 1.0);
 	}
 
 	FacadeStyle urbanStyle()
@@ -215,92 +286,99 @@ class WorldBuilder
 		m_world.boxes.push_back(b);
 	}
 
-	/** Buildings along one side of a block, from p0 towards p1, inward
-	 * normal n (unit), on a sidewalk of height `kerb`. */
-	void buildSide(double p0x, double p0y, double p1x, double p1y, double nx, double ny,
-				   double kerb, double corner)
+	/** Town houses along one side of a street (`side` +1: left, -1:
+	 * right), 2.5 m back from the kerb, wherever they keep clear of every
+	 * other road and of each other. */
+	void buildingsAlong(const Street& street, int side, double kerb)
 	{
-		const double len = std::hypot(p1x - p0x, p1y - p0y);
-		const double dx = (p1x - p0x) / len, dy = (p1y - p0y) / len;
-		const double yaw = std::atan2(dy, dx);
-		const double setback = 2.5;
-		double t = corner;
-		while (t < len - corner - 6)
+		const StreetAxis axis(street);
+		const double half = street.width_m / 2, setback = 2.5;
+		double t = m_layout.uniform(0, 4);
+		while (t < axis.length() - 6)
 		{
-			const double width = std::min(m_layout.uniform(9, 24), len - corner - t);
-			if (width < 6) break;
-			const double depth = m_layout.uniform(7, corner - setback - 0.5);
+			const double width = std::min(m_layout.uniform(9, 24), axis.length() - t);
+			const double depth = m_layout.uniform(7, 16);
 			const double height = m_layout.uniform(6, 28);
-			const double mid = t + width / 2;
-			addBuilding(
-				p0x + dx * mid + nx * (setback + depth / 2), p0y + dy * mid + ny * (setback + depth / 2),
-				kerb, width / 2, depth / 2, height, yaw, urbanStyle());
-			t += width + (m_layout.chance(0.2) ? m_layout.uniform(5, 10) : m_layout.uniform(0, 1.5));
+			const auto c = axis.at(t + width / 2, side * (half + setback + depth / 2));
+			const double yaw = axis.yaw(t + width / 2);
+			if (width >= 6 && offTheRoads(c[0], c[1], width / 2, depth / 2, yaw, setback - 0.5) &&
+				m_taken->rectangle(c[0], c[1], width / 2, depth / 2, yaw, 0.3, false))
+			{
+				m_taken->rectangle(c[0], c[1], width / 2, depth / 2, yaw, 0.3, true);
+				addBuilding(c[0], c[1], kerb, width / 2, depth / 2, height, yaw, urbanStyle());
+				t += width + (m_layout.chance(0.2) ? m_layout.uniform(5, 10) : m_layout.uniform(0, 1.5));
+			}
+			else
+				t += 2;
+		}
+	}
+
+	/** Sidewalk slabs 4 m wide along one side, stopping where another road
+	 * begins. */
+	void sidewalk(const Street& street, int side, double kerb)
+	{
+		const StreetAxis axis(street);
+		const double half = street.width_m / 2, piece = 4;
+		for (double t = 0; t < axis.length(); t += piece)
+		{
+			const double len = std::min(piece, axis.length() - t);
+			const auto c = axis.at(t + len / 2, side * (half + 2));
+			const double yaw = axis.yaw(t + len / 2);
+			// The inner edge touches this road; half a metre in from it must
+			// not be on another.
+			if (!offTheRoads(c[0], c[1], len / 2, 1.5, yaw, 0.2)) continue;
+			m_world.boxes.push_back({c[0], c[1], 0, len / 2 + 0.02, 2, kerb, yaw, Material::Kerb, {150, 148, 140}, -1});
 		}
 	}
 
 	void buildUrban()
 	{
-		World& w = m_world;
 		const double kerb = 0.15;
-		const double corner = std::min(14.0, (w.block_m - w.road_width_m) / 2 - 1);
-		for (int i = -1; i <= w.blocks_x; i++)
-			for (int j = -1; j <= w.blocks_y; j++)
+		for (const Street& s : m_world.network.streets)
+			for (int side : {-1, 1})
 			{
-				double x0, y0, x1, y1;
-				footprint(i, j, x0, y0, x1, y1);
-				w.boxes.push_back({(x0 + x1) / 2, (y0 + y1) / 2, 0, (x1 - x0) / 2, (y1 - y0) / 2, kerb,
-								   0, Material::Kerb, {150, 148, 140}, -1});
-				buildSide(x0, y0, x1, y0, 0, 1, kerb, corner);	// south side
-				buildSide(x1, y0, x1, y1, -1, 0, kerb, corner);	// east
-				buildSide(x1, y1, x0, y1, 0, -1, kerb, corner);	// north
-				buildSide(x0, y1, x0, y0, 1, 0, kerb, corner);	// west
-				// Corner buildings fill some of the corners the sides leave.
-				const double cs = corner - 2.5;
-				const double cxs[] = {x0 + 2.5 + cs / 2, x1 - 2.5 - cs / 2};
-				const double cys[] = {y0 + 2.5 + cs / 2, y1 - 2.5 - cs / 2};
-				for (double cx : cxs)
-					for (double cy : cys)
-						if (cs > 5 && m_layout.chance(0.5))
-							addBuilding(cx, cy, kerb, cs / 2, cs / 2, m_layout.uniform(8, 30), 0, urbanStyle());
-				streetProps(x0, y0, x1, y1, kerb);
+				sidewalk(s, side, kerb);
+				buildingsAlong(s, side, kerb);
+				streetProps(s, side, kerb);
 			}
 		parkedCars();
 	}
 
-	/** Lamp posts, signs and street trees along a block's kerbs. */
-	void streetProps(double x0, double y0, double x1, double y1, double kerb)
+	/** Lamp posts, signs and street trees along one side's kerb. */
+	void streetProps(const Street& street, int side, double kerb)
 	{
 		World& w = m_world;
-		struct Side
+		const StreetAxis axis(street);
+		const double half = street.width_m / 2;
+		const bool trees = m_props.chance(0.4);
+		for (double t = m_props.uniform(3, 12); t < axis.length() - 3; t += m_props.uniform(22, 34))
 		{
-			double ax, ay, bx, by, nx, ny;
-		};
-		const Side sides[] = {{x0, y0, x1, y0, 0, 1}, {x1, y0, x1, y1, -1, 0},
-							  {x1, y1, x0, y1, 0, -1}, {x0, y1, x0, y0, 1, 0}};
-		for (const Side& s : sides)
-		{
-			const double len = std::hypot(s.bx - s.ax, s.by - s.ay);
-			const double dx = (s.bx - s.ax) / len, dy = (s.by - s.ay) / len;
-			const bool trees = m_props.chance(0.4);
-			for (double t = m_props.uniform(3, 12); t < len - 3; t += m_props.uniform(22, 34))
+			const auto p = axis.at(t, side * (half + 0.5));
+			const bool place = clearance(p[0], p[1]) > 0.3;
+			if (place)
 			{
-				const double px = s.ax + dx * t + s.nx * 0.5, py = s.ay + dy * t + s.ny * 0.5;
-				w.cylinders.push_back({px, py, kerb, kerb + 7.0, 0.1, Material::Pole, {80, 85, 90}});
-				w.spheres.push_back({px, py, kerb + 7.0, 0.35, Material::Pole, {230, 230, 200}});
-				if (m_props.chance(0.3))
-				{
-					// A traffic sign on its own post, facing the street.
-					const double sx = px + dx * 2, sy = py + dy * 2;
-					w.cylinders.push_back({sx, sy, kerb, kerb + 2.6, 0.04, Material::Pole, {150, 150, 150}});
-					static const Rgb colours[] = {{200, 30, 30}, {30, 60, 170}, {240, 200, 20}, {30, 130, 60}};
-					w.boxes.push_back({sx - s.nx * 0.05, sy - s.ny * 0.05, kerb + 2.0, 0.4, 0.03, 0.6,
-									   std::atan2(dy, dx), Material::Sign, colours[m_props.integer(0, 3)], -1});
-				}
+				w.cylinders.push_back({p[0], p[1], kerb, kerb + 7.0, 0.1, Material::Pole, {80, 85, 90}});
+				w.spheres.push_back({p[0], p[1], kerb + 7.0, 0.35, Material::Pole, {230, 230, 200}});
 			}
-			if (!trees) continue;
-			for (double t = m_props.uniform(5, 10); t < len - 5; t += m_props.uniform(9, 15))
-				addTree(s.ax + dx * t + s.nx * 1.3, s.ay + dy * t + s.ny * 1.3, kerb, 0.7);
+			if (m_props.chance(0.3))
+			{
+				// A traffic sign on its own post, facing the street.
+				const auto q = axis.at(t + 2, side * (half + 0.5));
+				static const Rgb colours[] = {{200, 30, 30}, {30, 60, 170}, {240, 200, 20}, {30, 130, 60}};
+				const Rgb colour = colours[m_props.integer(0, 3)];
+				if (!place || clearance(q[0], q[1]) <= 0.3) continue;
+				const double yaw = axis.yaw(t + 2);
+				w.cylinders.push_back({q[0], q[1], kerb, kerb + 2.6, 0.04, Material::Pole, {150, 150, 150}});
+				w.boxes.push_back({q[0] + side * std::sin(yaw) * 0.05, q[1] - side * std::cos(yaw) * 0.05, kerb + 2.0,
+								   0.4, 0.03, 0.6, yaw, Material::Sign, colour, -1});
+			}
+		}
+		if (!trees) return;
+		for (double t = m_props.uniform(5, 10); t < axis.length() - 5; t += m_props.uniform(9, 15))
+		{
+			const auto p = axis.at(t, side * (half + 1.3));
+			if (clearance(p[0], p[1]) > 1.0 && m_taken->rectangle(p[0], p[1], 0.3, 0.3, 0, 0, false))
+				addTree(p[0], p[1], kerb, 0.7);
 		}
 	}
 
@@ -326,28 +404,30 @@ class WorldBuilder
 								 width / 2 - 0.08, 0.5, yaw, Material::CarGlass, {40, 50, 60}, -1});
 	}
 
-	/** Whether `t` metres along road `s` lies within `clearance` of an
-	 * intersection (roads start at the world's edge, a block before the
-	 * first intersection). */
-	bool nearIntersection(const RoadSegment& s, double t, double clearance) const
-	{
-		const double along = std::fmod(t + (s.x0 + s.y0 - m_world.min_x - m_world.min_y), m_world.block_m);
-		return along < clearance || along > m_world.block_m - clearance;
-	}
-
+	/** Parked cars along both kerbs, never across a junction's mouth:
+	 * the kerb beside each car must be this street's, not another road. */
 	void parkedCars()
 	{
-		for (const RoadSegment& s : m_world.roads)
+		for (const Street& s : m_world.network.streets)
 		{
-			const RoadAxis axis(s);
+			if (s.one_way) continue;
+			const StreetAxis axis(s);
 			for (int side : {-1, 1})
 			{
 				const double off = side * (s.width_m / 2 - 1.1);
-				for (double t = m_props.uniform(0, 6); t < axis.length; t += m_props.uniform(5.5, 7.0))
+				for (double t = m_props.uniform(0, 6); t < axis.length(); t += m_props.uniform(5.5, 7.0))
 				{
-					if (nearIntersection(s, t, 12)) continue;
 					if (!m_props.chance(0.35)) continue;
-					addCar(axis.x(t, off), axis.y(t, off), axis.yaw());
+					if (t < 12 || t > axis.length() - 12) continue;
+					bool kerb_clear = true;
+					for (double dt : {-3.0, 0.0, 3.0})
+					{
+						const auto k = axis.at(t + dt, side * (s.width_m / 2 + 0.6));
+						kerb_clear = kerb_clear && clearance(k[0], k[1]) > 0.2;
+					}
+					if (!kerb_clear) continue;
+					const auto c = axis.at(t, off);
+					addCar(c[0], c[1], axis.yaw(t) + (side > 0 ? M_PI : 0));
 				}
 			}
 		}
@@ -356,36 +436,43 @@ class WorldBuilder
 	void buildRural()
 	{
 		World& w = m_world;
-		// Farmsteads: a house and a barn, in one block of three.
-		for (int i = -1; i <= w.blocks_x; i++)
-			for (int j = -1; j <= w.blocks_y; j++)
+		// Farmsteads: a house and a barn set back from a road, trees by them.
+		for (const Street& s : w.network.streets)
+			for (int side : {-1, 1})
 			{
-				double x0, y0, x1, y1;
-				footprint(i, j, x0, y0, x1, y1);
-				if (m_layout.chance(0.35))
+				const StreetAxis axis(s);
+				for (double t = m_layout.uniform(20, 60); t < axis.length() - 40; t += m_layout.uniform(120, 250))
 				{
-					const double cx = m_layout.uniform(x0 + 20, x1 - 40);
-					const double cy = m_layout.chance(0.5) ? y0 + m_layout.uniform(15, 30)
-														   : y1 - m_layout.uniform(15, 30);
-					const double yaw = m_layout.uniform(-0.2, 0.2);
-					addBuilding(cx, cy, ground(cx, cy) - 0.3, 5, 4, 6.5, yaw, ruralStyle());
-					const double bx = cx + 22, by = cy + m_layout.uniform(-6, 6);
-					addBuilding(bx, by, ground(bx, by) - 0.3, 10, 6, 9, yaw, ruralStyle());
+					if (!m_layout.chance(0.5)) continue;
+					const double back = s.width_m / 2 + m_layout.uniform(15, 30);
+					const double yaw = axis.yaw(t) + m_layout.uniform(-0.2, 0.2);
+					const auto house = axis.at(t, side * back);
+					const auto barn = axis.at(t + 22, side * (back + m_layout.uniform(-6, 6)));
+					if (!offTheRoads(house[0], house[1], 5, 4, yaw, 6) || !offTheRoads(barn[0], barn[1], 10, 6, yaw, 6) ||
+						!m_taken->rectangle(house[0], house[1], 5, 4, yaw, 2, false) ||
+						!m_taken->rectangle(barn[0], barn[1], 10, 6, yaw, 2, false))
+						continue;
+					m_taken->rectangle(house[0], house[1], 5, 4, yaw, 2, true);
+					m_taken->rectangle(barn[0], barn[1], 10, 6, yaw, 2, true);
+					addBuilding(house[0], house[1], ground(house[0], house[1]) - 0.3, 5, 4, 6.5, yaw, ruralStyle());
+					addBuilding(barn[0], barn[1], ground(barn[0], barn[1]) - 0.3, 10, 6, 9, yaw, ruralStyle());
 					for (int k = 0; k < 5; k++)
 					{
-						const double tx = cx + m_props.uniform(-15, 35), ty = cy + m_props.uniform(8, 18);
-						addTree(tx, ty, ground(tx, ty), 1.3);
+						const auto p = axis.at(t + m_props.uniform(-15, 35), side * (back + m_props.uniform(8, 18)));
+						if (clearance(p[0], p[1]) > 4 && m_taken->rectangle(p[0], p[1], 0.5, 0.5, 0, 0.5, false))
+							addTree(p[0], p[1], ground(p[0], p[1]), 1.3);
 					}
 				}
-				// Scattered trees, kept off the roads.
-				const int trees = int((x1 - x0) * (y1 - y0) / 4000);
-				for (int k = 0; k < trees; k++)
-				{
-					const double tx = m_props.uniform(x0 + 5, x1 - 5), ty = m_props.uniform(y0 + 5, y1 - 5);
-					addTree(tx, ty, ground(tx, ty), 1.2);
-				}
 			}
-		for (const RoadSegment& s : w.roads)
+		// Scattered trees, kept off the roads.
+		const int trees = int((w.max_x - w.min_x) * (w.max_y - w.min_y) / 4000);
+		for (int k = 0; k < trees; k++)
+		{
+			const double tx = m_props.uniform(w.min_x, w.max_x), ty = m_props.uniform(w.min_y, w.max_y);
+			if (clearance(tx, ty) > 5 && m_taken->rectangle(tx, ty, 0.5, 0.5, 0, 1, false))
+				addTree(tx, ty, ground(tx, ty), 1.2);
+		}
+		for (const Street& s : w.network.streets)
 			for (int side : {-1, 1})
 			{
 				if (m_props.chance(0.4)) fence(s, side * (s.width_m / 2 + 2.0));
@@ -394,44 +481,62 @@ class WorldBuilder
 			}
 	}
 
-	void fence(const RoadSegment& s, double off)
+	/** Posts every 3 m and a rail between neighbours, broken where another
+	 * road comes too close. */
+	void fence(const Street& s, double off)
 	{
-		const RoadAxis axis(s);
-		const double spacing = 3.0;
-		for (double t = 0; t + spacing < axis.length; t += spacing)
+		const StreetAxis axis(s);
+		const double spacing = 3.0, keep = std::abs(off) - s.width_m / 2 - 0.5;
+		bool previous = false;
+		Point2 last{0, 0};
+		for (double t = 0; t < axis.length(); t += spacing)
 		{
-			if (nearIntersection(s, t, 8)) continue;
-			const double px = axis.x(t, off), py = axis.y(t, off);
-			const double g = ground(px, py);
-			m_world.cylinders.push_back({px, py, g, g + 1.2, 0.06, Material::Fence, {120, 100, 80}});
-			const double mx = px + axis.dx * spacing / 2, my = py + axis.dy * spacing / 2;
-			m_world.boxes.push_back({mx, my, ground(mx, my) + 1.0, spacing / 2, 0.03, 0.1, axis.yaw(),
-									 Material::Fence, {130, 110, 85}, -1});
+			const auto p = axis.at(t, off);
+			const bool ok = clearance(p[0], p[1]) > keep;
+			if (!ok)
+			{
+				previous = false;
+				continue;
+			}
+			const double g = ground(p[0], p[1]);
+			m_world.cylinders.push_back({p[0], p[1], g, g + 1.2, 0.06, Material::Fence, {120, 100, 80}});
+			if (previous)
+			{
+				const double mx = (p[0] + last[0]) / 2, my = (p[1] + last[1]) / 2;
+				const double len = std::hypot(p[0] - last[0], p[1] - last[1]);
+				m_world.boxes.push_back({mx, my, ground(mx, my) + 1.0, len / 2, 0.03, 0.1,
+										 std::atan2(p[1] - last[1], p[0] - last[0]), Material::Fence, {130, 110, 85}, -1});
+			}
+			previous = true;
+			last = p;
 		}
 	}
 
-	void powerLine(const RoadSegment& s, double off)
+	void powerLine(const Street& s, double off)
 	{
-		const RoadAxis axis(s);
-		for (double t = m_props.uniform(5, 40); t < axis.length; t += m_props.uniform(45, 60))
+		const StreetAxis axis(s);
+		for (double t = m_props.uniform(5, 40); t < axis.length(); t += m_props.uniform(45, 60))
 		{
-			const double px = axis.x(t, off), py = axis.y(t, off);
-			const double g = ground(px, py);
-			m_world.cylinders.push_back({px, py, g, g + 9.0, 0.14, Material::Pole, {100, 80, 60}});
-			m_world.boxes.push_back({px, py, g + 8.2, 0.08, 1.1, 0.12, axis.yaw(), Material::Pole, {100, 80, 60}, -1});
+			const auto p = axis.at(t, off);
+			if (clearance(p[0], p[1]) < std::abs(off) - s.width_m / 2 - 0.5) continue;
+			const double g = ground(p[0], p[1]);
+			m_world.cylinders.push_back({p[0], p[1], g, g + 9.0, 0.14, Material::Pole, {100, 80, 60}});
+			m_world.boxes.push_back({p[0], p[1], g + 8.2, 0.08, 1.1, 0.12, axis.yaw(t), Material::Pole, {100, 80, 60}, -1});
 		}
 	}
 
-	void shelterbelt(const RoadSegment& s, double off)
+	void shelterbelt(const Street& s, double off)
 	{
-		const RoadAxis axis(s);
-		const double start = m_props.uniform(0, axis.length * 0.7);
+		const StreetAxis axis(s);
+		const double start = m_props.uniform(0, axis.length() * 0.7);
 		const double length = m_props.uniform(40, 120);
-		for (double t = start; t < std::min(axis.length, start + length); t += m_props.uniform(5, 8))
+		for (double t = start; t < std::min(axis.length(), start + length); t += m_props.uniform(5, 8))
 		{
-			const double px = axis.x(t, off), py = axis.y(t, off);
-			if (nearIntersection(s, t, 15)) continue;
-			addTree(px, py, ground(px, py), 1.5);
+			const auto p = axis.at(t, off);
+			if (clearance(p[0], p[1]) < std::abs(off) - s.width_m / 2 - 1 ||
+				!m_taken->rectangle(p[0], p[1], 0.5, 0.5, 0, 0.5, false))
+				continue;
+			addTree(p[0], p[1], ground(p[0], p[1]), 1.5);
 		}
 	}
 
@@ -441,11 +546,14 @@ class WorldBuilder
 	{
 		auto& bs = m_world.buildings;
 		if (bs.size() < 4) return;
+		// A building copied from keeps its own look: no chains of copies.
+		std::vector<bool> copied_from(bs.size(), false);
 		for (size_t i = 0; i < bs.size(); i++)
 		{
 			if (!m_looks.chance(0.1)) continue;
 			const size_t src = size_t(m_looks.integer(0, int(bs.size()) - 1));
-			if (src == i || bs[src].twin_of >= 0) continue;
+			if (src == i || bs[src].twin_of >= 0 || copied_from[i]) continue;
+			copied_from[src] = true;
 			bs[i].style = bs[src].style;
 			bs[i].twin_of = int(src);
 			m_world.boxes[bs[i].box].height = m_world.boxes[bs[src].box].height;
@@ -456,6 +564,7 @@ class WorldBuilder
 	WorldOptions m_opts;
 	SimRandom m_layout, m_props, m_looks;
 	World m_world;
+	std::unique_ptr<Occupancy> m_taken;
 };
 }  // namespace
 

@@ -99,6 +99,15 @@ ScanRefinementResult refineWithScanRegistration(
 		std::snprintf(
 			why, sizeof why, "scans disagree with the features (ICP moved %.2f m, %.1f deg)", moved_m, turned_deg);
 	}
+	else if (reg.T_match_query.translation().norm() > o.max_translation_m)
+	{
+		// The features' estimate was inside the place radius, the scans put
+		// the earlier pose outside it: not this place, however well the
+		// scans agree.
+		out.check = ScanCheck::Refined;
+		std::snprintf(why, sizeof why, "translation too large after scan refinement (%.2f m)",
+					  reg.T_match_query.translation().norm());
+	}
 	else
 	{
 		out.check = ScanCheck::Refined;

@@ -81,6 +81,8 @@ struct SimulationResult
 {
 	std::vector<DriveRun> runs;
 	std::string world_json;
+	/** Plan view of the world and the route (writeWorldMap). */
+	std::string world_map;
 	double route_length_m = 0, route_duration_s = 0;
 };
 
@@ -88,7 +90,8 @@ struct SimulationResult
  * `drive.rawlog` (observations-only, gz; images in `drive_Images/`) and
  * `ground_truth.txt` (TUM, T_world_vehicle), in `out_dir` for the urban and
  * rural profiles and in `out_dir/hour_HH/` (`hour_HH_MM/` between hours)
- * for each time of the lighting profile; then `out_dir/world.json`. Each rawlog appears under its final
+ * for each time of the lighting profile; then `out_dir/world.json` and
+ * `out_dir/world.png` (a plan view). Each rawlog appears under its final
  * name only when complete. Same options, same bytes. Validates the options
  * first (validateDriveOptions). */
 SimulationResult simulateDrives(

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <mrpt/math/TPose3D.h>
+#include <placerec/sim/RoutePlan.h>
 #include <placerec/sim/World.h>
 
 #include <string>
@@ -9,8 +10,8 @@
 
 namespace placerec::sim
 {
-/** One leg of the route: a loop around a group of blocks, and how it
- * relates to the legs before it (for world.json and the tests). */
+/** One leg of the route (a block loop, the way to one, a drive out), as
+ * the span of arc length it covers (for world.json and the tests). */
 struct RouteLeg
 {
 	std::string name;
@@ -18,10 +19,25 @@ struct RouteLeg
 	double start_m = 0, end_m = 0;
 };
 
-/** The driven path, sampled by arc length, with a speed profile: slower
- * through the corners, cruising on the straights. Driving keeps right of
- * the road's centre line, so a street driven the other way is seen from
- * the other lane, as on a real road. */
+/** A stretch of the route at a place driven before, in arc length and
+ * time: for a street, the whole traversal; for a crossing, the junction's
+ * apex. The ground truth of what a place recogniser should find. */
+struct RouteRevisit
+{
+	RevisitKind kind;
+	/** Street index (street revisits) or junction index (crossings). */
+	int where = 0;
+	double start_m = 0, end_m = 0, earlier_start_m = 0, earlier_end_m = 0;
+	/** Time from the earlier visit's end to this one's start. */
+	double gap_s = 0;
+};
+
+/** The driven path of the world's route plan (planRoute on its network),
+ * sampled by arc length, with a speed profile: cruising on the straights,
+ * slowing so that the lateral acceleration stays under 2 m/s^2 through
+ * corners and curves, braking and accelerating at 1.5 m/s^2. Driving keeps
+ * right of the road's centre line, so a street driven the other way is seen
+ * from the other lane, as on a real road. */
 class Route
 {
    public:
@@ -33,14 +49,19 @@ class Route
 	 * the pitch and roll of its slope. */
 	mrpt::math::TPose3D poseAt(double t_s) const;
 	const std::vector<RouteLeg>& legs() const { return m_legs; }
-	/** Corner points of the centre-line path, grid coordinates times the
-	 * block size (for world.json). */
+	const RoutePlan& plan() const { return m_plan; }
+	/** Every revisit, in route order (revisitsOf the plan, placed on the
+	 * driven path). */
+	std::vector<RouteRevisit> revisits() const;
+	/** Points of the centre-line path: the plan's street polylines joined
+	 * (for world.json). */
 	const std::vector<std::array<double, 2>>& waypoints() const { return m_waypoints; }
+	/** Time at which the route passes arc length s. */
+	double timeAt(double s) const;
 
    private:
-	void addLoop(const std::string& name, const std::string& note,
-				 const std::vector<std::array<int, 2>>& corners);
 	void sample(double lane_offset_m, double corner_radius_m);
+	void speedProfile();
 	double arcLengthAt(double t_s) const;
 	/** The first dense sample beyond arc length s, within [1, samples). */
 	size_t sampleAfter(double s) const;
@@ -48,9 +69,12 @@ class Route
 	const World& m_world;
 	double m_speed;
 	std::vector<std::array<double, 2>> m_waypoints;
+	RoutePlan m_plan;
 	std::vector<RouteLeg> m_legs;
-	/** Index into m_waypoints of each leg's first waypoint. */
-	std::vector<size_t> m_leg_marks;
+	/** Index into m_waypoints of each plan step's first waypoint, and the
+	 * arc length of each step's start (one more: the route's end). */
+	std::vector<size_t> m_step_marks;
+	std::vector<double> m_step_start_m;
 	// Dense path: position, cumulative length, time at each sample.
 	std::vector<std::array<double, 2>> m_points;
 	std::vector<double> m_cumulative, m_time;

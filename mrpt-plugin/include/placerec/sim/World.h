@@ -1,6 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/sim/RoadMap.h>
+#include <placerec/sim/StreetNetwork.h>
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -77,14 +80,6 @@ struct Building
 	int twin_of = -1;
 };
 
-/** A straight road between two intersections of the grid. */
-struct RoadSegment
-{
-	double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-	double width_m = 8;
-	bool gravel = false;
-};
-
 /** Gentle relief: a sum of plane waves, zero in the urban profile. */
 struct Terrain
 {
@@ -116,25 +111,25 @@ struct WorldOptions
 {
 	Profile profile = Profile::Urban;
 	uint64_t seed = 1;
-	/** Target length of the whole route; sets the block size (never below
-	 * the profile's minimum block). */
+	/** Target length of the whole route; sizes the street network. */
 	double route_length_m = 3000;
 };
 
-/** A procedurally generated world: a street grid of `blocks_x` x `blocks_y`
- * route blocks of `block_m` (with one ring of extra blocks around, so that
- * both sides of every driven street are built), its roads, terrain, and
- * everything standing on it. Frame: x east, y north, z up, metres. */
+/** A procedurally generated world: the seed's street network
+ * (generateStreetNetwork), its terrain, and everything standing along both
+ * sides of every street. Frame: x east, y north, z up, metres. */
 struct World
 {
 	Profile profile = Profile::Urban;
 	uint64_t seed = 0;
-	double block_m = 80;
-	int blocks_x = 4, blocks_y = 2;
+	/** The route length the network was sized for (Route plans on it). */
+	double route_length_m = 3000;
 	double road_width_m = 8;
 	double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
 	Terrain terrain;
-	std::vector<RoadSegment> roads;
+	StreetNetwork network;
+	/** Distance to the nearest carriageway over the world's bounds. */
+	RoadMap road_map;
 	std::vector<Box> boxes;
 	std::vector<Cylinder> cylinders;
 	std::vector<Sphere> spheres;
@@ -144,8 +139,5 @@ struct World
 
 /** The same options always give the same world. */
 World generateWorld(const WorldOptions& options);
-
-/** Smallest block each profile uses, metres. */
-double minimumBlockSize(Profile p);
 
 }  // namespace placerec::sim

@@ -43,8 +43,11 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	/** ... nor when the inliers are under this fraction of the matches. */
 	double min_inlier_ratio = 0.1;
 	/** Gates: a ground vehicle revisiting a place is near the earlier pose
-	 * and level with it. */
-	double max_translation_m = 15.0;
+	 * and level with it. "Near" is the place radius the evaluation judges
+	 * loops by ([evaluation] true_distance_m): a view of the same street
+	 * from 13 m back can be matched with a perfect transform, but it is not
+	 * the place the vehicle was at. */
+	double max_translation_m = 8.0;
 	double max_roll_deg = 10.0, max_pitch_deg = 10.0;
 	/** Ambiguity: rejected when a rival hypothesis (farther than these from
 	 * the best one) has this fraction of the best one's RANSAC support. */

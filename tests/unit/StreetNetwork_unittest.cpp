@@ -1,0 +1,184 @@
+/* Multi-sensor place recognition (placerec). */
+// The simulator's street networks and route plans: varied per seed, planar,
+// drivable, and with every kind of revisit in their ground truth.
+#include <gtest/gtest.h>
+#include <placerec/sim/RoadMap.h>
+#include <placerec/sim/Route.h>
+#include <placerec/sim/RoutePlan.h>
+#include <placerec/sim/SimRandom.h>
+#include <placerec/sim/StreetNetwork.h>
+#include <placerec/sim/World.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+using namespace placerec::sim;
+
+namespace
+{
+/** Exact distance from a point to the nearest carriageway edge (the slow
+ * oracle of RoadMap). */
+double exactClearance(const StreetNetwork& n, double x, double y)
+{
+	double best = 1e18;
+	for (const Street& s : n.streets)
+		for (size_t k = 1; k < s.points.size(); k++)
+		{
+			const auto& a = s.points[k - 1];
+			const auto& b = s.points[k];
+			const double dx = b[0] - a[0], dy = b[1] - a[1];
+			const double u = std::clamp(((x - a[0]) * dx + (y - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+			best = std::min(best, std::hypot(x - a[0] - u * dx, y - a[1] - u * dy) - s.width_m / 2);
+		}
+	return best;
+}
+
+/** A network's shape, rounded to metres: two seeds' networks differ when
+ * these differ. */
+std::vector<std::array<long, 2>> shapeOf(const StreetNetwork& n)
+{
+	std::vector<std::array<long, 2>> s;
+	for (const Point2& p : n.nodes) s.push_back({std::lround(p[0]), std::lround(p[1])});
+	return s;
+}
+}  // namespace
+
+TEST(SimNetwork, TenSeedsGiveTenDifferentNetworksAndRoutesWithEveryKindOfRevisit)
+{
+	for (Profile p : {Profile::Urban, Profile::Rural})
+	{
+		std::set<std::vector<std::array<long, 2>>> shapes;
+		std::set<std::vector<DirectedStreet>> routes;
+		std::set<size_t> junction_counts;
+		for (uint64_t seed = 1001; seed <= 1010; seed++)
+		{
+			const World w = generateWorld({p, seed, 3000});
+			const Route route(w, p == Profile::Urban ? 8.0 : 11.0);
+			shapes.insert(shapeOf(w.network));
+			routes.insert(route.plan().steps);
+			junction_counts.insert(w.network.nodes.size());
+			const std::string what = std::string(profileName(p)) + " seed " + std::to_string(seed);
+
+			// Not a grid: dead ends, T-junctions, curved streets; in towns,
+			// junctions of five or more arms and a roundabout.
+			const auto degree = w.network.degrees();
+			EXPECT_GE(std::count(degree.begin(), degree.end(), 1), 1) << what;
+			EXPECT_GE(std::count(degree.begin(), degree.end(), 3), 1) << what;
+			EXPECT_TRUE(std::any_of(w.network.streets.begin(), w.network.streets.end(),
+									[](const Street& s) { return s.points.size() > 2 && !s.one_way; }))
+				<< what;
+			if (p == Profile::Urban)
+			{
+				EXPECT_GE(*std::max_element(degree.begin(), degree.end()), 5) << what;
+				EXPECT_GT(w.network.roundabout_radius_m, 0) << what;
+			}
+
+			// Revisits of every kind, one of them after a long gap.
+			bool kinds[3] = {false, false, false};
+			double longest_gap = 0;
+			for (const RouteRevisit& r : route.revisits())
+			{
+				kinds[int(r.kind)] = true;
+				longest_gap = std::max(longest_gap, r.gap_s);
+				EXPECT_LE(r.earlier_end_m, r.start_m + 1e-9) << what;
+			}
+			EXPECT_TRUE(kinds[int(RevisitKind::SameDirection)]) << what;
+			EXPECT_TRUE(kinds[int(RevisitKind::OppositeDirection)]) << what;
+			EXPECT_TRUE(kinds[int(RevisitKind::Crossing)]) << what;
+			EXPECT_GT(longest_gap, route.duration() / 3) << what;
+			EXPECT_GT(route.length(), 2400.0) << what;
+			EXPECT_LT(route.length(), 4500.0) << what;
+		}
+		EXPECT_EQ(shapes.size(), 10u) << profileName(p);
+		EXPECT_EQ(routes.size(), 10u) << profileName(p);
+		EXPECT_GE(junction_counts.size(), 3u) << profileName(p) << ": networks of different sizes";
+	}
+}
+
+TEST(SimNetwork, SameSeedSameNetworkAndPlan)
+{
+	const StreetNetwork a = generateStreetNetwork(Profile::Urban, 77, 3000);
+	const StreetNetwork b = generateStreetNetwork(Profile::Urban, 77, 3000);
+	ASSERT_EQ(a.streets.size(), b.streets.size());
+	for (size_t i = 0; i < a.streets.size(); i++) EXPECT_EQ(a.streets[i].points, b.streets[i].points);
+	EXPECT_EQ(planRoute(a, Profile::Urban, 77, 3000).steps, planRoute(b, Profile::Urban, 77, 3000).steps);
+}
+
+TEST(SimNetwork, BlocksTileTheAreaInsideTheOutline)
+{
+	for (uint64_t seed : {3, 4, 5})
+		for (Profile p : {Profile::Urban, Profile::Rural, Profile::Lighting})
+		{
+			const StreetNetwork n = generateStreetNetwork(p, seed, 3000);
+			const auto outline = n.boundary();
+			double blocks = 0;
+			for (const auto& b : n.blocks())
+			{
+				EXPECT_GT(n.area(b), 0);
+				blocks += n.area(b);
+			}
+			// Dead ends add no area; every bounded face is a block here.
+			EXPECT_NEAR(blocks, n.area(outline), 1e-6 * blocks) << profileName(p) << seed;
+			for (size_t k = 0; k < outline.size(); k++)
+				EXPECT_EQ(n.endOf(outline[k]), n.startOf(outline[(k + 1) % outline.size()]));
+		}
+}
+
+TEST(SimNetwork, PlansAreDrivable)
+{
+	for (uint64_t seed = 1; seed <= 6; seed++)
+		for (Profile p : {Profile::Urban, Profile::Rural, Profile::Lighting})
+		{
+			const StreetNetwork n = generateStreetNetwork(p, seed, 3000);
+			const RoutePlan plan = planRoute(n, p, seed, 3000);
+			ASSERT_GE(plan.steps.size(), 4u);
+			const auto degree = n.degrees();
+			for (size_t k = 0; k < plan.steps.size(); k++)
+			{
+				const DirectedStreet d = plan.steps[k];
+				EXPECT_TRUE(n.drivable(d)) << "one-way street driven the wrong way";
+				EXPECT_GE(degree[size_t(n.endOf(d))], 2) << "entered a dead end";
+				if (k == 0) continue;
+				EXPECT_EQ(n.endOf(plan.steps[k - 1]), n.startOf(d)) << "steps " << k - 1 << ", " << k << " do not meet";
+				EXPECT_NE(plan.steps[k - 1], reversedOf(d)) << "turned back at step " << k;
+			}
+			if (p == Profile::Lighting)
+				EXPECT_EQ(n.endOf(plan.steps.back()), n.startOf(plan.steps.front())) << "the loop closes";
+		}
+}
+
+TEST(SimNetwork, RoadMapAgreesWithTheExactDistance)
+{
+	const World w = generateWorld({Profile::Urban, 9, 3000});
+	SimRandom r(5);
+	for (int i = 0; i < 2000; i++)
+	{
+		const double x = r.uniform(w.min_x, w.max_x), y = r.uniform(w.min_y, w.max_y);
+		const double exact = exactClearance(w.network, x, y);
+		if (exact > 29) continue;
+		EXPECT_NEAR(w.road_map.clearance(x, y), exact, 0.3) << x << ", " << y;
+	}
+}
+
+TEST(SimNetwork, NothingStandsOnARoadButParkedCars)
+{
+	for (Profile p : {Profile::Urban, Profile::Rural})
+	{
+		const World w = generateWorld({p, 12, 3000});
+		for (const Building& b : w.buildings)
+		{
+			const Box& x = w.boxes[b.box];
+			const double c = std::cos(x.yaw), s = std::sin(x.yaw);
+			for (auto [u, v] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+				EXPECT_GT(exactClearance(w.network, x.cx + c * u * x.half_x - s * v * x.half_y,
+										 x.cy + s * u * x.half_x + c * v * x.half_y),
+						  1.5)
+					<< profileName(p) << " building at " << x.cx << ", " << x.cy;
+		}
+		for (const Cylinder& c : w.cylinders)
+			if (c.material != Material::Kerb) EXPECT_GT(exactClearance(w.network, c.cx, c.cy), 0.0);
+		for (const Box& b : w.boxes)
+			if (b.material == Material::CarBody) EXPECT_LT(exactClearance(w.network, b.cx, b.cy), 0.0);
+	}
+}
