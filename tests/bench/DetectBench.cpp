@@ -30,11 +30,11 @@ struct KittiSizeDrive
 
 	KittiSizeDrive()
 	{
-		// 80 frames, about 5 m apart (slower in corners). The drive does not
-		// come back to a place (no frame is within 8 m of one 10 or more
-		// frames earlier): every tentative loop is a false candidate that
-		// verification rejects, the verifiers' worst case (at the default
-		// configuration 62 video and 64 lidar tentative loops in 80 frames).
+		// 80 frames, about 5 m apart (slower in corners): seed 31's first
+		// block loop (272 m). Only frames 74 - 77, closing it, come within
+		// 8 m of earlier ones (frames 0 and 1), so nearly every tentative
+		// loop is a false candidate that verification rejects, the
+		// verifiers' worst case.
 		std::string out;
 		const std::string cmd = test::binPath("placerec-rawlog") +
 								" simulate --profile urban --seed 31 --length 160 --rate 2 --speed 10"
