@@ -199,13 +199,15 @@ int TrialApp::runDriveTrial(std::ostream& out)
 	for (const auto& c : e.columns)
 	{
 		if (c.name == "AND" || c.name == "run") continue;
-		no_false = no_false && c.false_positives == 0;
+		// A loop at the right place with a wrong transform is as harmful to
+		// a back end as one at the wrong place.
+		no_false = no_false && c.false_positives == 0 && c.wrong_transforms == 0;
 		if (c.name != "OR") best_stream = std::max(best_stream, c.recall());
 	}
 	const auto* orc = e.column("OR");
 	const auto* lidar = e.column("lidar");
 	out << "\ntrial " << m_trial << " (seed " << m_seed << "), at FAB-MAP threshold " << number(e.options.loop_threshold)
-		<< ":\n  zero false loops in every stream and OR: " << yesNo(no_false)
+		<< ":\n  zero false loops and wrong transforms in every stream and OR: " << yesNo(no_false)
 		<< "\n  OR recall " << percent(orc->recall()) << " >= the better stream's " << percent(best_stream) << ": " << yesNo(orc->recall() >= best_stream - 1e-12) << "\n  lidar true loops driven in reverse: "
 		<< (lidar ? lidar->reverse_true_positives : 0) << "\n";
 	return 0;
