@@ -31,7 +31,6 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 	// offset lines meet.
 	const auto& w = m_waypoints;
 	std::vector<std::array<double, 2>> lane;
-	std::vector<size_t> lane_of_waypoint;
 	for (size_t i = 0; i < w.size(); i++)
 	{
 		auto dirOf = [&](size_t a, size_t b)
@@ -50,7 +49,6 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 		std::array<double, 2> m = dot > -0.8 ? std::array<double, 2>{nin[0] + nout[0], nin[1] + nout[1]} : nin;
 		const double mn = std::hypot(m[0], m[1]);
 		std::array<double, 2> p = {w[i][0] + m[0] / mn * mitre * lane_offset_m, w[i][1] + m[1] / mn * mitre * lane_offset_m};
-		lane_of_waypoint.push_back(lane.size());
 		lane.push_back(p);
 	}
 

@@ -29,6 +29,8 @@ struct Loop
 	size_t block = 0;
 	bool clockwise = false;
 	std::vector<DirectedStreet> cycle;
+
+	std::string describe() const { return "block " + std::to_string(block) + (clockwise ? " clockwise" : " anticlockwise"); }
 };
 
 class Planner
@@ -59,7 +61,7 @@ class Planner
 		const Loop first = loopOf(size_t(m_rng.integer(0, int(m_blocks.size()) - 1)), m_rng.chance(0.5));
 		std::vector<DirectedStreet> cycle = first.cycle;
 		std::rotate(cycle.begin(), cycle.begin() + m_rng.integer(0, int(cycle.size()) - 1), cycle.end());
-		addLeg("first loop", "block " + std::to_string(first.block) + (first.clockwise ? " clockwise" : " anticlockwise"), cycle);
+		addLeg("first loop", first.describe(), cycle);
 		m_driven.push_back(first);
 
 		const double first_length = lengthOf(first.cycle);
@@ -167,8 +169,7 @@ class Planner
 		addLeg("connector", "to block " + std::to_string(loop.block), path);
 		std::vector<DirectedStreet> cycle = loop.cycle;
 		std::rotate(cycle.begin(), std::find(cycle.begin(), cycle.end(), entry), cycle.end());
-		addLeg(name, "block " + std::to_string(loop.block) + (loop.clockwise ? " clockwise" : " anticlockwise"),
-			   cycle);
+		addLeg(name, loop.describe(), cycle);
 		m_driven.push_back(loop);
 		return true;
 	}

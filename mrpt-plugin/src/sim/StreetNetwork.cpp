@@ -46,13 +46,18 @@ std::vector<std::vector<DirectedStreet>> StreetNetwork::outgoing() const
 		out[size_t(streets[s].from)].push_back(DirectedStreet(2 * s));
 		out[size_t(streets[s].to)].push_back(DirectedStreet(2 * s + 1));
 	}
-	auto heading = [&](DirectedStreet d)
+	// The heading each directed street leaves its junction at.
+	std::vector<double> heading(2 * streets.size());
+	for (size_t s = 0; s < streets.size(); s++)
 	{
-		const auto p = polyline(d);
-		return std::atan2(p[1][1] - p[0][1], p[1][0] - p[0][0]);
-	};
+		const auto& p = streets[s].points;
+		const size_t n = p.size();
+		heading[2 * s] = std::atan2(p[1][1] - p[0][1], p[1][0] - p[0][0]);
+		heading[2 * s + 1] = std::atan2(p[n - 2][1] - p[n - 1][1], p[n - 2][0] - p[n - 1][0]);
+	}
 	for (auto& o : out)
-		std::sort(o.begin(), o.end(), [&](DirectedStreet a, DirectedStreet b) { return heading(a) < heading(b); });
+		std::sort(o.begin(), o.end(),
+				  [&](DirectedStreet a, DirectedStreet b) { return heading[size_t(a)] < heading[size_t(b)]; });
 	return out;
 }
 
