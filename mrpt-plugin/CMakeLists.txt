@@ -25,6 +25,7 @@ set(PLACEREC_SOURCES
   src/fabmap/InvertedIndexFabMap2.cpp
   src/features/LocalShape.cpp
   src/features/SiftExtractor.cpp
+  src/features/SiftScales.cpp
   src/features/StereoMatcher.cpp
   src/features/VdLsdExtractor.cpp
   src/io/AtomicFile.cpp

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <mrpt/obs/CObservationRotatingScan.h>
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/features/SiftScales.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/sim/LidarSimulator.h>
 #include <placerec/sim/Route.h>
@@ -11,10 +12,13 @@
 #include <placerec/sim/StereoRenderer.h>
 
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <iostream>
+
+#include "TestData.h"
 
 using namespace placerec;
 using namespace placerec::sim;
@@ -205,6 +209,89 @@ TEST(SimLidar, SweepIsReproducibleAndNoiseDependsOnTheSeed)
 	EXPECT_EQ(a.image.range, b.image.range);
 	EXPECT_NE(a.image.range, c.image.range);
 	EXPECT_THROW(simulatedLidarModelName("hdl128"), std::invalid_argument);
+}
+
+TEST(SimLidar, FoliageReturnsComeFromInsideTheCrownAndSomeBeamsPassThrough)
+{
+	// One clump of leaves 10 m ahead of the sensor and a wall 15 m behind
+	// it; then the same clump made solid.
+	World w = generateWorld({Profile::Rural, 4, 3000});
+	w.boxes.clear();
+	w.cylinders.clear();
+	w.spheres.clear();
+	w.terrain.waves.clear();
+	const double cx = (w.min_x + w.max_x) / 2, cy = (w.min_y + w.max_y) / 2, r = 2.0;
+	LidarSimOptions opts;
+	opts.azimuth_resolution_deg = 0.2;
+	const mrpt::math::TPose3D pose{cx - 10.2, cy, 0, 0, 0, 0};
+	w.boxes.push_back({cx + 15, cy, 0, 0.5, 12, 8, 0, Material::Facade, {150, 150, 150}, -1});
+	struct Seen
+	{
+		size_t on_crown = 0, inside = 0, behind = 0;
+	};
+	auto look = [&](Material m)
+	{
+		w.spheres = {{cx, cy, opts.mount_z_m, r, m, {40, 90, 30}}};
+		const LidarSimulator lidar(w, opts);
+		const LidarCloud cloud = decode(lidar.sweep(pose, 3));
+		Seen seen;
+		for (const auto& q : cloud.points_sensor)
+		{
+			// Beams aimed at the clump: within its angular radius.
+			const double along = q.x(), off = std::hypot(q.y(), q.z());
+			if (along <= 0 || std::atan2(off, along) > std::asin(r / 10.0) * 0.9) continue;
+			const double from_centre = std::sqrt((q.x() - 10) * (q.x() - 10) + q.y() * q.y() + q.z() * q.z());
+			if (along > 20)
+				seen.behind++;
+			else if (from_centre < r + 0.2)
+			{
+				seen.on_crown++;
+				seen.inside += from_centre < r - 0.25;
+			}
+		}
+		return seen;
+	};
+	const Seen leaves = look(Material::Foliage), solid = look(Material::Facade);
+	std::cout << "beams at the clump: leaves " << leaves.on_crown << " returns (" << leaves.inside << " deep inside), "
+			  << leaves.behind << " through; solid " << solid.on_crown << " (" << solid.inside << "), " << solid.behind << "\n";
+	ASSERT_GT(solid.on_crown, 200u);
+	EXPECT_EQ(solid.behind, 0u);
+	EXPECT_LT(solid.inside, solid.on_crown / 50);
+	// About a quarter of the beams pass through the leaves (foliage_gap) ...
+	const double through = double(leaves.behind) / double(leaves.behind + leaves.on_crown);
+	EXPECT_GT(through, 0.15);
+	EXPECT_LT(through, 0.35);
+	// ... and those that return come from leaves inside the clump.
+	EXPECT_GT(double(leaves.inside) / double(leaves.on_crown), 0.25);
+}
+
+TEST(SimCamera, RuralFramesHaveDetailAtEveryScaleOfARealPhotograph)
+{
+	// A real photograph (Debian's mrpt-common: a stereo calibration shot)
+	// against the mean of rural frames along a route, by SIFT keypoint size
+	// from the pipeline's smallest (4 px) to 16 px. Above 16 px the photo's
+	// checkerboard squares dominate: the README compares all bands with a
+	// street photograph too.
+	const cv::Mat photo = cv::imread(test::mrptDataset("stereo-calib/0_left.jpg"), cv::IMREAD_GRAYSCALE);
+	ASSERT_FALSE(photo.empty());
+	const SiftScaleCounts reference = countSiftScales(photo);
+	const World w = generateWorld({Profile::Rural, 7, 3000});
+	const Route route(w, 10.0);
+	StereoRenderer renderer(w, daylightAt(12), StereoRigOptions{});
+	SiftScaleCounts rural;
+	const int n = 6;
+	for (int k = 0; k < n; k++)
+	{
+		cv::Mat L, R, grey;
+		renderer.render(route.poseAt(12.0 + 25.0 * k), uint64_t(k), L, R);
+		cv::cvtColor(L, grey, cv::COLOR_BGR2GRAY);
+		const auto c = countSiftScales(grey);
+		for (size_t b = 0; b < SiftScaleCounts::kBands; b++) rural.counts[b] += c.counts[b] / n;
+	}
+	for (size_t b = 0; b < SiftScaleCounts::kBands; b++)
+		std::cout << SiftScaleCounts::bandName(b) << ": rural " << rural.counts[b] << ", photograph " << reference.counts[b] << "\n";
+	for (size_t b = 1; b <= 2; b++) EXPECT_GE(rural.counts[b], reference.counts[b]) << SiftScaleCounts::bandName(b);
+	EXPECT_GT(rural.total(), 700.0);
 }
 
 namespace

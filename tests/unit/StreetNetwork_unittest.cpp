@@ -182,3 +182,40 @@ TEST(SimNetwork, NothingStandsOnARoadButParkedCars)
 			if (b.material == Material::CarBody) EXPECT_LT(exactClearance(w.network, b.cx, b.cy), 0.0);
 	}
 }
+
+TEST(SimNetwork, NothingStandsInsideABuilding)
+{
+	// Buildings do not overlap, and no trunk, silo, bale or post stands in
+	// one: every rectangle and cylinder claims its ground before the next
+	// is placed (five rural seeds: farmsteads put barns beside houses).
+	auto inside = [](const Box& b, double x, double y, double grow)
+	{
+		const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+		const double u = c * (x - b.cx) + s * (y - b.cy), v = -s * (x - b.cx) + c * (y - b.cy);
+		return std::abs(u) < b.half_x + grow && std::abs(v) < b.half_y + grow;
+	};
+	for (uint64_t seed = 1; seed <= 5; seed++)
+	{
+		const World w = generateWorld({Profile::Rural, seed, 3000});
+		ASSERT_GT(w.buildings.size(), 4u);
+		for (size_t i = 0; i < w.buildings.size(); i++)
+		{
+			const Box& a = w.boxes[w.buildings[i].box];
+			for (size_t j = 0; j < w.buildings.size(); j++)
+			{
+				if (i == j) continue;
+				const Box& b = w.boxes[w.buildings[j].box];
+				const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+				// A's corners, edge midpoints and centre lie outside B.
+				for (double u : {-1.0, 0.0, 1.0})
+					for (double v : {-1.0, 0.0, 1.0})
+						EXPECT_FALSE(inside(b, a.cx + c * u * a.half_x - s * v * a.half_y, a.cy + s * u * a.half_x + c * v * a.half_y, 0))
+							<< "seed " << seed << ": building " << i << " overlaps building " << j;
+			}
+			for (const Cylinder& cyl : w.cylinders)
+				EXPECT_FALSE(inside(a, cyl.cx, cyl.cy, cyl.radius))
+					<< "seed " << seed << ": a " << materialName(cyl.material) << " at " << cyl.cx << ", " << cyl.cy
+					<< " stands in building " << i;
+		}
+	}
+}

@@ -342,6 +342,12 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 		}
 		j << "],\n    \"counts\": {\"boxes\": " << w.boxes.size() << ", \"cylinders\": " << w.cylinders.size()
 		  << ", \"spheres\": " << w.spheres.size() << ", \"buildings\": " << w.buildings.size() << "},\n";
+		// Fields in the order of the network's blocks (StreetNetwork::blocks).
+		j << "    \"fields\": [";
+		for (size_t i = 0; i < w.fields.size(); i++)
+			j << (i ? ", " : "") << "{\"cover\": \"" << groundCoverName(w.fields[i].cover)
+			  << "\", \"row_direction_deg\": " << num(w.fields[i].row_direction * 180 / M_PI) << "}";
+		j << "],\n";
 		j << "    \"buildings\": [\n";
 		for (size_t i = 0; i < w.buildings.size(); i++)
 		{

@@ -35,6 +35,7 @@ uint8_t reflectivity(const RayHit& hit)
 		case Material::Foliage: return 35;
 		case Material::Fence: return 70;
 		case Material::Sign: return 250;  // retro-reflective
+		case Material::Hay: return 75;
 	}
 	return 50;
 }
@@ -148,13 +149,18 @@ SimulatedSweep LidarSimulator::sweep(const mrpt::math::TPose3D& vehicle_pose, ui
 			const bool passes_canopy = rng.chance(m_opts.foliage_gap);
 			const bool dropped = rng.chance(m_opts.dropout);
 			const double noise = rng.normal(0, m_opts.range_noise_m);
+			// A crown or a hedge is leaves and air: a beam that does not pass
+			// through returns from a leaf somewhere inside, not from the
+			// clump's outline (exponential depth, capped).
+			const double into_leaves = std::min(1.5, -m_opts.foliage_depth_m * std::log(1.0 - rng.uniform()));
 			if (m_ego_blocked[idx] || dropped) continue;
 			const auto& ds = m_directions[idx];
 			double d[3];
 			for (int k = 0; k < 3; k++) d[k] = R(k, 0) * ds[0] + R(k, 1) * ds[1] + R(k, 2) * ds[2];
 			const auto hit = m_caster.cast(o, d, m_opts.max_range_m, passes_canopy);
 			if (!hit) continue;
-			const double range = hit->range_m + noise;
+			const double range = hit->range_m + noise +
+								 (hit->material && *hit->material == Material::Foliage ? into_leaves : 0.0);
 			if (range < m_opts.min_range_m || range > m_opts.max_range_m) continue;
 			img.range[idx] = uint16_t(std::lround(range / img.range_resolution_m));
 			img.intensity[idx] = reflectivity(*hit);

@@ -28,6 +28,35 @@ mrpt::img::TColor colourOf(const Rgb& c, double f = 1.0)
 	return {ch(c[0]), ch(c[1]), ch(c[2])};
 }
 
+/** The 80 faces of an icosahedron subdivided once, fitted to the sphere,
+ * anticlockwise seen from outside. */
+template <typename Face>
+void sphereFaces(const Sphere& s, Face&& face_out)
+{
+	const double t = (1 + std::sqrt(5.0)) / 2;
+	std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+											{0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+	const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+						  {11, 10, 2}, {10, 7, 6}, {7, 1, 8},	{3, 9, 4},	{3, 4, 2},	 {3, 2, 6}, {3, 6, 8},
+						  {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},	 {9, 8, 1}};
+	auto unit = [](std::array<double, 3> p)
+	{
+		const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+		return std::array<double, 3>{p[0] / n, p[1] / n, p[2] / n};
+	};
+	auto mid = [&](const std::array<double, 3>& a, const std::array<double, 3>& b)
+	{ return unit({a[0] + b[0], a[1] + b[1], a[2] + b[2]}); };
+	auto P = [&](const std::array<double, 3>& u)
+	{ return TPoint3Df(float(s.cx + s.radius * u[0]), float(s.cy + s.radius * u[1]), float(s.cz + s.radius * u[2])); };
+	for (const auto& face : f)
+	{
+		const auto a = unit(v[face[0]]), b = unit(v[face[1]]), c = unit(v[face[2]]);
+		const auto ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+		for (const auto& tri : {std::array{a, ab, ca}, std::array{ab, b, bc}, std::array{ca, bc, c}, std::array{ab, bc, ca}})
+			face_out(P(tri[0]), P(tri[1]), P(tri[2]));
+	}
+}
+
 /** Triangles of one colour; quads are given anticlockwise seen from the
  * side they face. */
 struct SolidMesh
@@ -75,31 +104,11 @@ struct SolidMesh
 		}
 	}
 	/** An icosahedron subdivided once (80 faces), each face's shade
-	 * jittered, so that crowns show leafy texture. */
+	 * jittered (lamp heads, domes). */
 	void sphere(const Sphere& s, SimRandom& rng)
 	{
-		const double t = (1 + std::sqrt(5.0)) / 2;
-		std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-												{0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-		const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-							  {11, 10, 2}, {10, 7, 6}, {7, 1, 8},	{3, 9, 4},	{3, 4, 2},	 {3, 2, 6}, {3, 6, 8},
-							  {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},	 {9, 8, 1}};
-		auto unit = [](std::array<double, 3> p)
-		{
-			const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-			return std::array<double, 3>{p[0] / n, p[1] / n, p[2] / n};
-		};
-		auto mid = [&](const std::array<double, 3>& a, const std::array<double, 3>& b)
-		{ return unit({a[0] + b[0], a[1] + b[1], a[2] + b[2]}); };
-		auto P = [&](const std::array<double, 3>& u)
-		{ return TPoint3Df(float(s.cx + s.radius * u[0]), float(s.cy + s.radius * u[1]), float(s.cz + s.radius * u[2])); };
-		for (const auto& face : f)
-		{
-			const auto a = unit(v[face[0]]), b = unit(v[face[1]]), c = unit(v[face[2]]);
-			const auto ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-			for (const auto& tri : {std::array{a, ab, ca}, std::array{ab, b, bc}, std::array{ca, bc, c}, std::array{ab, bc, ca}})
-				triangle(P(tri[0]), P(tri[1]), P(tri[2]), colourOf(s.colour, rng.uniform(0.7, 1.3)));
-		}
+		sphereFaces(s, [&](const TPoint3Df& a, const TPoint3Df& b, const TPoint3Df& c)
+					{ triangle(a, b, c, colourOf(s.colour, rng.uniform(0.7, 1.3))); });
 	}
 };
 
@@ -122,6 +131,23 @@ void texturedQuad(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a
 	// given bottom edge first.
 	tri(a, u0, v1, b, u1, v1, c, u1, v0);
 	tri(a, u0, v1, c, u1, v0, d, u0, v0);
+}
+
+/** A textured quad with each corner's texture coordinates (u, v). */
+void texturedQuadUV(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a, const TPoint3Df& b,
+					const TPoint3Df& c, const TPoint3Df& d, const std::array<std::array<float, 2>, 4>& uv)
+{
+	const TPoint3Df* p[4] = {&a, &b, &c, &d};
+	for (const auto& tri : {std::array{0, 1, 2}, std::array{0, 2, 3}})
+	{
+		TTriangle t(*p[tri[0]], *p[tri[1]], *p[tri[2]]);
+		for (int k = 0; k < 3; k++)
+		{
+			t.vertices[size_t(k)].uv = {uv[size_t(tri[size_t(k)])][0], uv[size_t(tri[size_t(k)])][1]};
+			t.vertices[size_t(k)].setColor({255, 255, 255});
+		}
+		set.insertTriangle(t);
+	}
 }
 
 mrpt::img::CImage toImage(const cv::Mat& bgr)
@@ -183,24 +209,58 @@ struct StereoRenderer::Impl
 						{float(x0), float(y1), 0}, {75, 75, 78});
 			return;
 		}
-		auto grass = mrpt::opengl::CSetOfTexturedTriangles::Create();
-		grass->assignImage(toImage(grassTexture(world.seed)));
+		// One texture per ground cover; each 8 m cell shows its field's,
+		// mirrored and (without rows) turned at random so that the tile
+		// does not repeat visibly.
+		constexpr int covers = 5;
+		std::array<mrpt::opengl::CSetOfTexturedTriangles::Ptr, covers> sets;
+		for (int k = 0; k < covers; k++)
+		{
+			sets[size_t(k)] = mrpt::opengl::CSetOfTexturedTriangles::Create();
+			sets[size_t(k)]->assignImage(toImage(groundTexture(GroundCover(k), world.seed)));
+		}
+		SimRandom rng = SimRandom::stream(world.seed, "render-ground");
 		const double cell = 8;
 		for (double x = x0; x < x1; x += cell)
 			for (double y = y0; y < y1; y += cell)
 			{
 				auto P = [&](double px, double py) { return TPoint3Df(float(px), float(py), float(world.terrain.height(px, py))); };
-				texturedQuad(*grass, P(x, y), P(x + cell, y), P(x + cell, y + cell), P(x, y + cell), 0, 1, 0, 1);
+				const int f = fieldAt(world.fields, x + cell / 2, y + cell / 2);
+				const Field* field = f >= 0 ? &world.fields[size_t(f)] : nullptr;
+				const GroundCover cover = field ? field->cover : GroundCover::Meadow;
+				const bool has_rows = cover == GroundCover::Wheat || cover == GroundCover::Ploughed || cover == GroundCover::CropRows;
+				// Rows run along the tile's u axis: along x, or along y for a
+				// field whose rows run closer to north-south.
+				const bool transpose = has_rows ? std::abs(std::sin(field->row_direction)) > std::abs(std::cos(field->row_direction))
+												: rng.chance(0.5);
+				const bool flip_u = rng.chance(0.5), flip_v = rng.chance(0.5);
+				// Texture coordinates of the cell's corners (x, y), (x+1, y),
+				// (x+1, y+1), (x, y+1).
+				std::array<std::array<float, 2>, 4> uv{{{0, 1}, {1, 1}, {1, 0}, {0, 0}}};
+				for (auto& t : uv)
+				{
+					if (transpose) t = {1 - t[1], 1 - t[0]};
+					if (flip_u) t[0] = 1 - t[0];
+					if (flip_v) t[1] = 1 - t[1];
+				}
+				texturedQuadUV(*sets[size_t(cover)], P(x, y), P(x + cell, y), P(x + cell, y + cell), P(x, y + cell), uv);
 			}
-		scene.insert(grass);
+		for (auto& set : sets) scene.insert(set);
 	}
 
 	void roads()
 	{
 		const bool gravel = world.profile != Profile::Urban;
 		const double piece = gravel ? 6.0 : 18.0, lift = gravel ? 0.05 : 0.02;
-		auto set = mrpt::opengl::CSetOfTexturedTriangles::Create();
-		set->assignImage(toImage(roadTexture(gravel, world.road_width_m, piece, world.seed)));
+		// Gravel roads: four variants of the piece, so that the loose stones
+		// and potholes do not repeat every piece.
+		std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> sets(gravel ? 4 : 1);
+		for (size_t k = 0; k < sets.size(); k++)
+		{
+			sets[k] = mrpt::opengl::CSetOfTexturedTriangles::Create();
+			sets[k]->assignImage(toImage(roadTexture(gravel, world.road_width_m, piece, world.seed + k)));
+		}
+		SimRandom pick = SimRandom::stream(world.seed, "render-road-pieces");
 		for (const Street& r : world.network.streets)
 		{
 			// A strip along the centre line, its cross-sections on the
@@ -232,10 +292,11 @@ struct StereoRenderer::Impl
 			{
 				const double len = std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]);
 				// Across the road: v from the right edge (v=1) to the left (0).
-				texturedQuad(*set, P(k - 1, -hw), P(k, -hw), P(k, hw), P(k - 1, hw), 0, float(len / piece), 0, 1);
+				auto& set = *sets[sets.size() > 1 ? size_t(pick.integer(0, int(sets.size()) - 1)) : 0];
+				texturedQuad(set, P(k - 1, -hw), P(k, -hw), P(k, hw), P(k - 1, hw), 0, float(len / piece), 0, 1);
 			}
 		}
-		scene.insert(set);
+		for (auto& set : sets) scene.insert(set);
 	}
 
 	/** Facades go into a few large atlas textures: MRPT keeps at most 192
@@ -325,7 +386,43 @@ struct StereoRenderer::Impl
 					   b.material == Material::Kerb ? colourOf(b.colour, 0.92) : col);
 		}
 		for (const Cylinder& c : world.cylinders) solids.prism(c, colourOf(c.colour));
-		for (const Sphere& s : world.spheres) solids.sphere(s, rng);
+		// Crowns, hedges and bushes are leaves: each face shows its own
+		// patch of one of four leaf textures.
+		std::array<mrpt::opengl::CSetOfTexturedTriangles::Ptr, 4> leaves;
+		for (size_t k = 0; k < leaves.size(); k++)
+		{
+			leaves[k] = mrpt::opengl::CSetOfTexturedTriangles::Create();
+			leaves[k]->assignImage(toImage(leafTexture(int(k), world.seed)));
+		}
+		for (const Sphere& s : world.spheres)
+		{
+			if (s.material != Material::Foliage)
+			{
+				solids.sphere(s, rng);
+				continue;
+			}
+			auto& set = *leaves[size_t(rng.integer(0, int(leaves.size()) - 1))];
+			sphereFaces(s, [&](const TPoint3Df& a, const TPoint3Df& b, const TPoint3Df& c)
+						{
+							// The face's own 2D frame, metres; 4 m of texture (more
+							// on a face too large for it), from a random corner.
+							const mrpt::math::TVector3Df ab = b - a, ac = c - a;
+							const float lab = ab.norm();
+							const mrpt::math::TVector3Df e1 = ab * (1.f / lab);
+							const float x = ac.x * e1.x + ac.y * e1.y + ac.z * e1.z;
+							const float y = std::sqrt(std::max(0.f, ac.sqrNorm() - x * x));
+							const float span = std::max({4.f, lab, std::abs(x), y});
+							const float u0 = float(rng.uniform(0, 1 - std::max(lab, x) / span)) - std::min(0.f, x) / span;
+							const float v0 = float(rng.uniform(0, 1 - y / span));
+							TTriangle t(a, b, c);
+							t.vertices[0].uv = {u0, v0};
+							t.vertices[1].uv = {u0 + lab / span, v0};
+							t.vertices[2].uv = {u0 + x / span, v0 + y / span};
+							for (auto& v : t.vertices) v.setColor({255, 255, 255});
+							set.insertTriangle(t);
+						});
+		}
+		for (auto& set : leaves) scene.insert(set);
 	}
 
 	void sky()

@@ -76,6 +76,34 @@ void window(cv::Mat& img, cv::Rect r, const FacadeStyle& style, cv::RNG& rng, do
 	cv::rectangle(img, {r.x - bar * 2, r.y + r.height}, {r.x + r.width + bar * 2, r.y + r.height + bar * 2},
 				  cv::Scalar(200, 200, 195), cv::FILLED);
 }
+/** A barn's long wall: a wide double door with its cross braces, a hay
+ * loft hatch above it and a row of small windows. */
+void barnDoors(cv::Mat& img, double x0, double len, double height_m, double ppm, cv::RNG& rng)
+{
+	const double door_w = std::min(len * 0.4, 5.0), door_h = 4.0;
+	const double dx = x0 + (len - door_w) / 2 + rng.uniform(-1.0, 1.0);
+	const cv::Scalar wood(rng.uniform(30, 80), rng.uniform(40, 90), rng.uniform(90, 160));
+	const cv::Scalar trim(225, 228, 230);
+	const int t = std::max(1, int(ppm * 0.12));
+	for (int leaf = 0; leaf < 2; leaf++)
+	{
+		const cv::Rect r(int((dx + leaf * door_w / 2) * ppm), int((height_m - door_h) * ppm), int(door_w / 2 * ppm), int(door_h * ppm));
+		cv::rectangle(img, r, wood, cv::FILLED);
+		cv::rectangle(img, r, trim, t);
+		cv::line(img, r.tl(), r.br(), trim, t);
+		cv::line(img, {r.x + r.width, r.y}, {r.x, r.y + r.height}, trim, t);
+	}
+	const cv::Rect hatch(int((dx + door_w / 2 - 0.8) * ppm), int((height_m - door_h - 2.2) * ppm), int(1.6 * ppm), int(1.4 * ppm));
+	cv::rectangle(img, hatch, wood * 0.8, cv::FILLED);
+	cv::rectangle(img, hatch, trim, t);
+	for (double x = 1.0; x < len - 1.0; x += rng.uniform(2.5, 3.5))
+	{
+		if (x + x0 > dx - 0.8 && x + x0 < dx + door_w + 0.3) continue;
+		const cv::Rect w(int((x0 + x) * ppm), int((height_m - 2.6) * ppm), int(0.6 * ppm), int(0.6 * ppm));
+		cv::rectangle(img, w, cv::Scalar(50, 45, 40), cv::FILLED);
+		cv::rectangle(img, w, trim, std::max(1, t / 2));
+	}
+}
 }  // namespace
 
 cv::Mat facadeTexture(const FacadeStyle& style, const double walls[4], double height_m, double px_per_m)
@@ -91,7 +119,24 @@ cv::Mat facadeTexture(const FacadeStyle& style, const double walls[4], double he
 		for (double y = 0; y < height_m; y += 0.3)
 			cv::line(img, {0, int(y * ppm)}, {W, int(y * ppm)}, bgr(style.wall, 0.8), 1);
 	}
-	weather(img, rng, style.brick ? 14.0 : 9.0, 6.0);
+	if (style.planks)
+	{
+		// Weatherboards 0.15-0.2 m high, each a shade of its own, with a
+		// shadow line under its lap and the odd knot or split.
+		const double board = 0.15 + 0.05 * rng.uniform(0.0, 1.0);
+		for (double y = 0; y < height_m; y += board)
+		{
+			const int y0 = int(y * ppm), y1 = int((y + board) * ppm);
+			img.rowRange(std::min(H, y0), std::min(H, y1)) *= rng.uniform(0.88, 1.08);
+			cv::line(img, {0, y1}, {W, y1}, bgr(style.wall, 0.55), 1);
+			for (int k = 0; k < W / 40; k++)
+			{
+				const int x = rng.uniform(0, W);
+				cv::line(img, {x, y0}, {x, y1}, bgr(style.wall, 0.7), 1);
+			}
+		}
+	}
+	weather(img, rng, style.brick ? 14.0 : style.planks ? 16.0 : 9.0, 6.0);
 
 	double x0 = 0;
 	const int floors = std::max(1, int(height_m / style.floor_height_m));
@@ -102,7 +147,9 @@ cv::Mat facadeTexture(const FacadeStyle& style, const double walls[4], double he
 		const double margin = (len - (slots - 1) * style.window_spacing_m) / 2;
 		// Ground floor: a shop front with its sign, or a door among windows.
 		const bool shop = style.shop_front && wall % 2 == 0;
-		if (shop)
+		if (shop && style.planks)
+			barnDoors(img, x0, len, height_m, ppm, rng);
+		else if (shop)
 		{
 			const cv::Scalar sign_colour(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255));
 			const cv::Rect band(int((x0 + 0.5) * ppm), int((height_m - style.floor_height_m + 0.1) * ppm),
@@ -163,22 +210,90 @@ cv::Mat facadeTexture(const FacadeStyle& style, const double walls[4], double he
 	return img;
 }
 
+namespace
+{
+/** Blades of grass: short strokes leaning every way, in tufts. */
+void blades(cv::Mat& img, cv::RNG& rng, int count, const cv::Scalar& base, double length_px)
+{
+	for (int k = 0; k < count; k++)
+	{
+		const cv::Point c(rng.uniform(0, img.cols), rng.uniform(0, img.rows));
+		const double shade = rng.uniform(0.6, 1.35);
+		const int n = rng.uniform(3, 9);
+		for (int b = 0; b < n; b++)
+		{
+			const cv::Point p = c + cv::Point(rng.uniform(-3, 4), rng.uniform(-3, 4));
+			const double a = rng.uniform(-2.2, -0.9), len = length_px * rng.uniform(0.5, 1.3);
+			cv::line(img, p, p + cv::Point(int(std::cos(a) * len), int(std::sin(a) * len)), base * (shade * rng.uniform(0.85, 1.15)), 1,
+					 cv::LINE_AA);
+		}
+	}
+}
+
+/** Dots of one colour scattered in clusters: flowers, clods, stones. */
+void speckles(cv::Mat& img, cv::RNG& rng, int clusters, int per_cluster, int spread, int r0, int r1,
+			  const cv::Scalar& colour, double jitter)
+{
+	for (int k = 0; k < clusters; k++)
+	{
+		const cv::Point c(rng.uniform(0, img.cols), rng.uniform(0, img.rows));
+		for (int d = 0; d < per_cluster; d++)
+		{
+			const cv::Point p = c + cv::Point(rng.uniform(-spread, spread + 1), rng.uniform(-spread, spread + 1));
+			cv::circle(img, p, rng.uniform(r0, r1 + 1), colour * rng.uniform(1 - jitter, 1 + jitter), cv::FILLED, cv::LINE_AA);
+		}
+	}
+}
+
+/** Rows across the tile (along x), `period` pixels apart. */
+void rows(cv::Mat& img, cv::RNG& rng, int period, const cv::Scalar& colour, int width, double wobble)
+{
+	for (int y = period / 2; y < img.rows; y += period)
+	{
+		const double phase = rng.uniform(0.0, 6.3);
+		for (int x = 0; x < img.cols; x += 2)
+		{
+			const int yy = y + int(wobble * std::sin(phase + x * 0.05));
+			cv::circle(img, {x, yy}, width, colour * rng.uniform(0.8, 1.2), cv::FILLED);
+		}
+	}
+}
+}  // namespace
+
 cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
 {
-	const double ppm = 16;
+	const double ppm = gravel ? 32 : 16;
 	const int W = int(length_m * ppm), H = int(width_m * ppm);
 	cv::RNG rng(seed | 1);
 	cv::Mat img(H, W, CV_8UC3, gravel ? cv::Scalar(120, 140, 150) : cv::Scalar(72, 72, 75));
 	weather(img, rng, gravel ? 10.0 : 5.0, gravel ? 14.0 : 6.0);
 	if (gravel)
 	{
-		// Wheel tracks, and grass creeping in at the edges.
+		// Two wheel tracks of packed gravel, loose stones of every size
+		// between and beside them, a grass strip down the middle, grass
+		// creeping in at the edges, potholes.
 		for (double y : {0.3, 0.7})
 			cv::line(img, {0, int(H * y)}, {W, int(H * y)}, cv::Scalar(105, 122, 132), int(0.5 * ppm));
-		for (int k = 0; k < W / 6; k++)
+		speckles(img, rng, W * H / 5000, 3, 20, 8, 20, cv::Scalar(100, 115, 125), 0.1);	// damp, darker patches
+		speckles(img, rng, W * H / 300, 3, 4, 1, 2, cv::Scalar(150, 165, 175), 0.25);
+		speckles(img, rng, W * H / 600, 2, 5, 1, 3, cv::Scalar(85, 100, 110), 0.25);
+		speckles(img, rng, W * H / 4000, 2, 8, 2, 5, cv::Scalar(175, 180, 185), 0.2);
+		for (int x = 0; x < W; x += 3)
+			if (rng.uniform(0, 3) != 0)
+				cv::line(img, {x, H / 2 + rng.uniform(-6, 7)}, {x + rng.uniform(-3, 4), H / 2 + rng.uniform(-10, 11)},
+						 cv::Scalar(50, 120, 85) * rng.uniform(0.7, 1.3), 1, cv::LINE_AA);
+		for (int k = 0; k < W / 3; k++)
 		{
-			const int x = rng.uniform(0, W), edge = rng.uniform(0, 2) ? rng.uniform(0, int(0.4 * ppm)) : H - rng.uniform(1, int(0.4 * ppm));
-			cv::circle(img, {x, edge}, rng.uniform(1, 4), cv::Scalar(50, 110, 80), cv::FILLED);
+			const int x = rng.uniform(0, W), edge = rng.uniform(0, 2) ? rng.uniform(0, int(0.5 * ppm)) : H - rng.uniform(1, int(0.5 * ppm));
+			cv::circle(img, {x, edge}, rng.uniform(1, 5), cv::Scalar(50, 110, 80) * rng.uniform(0.7, 1.3), cv::FILLED);
+		}
+		for (int k = 0; k < 2; k++)
+		{
+			if (rng.uniform(0, 2) == 0) continue;
+			const cv::Point c(rng.uniform(0, W), rng.uniform(H / 5, H * 4 / 5));
+			const cv::Size axes(rng.uniform(6, 16), rng.uniform(4, 10));
+			cv::ellipse(img, c, axes, rng.uniform(0, 180), 0, 360, cv::Scalar(70, 85, 95), cv::FILLED, cv::LINE_AA);
+			cv::ellipse(img, c, axes, 0, 0, 360, cv::Scalar(140, 155, 165), 1, cv::LINE_AA);
 		}
 		return img;
 	}
@@ -195,18 +310,89 @@ cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
 	return img;
 }
 
-cv::Mat grassTexture(uint64_t seed)
+cv::Mat groundTexture(GroundCover cover, uint64_t seed)
 {
-	cv::RNG rng(seed | 1);
-	cv::Mat img(256, 256, CV_8UC3, cv::Scalar(60, 130, 110));
-	weather(img, rng, 12.0, 16.0);
-	for (int k = 0; k < 900; k++)
+	// 512 px for the 8 m the renderer repeats it over: 64 px a metre,
+	// detail from single blades (2 cm) to patches of a metre or more.
+	const int N = 512;
+	cv::RNG rng((seed * 31 + uint64_t(cover)) | 1);
+	cv::Mat img;
+	switch (cover)
 	{
-		const cv::Point p(rng.uniform(0, 256), rng.uniform(0, 256));
-		const int g = rng.uniform(0, 3);
-		const cv::Scalar c = g == 0 ? cv::Scalar(70, 160, 170) : g == 1 ? cv::Scalar(40, 100, 60) : cv::Scalar(90, 170, 140);
-		cv::line(img, p, p + cv::Point(rng.uniform(-3, 4), -rng.uniform(2, 8)), c, 1);
+		case GroundCover::Meadow:
+			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(55, 125, 100));
+			weather(img, rng, 16.0, 10.0);
+			speckles(img, rng, 14, 4, 40, 14, 30, cv::Scalar(65, 140, 120), 0.15);  // lush patches
+			speckles(img, rng, 40, 12, 18, 4, 10, cv::Scalar(40, 95, 70), 0.15);	// dark clumps
+			blades(img, rng, 2500, cv::Scalar(60, 150, 125), 9);
+			speckles(img, rng, 25, 10, 14, 1, 2, cv::Scalar(60, 220, 240), 0.1);	 // buttercups
+			speckles(img, rng, 20, 8, 12, 1, 2, cv::Scalar(235, 235, 240), 0.05);  // daisies
+			speckles(img, rng, 8, 6, 10, 1, 2, cv::Scalar(170, 90, 160), 0.1);	// clover
+			break;
+		case GroundCover::Pasture:
+			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(70, 140, 120));
+			weather(img, rng, 20.0, 8.0);
+			speckles(img, rng, 10, 4, 40, 14, 30, cv::Scalar(50, 115, 95), 0.15);  // rank grass
+			speckles(img, rng, 14, 5, 20, 6, 16, cv::Scalar(70, 110, 125), 0.15);  // bare, trodden earth
+			blades(img, rng, 1600, cv::Scalar(65, 155, 130), 6);
+			speckles(img, rng, 30, 3, 30, 5, 12, cv::Scalar(45, 100, 80), 0.2);  // tussocks
+			break;
+		case GroundCover::Wheat:
+			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(80, 170, 200));
+			weather(img, rng, 14.0, 10.0);
+			rows(img, rng, 12, cv::Scalar(60, 140, 175), 2, 1.5);
+			blades(img, rng, 3000, cv::Scalar(95, 190, 220), 7);
+			speckles(img, rng, 12, 6, 16, 2, 5, cv::Scalar(55, 115, 140), 0.2);  // lodged patches
+			break;
+		case GroundCover::Ploughed:
+			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(55, 80, 105));
+			weather(img, rng, 14.0, 12.0);
+			rows(img, rng, 26, cv::Scalar(35, 55, 75), 4, 3.0);  // furrows
+			speckles(img, rng, 400, 3, 6, 1, 4, cv::Scalar(80, 110, 135), 0.25);  // clods catching the light
+			speckles(img, rng, 200, 2, 5, 1, 3, cv::Scalar(30, 45, 60), 0.2);
+			speckles(img, rng, 40, 1, 0, 2, 4, cv::Scalar(170, 175, 180), 0.15);	// stones
+			break;
+		case GroundCover::CropRows:
+			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(60, 85, 110));
+			weather(img, rng, 12.0, 10.0);
+			for (int y = 24; y < N; y += 48)
+				for (int x = rng.uniform(0, 10); x < N; x += rng.uniform(14, 24))
+				{
+					// A plant: a rosette of leaves on the row.
+					const cv::Point c(x, y + rng.uniform(-3, 4));
+					const cv::Scalar leaf = cv::Scalar(40, 140, 70) * rng.uniform(0.75, 1.25);
+					for (int l = 0; l < 6; l++)
+					{
+						const double a = rng.uniform(0.0, 6.3);
+						const int r = rng.uniform(5, 11);
+						cv::ellipse(img, c + cv::Point(int(std::cos(a) * r), int(std::sin(a) * r)), {r, std::max(2, r / 3)},
+									a * 180 / M_PI, 0, 360, leaf * rng.uniform(0.8, 1.2), cv::FILLED, cv::LINE_AA);
+					}
+				}
+			speckles(img, rng, 150, 2, 6, 1, 2, cv::Scalar(85, 115, 140), 0.2);
+			break;
 	}
+	return img;
+}
+
+cv::Mat leafTexture(int variant, uint64_t seed)
+{
+	// 512 px for 4 m of crown: leaves of 3-10 cm in clusters, lit and
+	// shadowed, with dark holes into the crown between them.
+	const int N = 512;
+	cv::RNG rng((seed * 131 + uint64_t(variant)) | 1);
+	static const cv::Scalar hues[] = {{30, 85, 45}, {35, 100, 60}, {25, 75, 55}, {40, 110, 80}};
+	const cv::Scalar base = hues[variant % 4];
+	cv::Mat img(N, N, CV_8UC3, base * 0.55);
+	weather(img, rng, 18.0, 6.0);
+	for (int k = 0; k < 5200; k++)
+	{
+		const cv::Point c(rng.uniform(0, N), rng.uniform(0, N));
+		const int len = rng.uniform(4, 13);
+		const double light = rng.uniform(0.5, 1.6);
+		cv::ellipse(img, c, {len, std::max(2, len * 2 / 5)}, rng.uniform(0, 180), 0, 360, base * light, cv::FILLED, cv::LINE_AA);
+	}
+	speckles(img, rng, 120, 3, 10, 2, 6, base * 0.25, 0.2);	// gaps into the crown
 	return img;
 }
 

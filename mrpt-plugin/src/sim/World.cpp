@@ -29,6 +29,20 @@ const char* materialName(Material m)
 		case Material::Foliage: return "foliage";
 		case Material::Fence: return "fence";
 		case Material::Sign: return "sign";
+		case Material::Hay: return "hay";
+	}
+	return "unknown";
+}
+
+const char* groundCoverName(GroundCover c)
+{
+	switch (c)
+	{
+		case GroundCover::Meadow: return "meadow";
+		case GroundCover::Pasture: return "pasture";
+		case GroundCover::Wheat: return "wheat";
+		case GroundCover::Ploughed: return "ploughed";
+		case GroundCover::CropRows: return "crop_rows";
 	}
 	return "unknown";
 }
@@ -51,6 +65,23 @@ Profile parseProfile(const std::string& name)
 	if (name == "lighting") return Profile::Lighting;
 	throw std::invalid_argument(
 		"unknown profile '" + name + "' (valid: urban, rural, lighting)");
+}
+
+int fieldAt(const std::vector<Field>& fields, double x, double y)
+{
+	for (size_t f = 0; f < fields.size(); f++)
+	{
+		// Even-odd rule: a horizontal ray from the point crosses the outline
+		// an odd number of times when the point is inside.
+		const auto& o = fields[f].outline;
+		bool inside = false;
+		for (size_t i = 0, j = o.size() - 1; i < o.size(); j = i++)
+			if ((o[i][1] > y) != (o[j][1] > y) &&
+				x < o[j][0] + (y - o[j][1]) * (o[i][0] - o[j][0]) / (o[i][1] - o[j][1]))
+				inside = !inside;
+		if (inside) return int(f);
+	}
+	return -1;
 }
 
 double Terrain::height(double x, double y) const
@@ -135,29 +166,39 @@ class Occupancy
 	{
 	}
 	/** Whether the rectangle (centre, half sizes, yaw), grown by `margin`,
-	 * is free; marks it taken when `take`. */
-	bool rectangle(double cx, double cy, double hx, double hy, double yaw, double margin, bool take)
+	 * touches no cell taken. */
+	bool isFree(double cx, double cy, double hx, double hy, double yaw, double margin) const
+	{
+		bool free = true;
+		visit(cx, cy, hx, hy, yaw, margin, [&](uint8_t& cell) { free = free && !cell; });
+		return free;
+	}
+	/** Marks the grown rectangle's cells taken, whatever stood there. */
+	void take(double cx, double cy, double hx, double hy, double yaw, double margin)
+	{
+		visit(cx, cy, hx, hy, yaw, margin, [](uint8_t& cell) { cell = 1; });
+	}
+
+   private:
+	template <typename Visit>
+	void visit(double cx, double cy, double hx, double hy, double yaw, double margin, Visit&& f) const
 	{
 		const double c = std::cos(yaw), s = std::sin(yaw);
 		hx += margin;
 		hy += margin;
-		for (int pass = 0; pass < (take ? 2 : 1); pass++)
-			for (double u = -hx; u <= hx + 1e-9; u += std::min(0.5, hx))
-				for (double v = -hy; v <= hy + 1e-9; v += std::min(0.5, hy))
-				{
-					const int i = int(std::floor(cx + c * u - s * v - m_x0)), j = int(std::floor(cy + s * u + c * v - m_y0));
-					if (i < 0 || j < 0 || i >= m_nx || j >= m_ny) continue;
-					uint8_t& cell = m_cells[size_t(j) * size_t(m_nx) + size_t(i)];
-					if (pass == 0 && cell) return false;
-					if (pass == 1) cell = 1;
-				}
-		return true;
+		for (double u = -hx; u <= hx + 1e-9; u += std::min(0.5, hx))
+			for (double v = -hy; v <= hy + 1e-9; v += std::min(0.5, hy))
+			{
+				const int i = int(std::floor(cx + c * u - s * v - m_x0)), j = int(std::floor(cy + s * u + c * v - m_y0));
+				if (i < 0 || j < 0 || i >= m_nx || j >= m_ny) continue;
+				f(m_cells[size_t(j) * size_t(m_nx) + size_t(i)]);
+			}
 	}
 
    private:
 	double m_x0, m_y0;
 	int m_nx, m_ny;
-	std::vector<uint8_t> m_cells;
+	mutable std::vector<uint8_t> m_cells;
 };
 
 /** Builds one world; member functions are the generation steps. */
@@ -242,7 +283,7 @@ class WorldBuilder
 		if (n.roundabout_radius_m <= 0) return;
 		const double r = n.roundabout_radius_m - 4.5;
 		const auto c = n.roundabout_centre;
-		m_taken->rectangle(c[0], c[1], r, r, 0, 0, true);
+		m_taken->take(c[0], c[1], r, r, 0, 0);
 		m_world.cylinders.push_back({c[0], c[1], 0, urban ? 0.15 : 0.1, r, Material::Kerb, {120, 140, 100}});
 		addTree(c[0], c[1], 0.15, 1.0);
 	}
@@ -264,10 +305,14 @@ class WorldBuilder
 		return s;
 	}
 
-	FacadeStyle ruralStyle()
+	FacadeStyle ruralStyle(bool barn)
 	{
 		FacadeStyle s;
 		s.seed = m_looks.next();
+		s.planks = true;
+		// Barns: wide double doors on their long walls (the shop front
+		// slot of the facade).
+		s.shop_front = barn;
 		static const Rgb wood[] = {{150, 40, 35}, {230, 230, 220}, {120, 110, 90}, {200, 180, 120}};
 		s.wall = wood[m_looks.integer(0, 3)];
 		s.floor_height_m = 3.2;
@@ -302,9 +347,9 @@ class WorldBuilder
 			const auto c = axis.at(t + width / 2, side * (half + setback + depth / 2));
 			const double yaw = axis.yaw(t + width / 2);
 			if (width >= 6 && offTheRoads(c[0], c[1], width / 2, depth / 2, yaw, setback - 0.5) &&
-				m_taken->rectangle(c[0], c[1], width / 2, depth / 2, yaw, 0.3, false))
+				m_taken->isFree(c[0], c[1], width / 2, depth / 2, yaw, 0.3))
 			{
-				m_taken->rectangle(c[0], c[1], width / 2, depth / 2, yaw, 0.3, true);
+				m_taken->take(c[0], c[1], width / 2, depth / 2, yaw, 0.3);
 				addBuilding(c[0], c[1], kerb, width / 2, depth / 2, height, yaw, urbanStyle());
 				t += width + (m_layout.chance(0.2) ? m_layout.uniform(5, 10) : m_layout.uniform(0, 1.5));
 			}
@@ -377,7 +422,7 @@ class WorldBuilder
 		for (double t = m_props.uniform(5, 10); t < axis.length() - 5; t += m_props.uniform(9, 15))
 		{
 			const auto p = axis.at(t, side * (half + 1.3));
-			if (clearance(p[0], p[1]) > 1.0 && m_taken->rectangle(p[0], p[1], 0.3, 0.3, 0, 0, false))
+			if (clearance(p[0], p[1]) > 1.0 && m_taken->isFree(p[0], p[1], 0.3, 0.3, 0, 0))
 				addTree(p[0], p[1], kerb, 0.7);
 		}
 	}
@@ -433,52 +478,242 @@ class WorldBuilder
 		}
 	}
 
+	/** Farmland: fields between the roads, farmsteads (house, barn, silo,
+	 * mailbox), hedgerows or fences along the roads, bushes, shelterbelts,
+	 * trees, straw bales, power lines, and signs at junctions and along
+	 * the roads. */
 	void buildRural()
 	{
 		World& w = m_world;
-		// Farmsteads: a house and a barn set back from a road, trees by them.
+		makeFields();
 		for (const Street& s : w.network.streets)
-			for (int side : {-1, 1})
-			{
-				const StreetAxis axis(s);
-				for (double t = m_layout.uniform(20, 60); t < axis.length() - 40; t += m_layout.uniform(120, 250))
-				{
-					if (!m_layout.chance(0.5)) continue;
-					const double back = s.width_m / 2 + m_layout.uniform(15, 30);
-					const double yaw = axis.yaw(t) + m_layout.uniform(-0.2, 0.2);
-					const auto house = axis.at(t, side * back);
-					const auto barn = axis.at(t + 22, side * (back + m_layout.uniform(-6, 6)));
-					if (!offTheRoads(house[0], house[1], 5, 4, yaw, 6) || !offTheRoads(barn[0], barn[1], 10, 6, yaw, 6) ||
-						!m_taken->rectangle(house[0], house[1], 5, 4, yaw, 2, false) ||
-						!m_taken->rectangle(barn[0], barn[1], 10, 6, yaw, 2, false))
-						continue;
-					m_taken->rectangle(house[0], house[1], 5, 4, yaw, 2, true);
-					m_taken->rectangle(barn[0], barn[1], 10, 6, yaw, 2, true);
-					addBuilding(house[0], house[1], ground(house[0], house[1]) - 0.3, 5, 4, 6.5, yaw, ruralStyle());
-					addBuilding(barn[0], barn[1], ground(barn[0], barn[1]) - 0.3, 10, 6, 9, yaw, ruralStyle());
-					for (int k = 0; k < 5; k++)
-					{
-						const auto p = axis.at(t + m_props.uniform(-15, 35), side * (back + m_props.uniform(8, 18)));
-						if (clearance(p[0], p[1]) > 4 && m_taken->rectangle(p[0], p[1], 0.5, 0.5, 0, 0.5, false))
-							addTree(p[0], p[1], ground(p[0], p[1]), 1.3);
-					}
-				}
-			}
+			for (int side : {-1, 1}) farmsteads(s, side);
 		// Scattered trees, kept off the roads.
 		const int trees = int((w.max_x - w.min_x) * (w.max_y - w.min_y) / 4000);
 		for (int k = 0; k < trees; k++)
 		{
 			const double tx = m_props.uniform(w.min_x, w.max_x), ty = m_props.uniform(w.min_y, w.max_y);
-			if (clearance(tx, ty) > 5 && m_taken->rectangle(tx, ty, 0.5, 0.5, 0, 1, false))
+			if (clearance(tx, ty) > 5 && m_taken->isFree(tx, ty, 0.5, 0.5, 0, 1))
+			{
+				m_taken->take(tx, ty, 0.5, 0.5, 0, 0);
 				addTree(tx, ty, ground(tx, ty), 1.2);
+			}
 		}
 		for (const Street& s : w.network.streets)
 			for (int side : {-1, 1})
 			{
-				if (m_props.chance(0.4)) fence(s, side * (s.width_m / 2 + 2.0));
-				if (m_props.chance(0.25)) powerLine(s, side * (s.width_m / 2 + 4.0));
-				if (m_props.chance(0.2)) shelterbelt(s, side * (s.width_m / 2 + 12.0));
+				// A road side is lined by a hedgerow, a fence or nothing.
+				const double edge = s.width_m / 2;
+				const double kind = m_props.uniform(0, 1);
+				if (kind < 0.35)
+					hedgerow(s, side * (edge + m_props.uniform(2.2, 3.5)));
+				else if (kind < 0.7)
+					fence(s, side * (edge + 2.0));
+				if (m_props.chance(0.25)) powerLine(s, side * (edge + 4.0));
+				if (m_props.chance(0.2)) shelterbelt(s, side * (edge + 12.0));
+				bushes(s, side);
+				roadSigns(s, side);
 			}
+		junctionSigns();
+		strawBales();
+	}
+
+	/** Every block of the network is a field of its own crop. */
+	void makeFields()
+	{
+		const StreetNetwork& n = m_world.network;
+		for (const auto& cycle : n.blocks())
+		{
+			Field f;
+			for (DirectedStreet d : cycle)
+			{
+				const auto line = n.polyline(d);
+				f.outline.insert(f.outline.end(), line.begin(), line.end() - 1);
+			}
+			static const GroundCover covers[] = {GroundCover::Meadow, GroundCover::Pasture, GroundCover::Wheat,
+												 GroundCover::Ploughed, GroundCover::CropRows};
+			f.cover = covers[m_layout.integer(0, 4)];
+			f.row_direction = m_layout.uniform(0, M_PI);
+			m_world.fields.push_back(std::move(f));
+		}
+	}
+
+	/** Now and then a farmstead set back from the road: a house, a barn
+	 * beside it when there is room, a silo, a mailbox at the road, trees. */
+	void farmsteads(const Street& s, int side)
+	{
+		const StreetAxis axis(s);
+		for (double t = m_layout.uniform(20, 60); t < axis.length() - 40; t += m_layout.uniform(120, 250))
+		{
+			if (!m_layout.chance(0.5)) continue;
+			const double back = s.width_m / 2 + m_layout.uniform(15, 30);
+			const double yaw = axis.yaw(t) + m_layout.uniform(-0.2, 0.2);
+			const auto house = axis.at(t, side * back);
+			const auto barn = axis.at(t + 22, side * (back + m_layout.uniform(-6, 6)));
+			const auto silo = axis.at(t + 38, side * (back + m_layout.uniform(-2, 6)));
+			const double silo_r = m_layout.uniform(2.2, 3.2), silo_h = m_layout.uniform(9, 14);
+			if (!offTheRoads(house[0], house[1], 5, 4, yaw, 6) || !m_taken->isFree(house[0], house[1], 5, 4, yaw, 2))
+				continue;
+			m_taken->take(house[0], house[1], 5, 4, yaw, 2);
+			addBuilding(house[0], house[1], ground(house[0], house[1]) - 0.3, 5, 4, 6.5, yaw, ruralStyle(false));
+			// The barn is checked against the house just taken: a farmstead
+			// whose barn would stand on its house has none.
+			if (offTheRoads(barn[0], barn[1], 10, 6, yaw, 6) && m_taken->isFree(barn[0], barn[1], 10, 6, yaw, 2))
+			{
+				m_taken->take(barn[0], barn[1], 10, 6, yaw, 2);
+				addBuilding(barn[0], barn[1], ground(barn[0], barn[1]) - 0.3, 10, 6, 9, yaw, ruralStyle(true));
+				if (offTheRoads(silo[0], silo[1], silo_r, silo_r, 0, 6) &&
+					m_taken->isFree(silo[0], silo[1], silo_r, silo_r, 0, 1))
+				{
+					m_taken->take(silo[0], silo[1], silo_r, silo_r, 0, 1);
+					const double g = ground(silo[0], silo[1]) - 0.2;
+					const uint8_t grey = uint8_t(m_looks.integer(150, 200));
+					m_world.cylinders.push_back({silo[0], silo[1], g, g + silo_h, silo_r, Material::Facade, {grey, grey, uint8_t(grey + 10)}});
+					m_world.spheres.push_back({silo[0], silo[1], g + silo_h, silo_r * 0.98, Material::Roof, {110, 115, 120}});
+				}
+			}
+			// The mailbox on its post by the road, opposite the house.
+			const auto mail = axis.at(t, side * (s.width_m / 2 + 1.2));
+			if (clearance(mail[0], mail[1]) > 0.8)
+			{
+				const double g = ground(mail[0], mail[1]);
+				static const Rgb colours[] = {{60, 60, 65}, {170, 30, 30}, {40, 80, 160}, {220, 220, 215}};
+				m_world.cylinders.push_back({mail[0], mail[1], g, g + 1.0, 0.05, Material::Pole, {110, 90, 70}});
+				m_world.boxes.push_back({mail[0], mail[1], g + 1.0, 0.25, 0.15, 0.25, axis.yaw(t), Material::Sign,
+										 colours[m_props.integer(0, 3)], -1});
+			}
+			for (int k = 0; k < 5; k++)
+			{
+				const auto p = axis.at(t + m_props.uniform(-15, 35), side * (back + m_props.uniform(8, 18)));
+				if (clearance(p[0], p[1]) > 4 && m_taken->isFree(p[0], p[1], 0.5, 0.5, 0, 0.5))
+				{
+					m_taken->take(p[0], p[1], 0.5, 0.5, 0, 0);
+					addTree(p[0], p[1], ground(p[0], p[1]), 1.3);
+				}
+			}
+		}
+	}
+
+	/** A hedgerow: overlapping clumps of leaves 1.2-2.4 m high along the
+	 * road, with gaps at gates and wherever another road comes too close.
+	 * The lidar sees into and through it (Material::Foliage). */
+	void hedgerow(const Street& s, double off)
+	{
+		const StreetAxis axis(s);
+		const double keep = std::abs(off) - s.width_m / 2 - 0.8;
+		const Rgb base{uint8_t(m_props.integer(35, 60)), uint8_t(m_props.integer(75, 105)), uint8_t(m_props.integer(25, 45))};
+		for (double t = m_props.uniform(0, 4); t < axis.length(); t += m_props.uniform(0.9, 1.5))
+		{
+			if (m_props.chance(0.02))
+			{
+				t += m_props.uniform(3, 6);	 // a gate into the field
+				continue;
+			}
+			const auto p = axis.at(t, off + m_props.uniform(-0.3, 0.3));
+			if (clearance(p[0], p[1]) < keep || !m_taken->isFree(p[0], p[1], 0.3, 0.3, 0, 0)) continue;
+			const double r = m_props.uniform(0.6, 1.0);
+			const double tint = m_props.uniform(0.75, 1.2);
+			const Rgb leaf{uint8_t(std::min(255.0, base[0] * tint)), uint8_t(std::min(255.0, base[1] * tint)),
+						   uint8_t(std::min(255.0, base[2] * tint))};
+			m_world.spheres.push_back({p[0], p[1], ground(p[0], p[1]) + r * m_props.uniform(0.7, 1.4), r, Material::Foliage, leaf});
+		}
+	}
+
+	/** A few bushes of one to three clumps between the road and the
+	 * fields. */
+	void bushes(const Street& s, int side)
+	{
+		const StreetAxis axis(s);
+		for (double t = m_props.uniform(5, 40); t < axis.length() - 5; t += m_props.uniform(25, 70))
+		{
+			const auto c = axis.at(t, side * (s.width_m / 2 + m_props.uniform(3, 9)));
+			if (clearance(c[0], c[1]) < 2.5 || !m_taken->isFree(c[0], c[1], 1.0, 1.0, 0, 0.5)) continue;
+			m_taken->take(c[0], c[1], 1.0, 1.0, 0, 0);
+			const int clumps = m_props.integer(1, 3);
+			for (int k = 0; k < clumps; k++)
+			{
+				const double r = m_props.uniform(0.45, 0.9);
+				const double x = c[0] + m_props.uniform(-0.7, 0.7), y = c[1] + m_props.uniform(-0.7, 0.7);
+				const Rgb leaf{uint8_t(m_props.integer(40, 90)), uint8_t(m_props.integer(80, 125)), uint8_t(m_props.integer(20, 55))};
+				m_world.spheres.push_back({x, y, ground(x, y) + r * 0.8, r, Material::Foliage, leaf});
+			}
+		}
+	}
+
+	/** Signs along the road now and then: a plate on a post, facing the
+	 * traffic of its side. */
+	void roadSigns(const Street& s, int side)
+	{
+		const StreetAxis axis(s);
+		for (double t = m_props.uniform(20, 120); t < axis.length() - 15; t += m_props.uniform(150, 320))
+		{
+			const auto q = axis.at(t, side * (s.width_m / 2 + 0.9));
+			if (clearance(q[0], q[1]) < 0.6) continue;
+			addSignPost(q[0], q[1], axis.yaw(t), side);
+		}
+	}
+
+	/** A signpost at a corner of every junction of three or more roads. */
+	void junctionSigns()
+	{
+		const StreetNetwork& n = m_world.network;
+		const auto degree = n.degrees();
+		const auto out = n.outgoing();
+		for (size_t j = 0; j < n.nodes.size(); j++)
+		{
+			if (degree[j] < 3 || out[j].empty()) continue;
+			const DirectedStreet d = out[j][size_t(m_props.integer(0, int(out[j].size()) - 1))];
+			const auto line = n.polyline(d);
+			const Street& s = n.streets[size_t(streetOf(d))];
+			const double yaw = std::atan2(line[1][1] - line[0][1], line[1][0] - line[0][0]);
+			// Beside the arm, 9 m out of the junction, on its right.
+			const double x = line[0][0] + 9 * std::cos(yaw) + (s.width_m / 2 + 1.0) * std::sin(yaw);
+			const double y = line[0][1] + 9 * std::sin(yaw) - (s.width_m / 2 + 1.0) * std::cos(yaw);
+			if (clearance(x, y) < 0.6) continue;
+			addSignPost(x, y, yaw, -1);
+			// A second plate below the first, pointing along another arm.
+			const double g = ground(x, y);
+			m_world.boxes.push_back({x, y, g + 1.5, 0.55, 0.03, 0.22, yaw + M_PI / 2, Material::Sign, {235, 235, 230}, -1});
+		}
+	}
+
+	void addSignPost(double x, double y, double yaw, int side)
+	{
+		static const Rgb colours[] = {{200, 30, 30}, {30, 60, 170}, {240, 200, 20}, {30, 130, 60}, {235, 235, 230}};
+		const Rgb colour = colours[m_props.integer(0, 4)];
+		const double g = ground(x, y);
+		const double top = m_props.uniform(2.0, 2.6);
+		m_world.cylinders.push_back({x, y, g, g + top, 0.04, Material::Pole, {150, 150, 150}});
+		m_world.boxes.push_back({x + side * std::sin(yaw) * 0.05, y - side * std::cos(yaw) * 0.05, g + top - 0.6,
+								 m_props.uniform(0.3, 0.5), 0.03, m_props.uniform(0.4, 0.7), yaw, Material::Sign, colour, -1});
+	}
+
+	/** Rows of round straw bales on some of the wheat fields and pastures. */
+	void strawBales()
+	{
+		World& w = m_world;
+		for (const Field& f : w.fields)
+		{
+			if (f.cover != GroundCover::Wheat && f.cover != GroundCover::Pasture) continue;
+			if (!m_props.chance(0.5)) continue;
+			// A point well inside: the outline's vertex mean, if inside.
+			double cx = 0, cy = 0;
+			for (const auto& p : f.outline) cx += p[0] / double(f.outline.size()), cy += p[1] / double(f.outline.size());
+			const double dx = std::cos(f.row_direction), dy = std::sin(f.row_direction);
+			const int count = m_props.integer(4, 12);
+			const double start = m_props.uniform(-40, 0), across = m_props.uniform(-30, 30);
+			for (int k = 0; k < count; k++)
+			{
+				const double along = start + k * m_props.uniform(4, 9);
+				const double x = cx + dx * along - dy * across, y = cy + dy * along + dx * across;
+				if (clearance(x, y) < 6 || !m_taken->isFree(x, y, 0.8, 0.8, 0, 0.3)) continue;
+				if (fieldAt(w.fields, x, y) != int(&f - w.fields.data())) continue;
+				m_taken->take(x, y, 0.8, 0.8, 0, 0);
+				const double g = ground(x, y);
+				const uint8_t straw = uint8_t(m_props.integer(170, 215));
+				w.cylinders.push_back({x, y, g, g + 1.25, 0.75, Material::Hay, {straw, uint8_t(straw * 0.82), uint8_t(straw * 0.45)}});
+			}
+		}
 	}
 
 	/** Posts every 3 m and a rail between neighbours, broken where another
@@ -534,8 +769,9 @@ class WorldBuilder
 		{
 			const auto p = axis.at(t, off);
 			if (clearance(p[0], p[1]) < std::abs(off) - s.width_m / 2 - 1 ||
-				!m_taken->rectangle(p[0], p[1], 0.5, 0.5, 0, 0.5, false))
+				!m_taken->isFree(p[0], p[1], 0.5, 0.5, 0, 0.5))
 				continue;
+			m_taken->take(p[0], p[1], 0.5, 0.5, 0, 0);
 			addTree(p[0], p[1], ground(p[0], p[1]), 1.5);
 		}
 	}

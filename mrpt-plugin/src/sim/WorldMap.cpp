@@ -23,6 +23,14 @@ void writeWorldMap(const std::string& png_path, const World& world, const Route&
 	auto px = [&](double x, double y) { return cv::Point(int(std::lround((x - world.min_x) * ppm)), int(std::lround((world.max_y - y) * ppm))); };
 	const bool urban = world.profile == Profile::Urban;
 	cv::Mat img(size, CV_8UC3, urban ? cv::Scalar(205, 208, 210) : cv::Scalar(150, 190, 160));
+	// Fields in the colour of their crop.
+	for (const Field& f : world.fields)
+	{
+		static const cv::Scalar colours[] = {{150, 190, 160}, {140, 200, 175}, {120, 200, 225}, {95, 125, 150}, {110, 160, 120}};
+		std::vector<cv::Point> outline;
+		for (const Point2& p : f.outline) outline.push_back(px(p[0], p[1]));
+		cv::fillPoly(img, std::vector<std::vector<cv::Point>>{outline}, colours[size_t(f.cover)], cv::LINE_AA);
+	}
 
 	for (const Street& s : world.network.streets)
 	{
@@ -46,6 +54,10 @@ void writeWorldMap(const std::string& png_path, const World& world, const Route&
 		else if (b.material == Material::CarBody)
 			fillBox(b, cv::Scalar(200, 120, 40));
 	}
+	for (const Cylinder& c : world.cylinders)
+		if (c.material == Material::Facade || c.material == Material::Hay)
+			cv::circle(img, px(c.cx, c.cy), std::max(1, int(c.radius * ppm)), cv::Scalar(c.colour[2], c.colour[1], c.colour[0]),
+					   cv::FILLED, cv::LINE_AA);
 	for (const Sphere& s : world.spheres)
 		if (s.material == Material::Foliage)
 			cv::circle(img, px(s.cx, s.cy), std::max(1, int(s.radius * ppm)), cv::Scalar(40, 110, 40), cv::FILLED, cv::LINE_AA);

@@ -23,6 +23,8 @@ struct LidarSimOptions
 	double dropout = 0.01;
 	/** Chance that a beam passes through a tree crown. */
 	double foliage_gap = 0.25;
+	/** Mean depth into a crown or hedge at which a beam meets a leaf. */
+	double foliage_depth_m = 0.35;
 	/** The lidar's position on the vehicle: on a mast at about 2 m. */
 	double mount_x_m = 0.2, mount_z_m = 2.0;
 };

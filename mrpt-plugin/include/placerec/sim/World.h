@@ -25,7 +25,9 @@ enum class Material : uint8_t
 	Trunk,
 	Foliage,
 	Fence,
-	Sign
+	Sign,
+	/** Straw bales. */
+	Hay
 };
 const char* materialName(Material m);
 
@@ -67,6 +69,8 @@ struct FacadeStyle
 	uint64_t seed = 0;
 	Rgb wall{180, 160, 140};
 	bool brick = false;
+	/** Weatherboarding: horizontal planks (farm houses and barns). */
+	bool planks = false;
 	double floor_height_m = 3.0, window_spacing_m = 3.0;
 	double window_width_m = 1.2, window_height_m = 1.5;
 	bool shop_front = false;
@@ -96,6 +100,31 @@ struct Terrain
 	double maxSlope() const;
 	double maxHeight() const;
 };
+
+/** What grows on a field (the ground inside a block of the rural street
+ * network): decides how the ground is drawn. */
+enum class GroundCover : uint8_t
+{
+	Meadow,
+	Pasture,
+	Wheat,
+	Ploughed,
+	CropRows
+};
+
+const char* groundCoverName(GroundCover c);
+
+/** A field: the ground inside a closed outline (anticlockwise). */
+struct Field
+{
+	std::vector<Point2> outline;
+	GroundCover cover = GroundCover::Meadow;
+	/** Direction of the furrows or crop rows, radians. */
+	double row_direction = 0;
+};
+
+/** Which field (index into `fields`) contains the point, or -1. */
+int fieldAt(const std::vector<Field>& fields, double x, double y);
 
 enum class Profile
 {
@@ -134,6 +163,9 @@ struct World
 	std::vector<Cylinder> cylinders;
 	std::vector<Sphere> spheres;
 	std::vector<Building> buildings;
+	/** Rural profiles: the fields between the roads; the ground elsewhere
+	 * is meadow. */
+	std::vector<Field> fields;
 	bool clouds = true;
 };
 
