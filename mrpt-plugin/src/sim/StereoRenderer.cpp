@@ -150,6 +150,68 @@ void texturedQuadUV(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df&
 	}
 }
 
+/** Packs many textures into a few large atlas images, shelf by shelf:
+ * MRPT keeps at most 192 textures alive per process, fewer than a world has
+ * facades or pieces of ground. Add every texture first, then finish(), then
+ * ask for texture coordinates. */
+class TextureAtlases
+{
+   public:
+	struct Place
+	{
+		size_t atlas = 0;
+		cv::Rect rect;
+	};
+
+	Place add(const cv::Mat& tex)
+	{
+		if (m_x + tex.cols > kSize)
+		{
+			m_x = 0;
+			m_y += m_shelf + kGap;
+			m_shelf = 0;
+		}
+		if (m_images.empty() || m_y + tex.rows > kSize)
+		{
+			m_images.emplace_back(kSize, kSize, CV_8UC3, cv::Scalar(128, 128, 128));
+			m_x = m_y = m_shelf = 0;
+		}
+		const Place p{m_images.size() - 1, cv::Rect(m_x, m_y, tex.cols, tex.rows)};
+		tex.copyTo(m_images.back()(p.rect));
+		m_x += tex.cols + kGap;
+		m_shelf = std::max(m_shelf, tex.rows);
+		return p;
+	}
+
+	/** The atlases as textured-triangle sets (the last one cut to the rows
+	 * used), in the order of Place::atlas. */
+	const std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr>& finish()
+	{
+		if (!m_images.empty()) m_images.back() = m_images.back().rowRange(0, std::max(1, m_y + m_shelf)).clone();
+		for (const cv::Mat& a : m_images)
+		{
+			m_sets.push_back(mrpt::opengl::CSetOfTexturedTriangles::Create());
+			m_sets.back()->assignImage(mrpt::img::CImage(a, mrpt::img::DEEP_COPY));
+		}
+		return m_sets;
+	}
+
+	/** Texture coordinate of the fraction (fx, fy) across a placed texture. */
+	std::array<float, 2> uv(const Place& p, double fx, double fy) const
+	{
+		const cv::Mat& a = m_images[p.atlas];
+		return {float((p.rect.x + fx * p.rect.width) / a.cols), float((p.rect.y + fy * p.rect.height) / a.rows)};
+	}
+	mrpt::opengl::CSetOfTexturedTriangles& set(const Place& p) { return *m_sets[p.atlas]; }
+	const std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr>& finishedSets() const { return m_sets; }
+
+   private:
+	static constexpr int kSize = 4096, kGap = 2;
+	std::vector<cv::Mat> m_images;
+	std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> m_sets;
+	int m_x = 0, m_y = 0, m_shelf = 0;
+};
+
 mrpt::img::CImage toImage(const cv::Mat& bgr)
 {
 	return mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY);
@@ -209,16 +271,17 @@ struct StereoRenderer::Impl
 						{float(x0), float(y1), 0}, {75, 75, 78});
 			return;
 		}
-		// One texture per ground cover; each 8 m cell shows its field's,
-		// mirrored and (without rows) turned at random so that the tile
-		// does not repeat visibly.
-		constexpr int covers = 5;
-		std::array<mrpt::opengl::CSetOfTexturedTriangles::Ptr, covers> sets;
+		// Sixteen tiles of each ground cover; each 8 m cell shows one of its
+		// field's, mirrored and (without rows) turned at random, so that
+		// the tiles do not repeat visibly. Near the roads the verges are
+		// unique (roads()).
+		constexpr int covers = 5, tiles = 16;
+		std::vector<TextureAtlases> atlas(covers);
+		std::vector<std::vector<TextureAtlases::Place>> placed(covers);
 		for (int k = 0; k < covers; k++)
-		{
-			sets[size_t(k)] = mrpt::opengl::CSetOfTexturedTriangles::Create();
-			sets[size_t(k)]->assignImage(toImage(groundTexture(GroundCover(k), world.seed)));
-		}
+			for (int t = 0; t < tiles; t++)
+				placed[size_t(k)].push_back(atlas[size_t(k)].add(groundPatch(GroundCover(k), 8, 8, 64, world.seed * 131 + uint64_t(t))));
+		for (auto& a : atlas) a.finish();
 		SimRandom rng = SimRandom::stream(world.seed, "render-ground");
 		const double cell = 8;
 		for (double x = x0; x < x1; x += cell)
@@ -234,6 +297,7 @@ struct StereoRenderer::Impl
 				const bool transpose = has_rows ? std::abs(std::sin(field->row_direction)) > std::abs(std::cos(field->row_direction))
 												: rng.chance(0.5);
 				const bool flip_u = rng.chance(0.5), flip_v = rng.chance(0.5);
+				const auto& place = placed[size_t(cover)][size_t(rng.integer(0, tiles - 1))];
 				// Texture coordinates of the cell's corners (x, y), (x+1, y),
 				// (x+1, y+1), (x, y+1).
 				std::array<std::array<float, 2>, 4> uv{{{0, 1}, {1, 1}, {1, 0}, {0, 0}}};
@@ -242,47 +306,53 @@ struct StereoRenderer::Impl
 					if (transpose) t = {1 - t[1], 1 - t[0]};
 					if (flip_u) t[0] = 1 - t[0];
 					if (flip_v) t[1] = 1 - t[1];
+					t = atlas[size_t(cover)].uv(place, t[0], t[1]);
 				}
-				texturedQuadUV(*sets[size_t(cover)], P(x, y), P(x + cell, y), P(x + cell, y + cell), P(x, y + cell), uv);
+				texturedQuadUV(atlas[size_t(cover)].set(place), P(x, y), P(x + cell, y), P(x + cell, y + cell), P(x, y + cell), uv);
 			}
-		for (auto& set : sets) scene.insert(set);
+		for (auto& a : atlas)
+			for (auto& set : a.finishedSets()) scene.insert(set);
+	}
+
+	/** A street's centre line cut into pieces of at most `piece` metres,
+	 * and the mitred normal (to the left) at each cut, so that strips
+	 * along it leave no gaps on curves. */
+	static void cutStreet(const Street& r, double piece, std::vector<std::array<double, 2>>& line,
+						  std::vector<std::array<double, 2>>& normal)
+	{
+		line = {r.points.front()};
+		for (size_t k = 1; k < r.points.size(); k++)
+		{
+			const auto& a = r.points[k - 1];
+			const auto& b = r.points[k];
+			const int n = std::max(1, int(std::ceil(std::hypot(b[0] - a[0], b[1] - a[1]) / piece)));
+			for (int i = 1; i <= n; i++) line.push_back({a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n});
+		}
+		normal.assign(line.size(), {0, 0});
+		for (size_t k = 0; k < line.size(); k++)
+		{
+			const auto& p0 = line[k > 0 ? k - 1 : k];
+			const auto& p1 = line[k + 1 < line.size() ? k + 1 : k];
+			const double dx = p1[0] - p0[0], dy = p1[1] - p0[1], n = std::hypot(dx, dy);
+			normal[k] = {-dy / n, dx / n};
+		}
 	}
 
 	void roads()
 	{
-		const bool gravel = world.profile != Profile::Urban;
-		const double piece = gravel ? 6.0 : 18.0, lift = gravel ? 0.05 : 0.02;
-		// Gravel roads: four variants of the piece, so that the loose stones
-		// and potholes do not repeat every piece.
-		std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> sets(gravel ? 4 : 1);
-		for (size_t k = 0; k < sets.size(); k++)
+		if (world.profile != Profile::Urban)
 		{
-			sets[k] = mrpt::opengl::CSetOfTexturedTriangles::Create();
-			sets[k]->assignImage(toImage(roadTexture(gravel, world.road_width_m, piece, world.seed + k)));
+			gravelRoadsAndVerges();
+			return;
 		}
-		SimRandom pick = SimRandom::stream(world.seed, "render-road-pieces");
+		const double piece = 18.0, lift = 0.02;
+		auto set = mrpt::opengl::CSetOfTexturedTriangles::Create();
+		set->assignImage(toImage(roadTexture(false, world.road_width_m, piece, world.seed)));
+		std::vector<std::array<double, 2>> line, normal;
 		for (const Street& r : world.network.streets)
 		{
-			// A strip along the centre line, its cross-sections on the
-			// mitre of neighbouring pieces so that curves leave no gaps;
-			// straight pieces cut every `piece` metres (one texture repeat).
-			std::vector<std::array<double, 2>> line{r.points.front()};
-			for (size_t k = 1; k < r.points.size(); k++)
-			{
-				const auto& a = r.points[k - 1];
-				const auto& b = r.points[k];
-				const int n = std::max(1, int(std::ceil(std::hypot(b[0] - a[0], b[1] - a[1]) / piece)));
-				for (int i = 1; i <= n; i++) line.push_back({a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n});
-			}
+			cutStreet(r, piece, line, normal);
 			const double hw = r.width_m / 2;
-			std::vector<std::array<double, 2>> normal(line.size());
-			for (size_t k = 0; k < line.size(); k++)
-			{
-				const auto& p0 = line[k > 0 ? k - 1 : k];
-				const auto& p1 = line[k + 1 < line.size() ? k + 1 : k];
-				const double dx = p1[0] - p0[0], dy = p1[1] - p0[1], n = std::hypot(dx, dy);
-				normal[k] = {-dy / n, dx / n};
-			}
 			auto P = [&](size_t k, double side)
 			{
 				const double x = line[k][0] + normal[k][0] * side, y = line[k][1] + normal[k][1] * side;
@@ -292,72 +362,103 @@ struct StereoRenderer::Impl
 			{
 				const double len = std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]);
 				// Across the road: v from the right edge (v=1) to the left (0).
-				auto& set = *sets[sets.size() > 1 ? size_t(pick.integer(0, int(sets.size()) - 1)) : 0];
-				texturedQuad(set, P(k - 1, -hw), P(k, -hw), P(k, hw), P(k - 1, hw), 0, float(len / piece), 0, 1);
+				texturedQuad(*set, P(k - 1, -hw), P(k, -hw), P(k, hw), P(k - 1, hw), 0, float(len / piece), 0, 1);
 			}
 		}
-		for (auto& set : sets) scene.insert(set);
+		scene.insert(set);
 	}
 
-	/** Facades go into a few large atlas textures: MRPT keeps at most 192
-	 * textures alive per process, fewer than a city has buildings. */
+	/** Rural roads: every 6 m piece of gravel and of the 5 m verges beside
+	 * it (its field's cover) is a texture of its own. Tiled ground repeats
+	 * exactly, and a camera that sees the same stones at two places sees a
+	 * consistent pose between them: a false loop no real road offers. The
+	 * verges lie below the gravel, so a junction's road covers its
+	 * neighbours' verges. */
+	void gravelRoadsAndVerges()
+	{
+		const double piece = 6.0, verge = 5.0, road_lift = 0.05, verge_lift = 0.03, ppm = 24;
+		struct Piece
+		{
+			TextureAtlases::Place place;
+			std::array<TPoint3Df, 4> corners;  // anticlockwise from (start, right)
+			float along;					   // share of the texture's length used
+		};
+		TextureAtlases atlas;
+		std::vector<Piece> pieces;
+		uint64_t n = 0;
+		std::vector<std::array<double, 2>> line, normal;
+		for (const Street& r : world.network.streets)
+		{
+			cutStreet(r, piece, line, normal);
+			const double hw = r.width_m / 2;
+			auto P = [&](size_t k, double side, double lift)
+			{
+				const double x = line[k][0] + normal[k][0] * side, y = line[k][1] + normal[k][1] * side;
+				return TPoint3Df(float(x), float(y), float(world.terrain.height(x, y) + lift));
+			};
+			for (size_t k = 1; k < line.size(); k++)
+			{
+				const float along = float(std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]) / piece);
+				const uint64_t seed = world.seed * 1000003 + n++;
+				pieces.push_back({atlas.add(roadTexture(true, r.width_m, piece, seed)),
+								  {P(k - 1, -hw, road_lift), P(k, -hw, road_lift), P(k, hw, road_lift), P(k - 1, hw, road_lift)},
+								  along});
+				for (int side : {-1, 1})
+				{
+					const double mx = (line[k - 1][0] + line[k][0]) / 2 + (normal[k - 1][0] + normal[k][0]) / 2 * side * (hw + verge / 2);
+					const double my = (line[k - 1][1] + line[k][1]) / 2 + (normal[k - 1][1] + normal[k][1]) / 2 * side * (hw + verge / 2);
+					const int f = fieldAt(world.fields, mx, my);
+					const GroundCover cover = f >= 0 ? world.fields[size_t(f)].cover : GroundCover::Meadow;
+					const double inner = side * hw, outer = side * (hw + verge);
+					const double lo = std::min(inner, outer), hi = std::max(inner, outer);
+					pieces.push_back({atlas.add(groundPatch(cover, piece, verge, ppm, seed * 2 + uint64_t(side > 0))),
+									  {P(k - 1, lo, verge_lift), P(k, lo, verge_lift), P(k, hi, verge_lift), P(k - 1, hi, verge_lift)},
+									  along});
+				}
+			}
+		}
+		atlas.finish();
+		for (const Piece& p : pieces)
+		{
+			// texturedQuad's corners: a (u0, v1), b (u1, v1), c (u1, v0), d (u0, v0).
+			const auto a = atlas.uv(p.place, 0, 1), b = atlas.uv(p.place, p.along, 1), c = atlas.uv(p.place, p.along, 0),
+					   d = atlas.uv(p.place, 0, 0);
+			texturedQuadUV(atlas.set(p.place), p.corners[0], p.corners[1], p.corners[2], p.corners[3],
+						   {{{a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}, {d[0], d[1]}}});
+		}
+		for (auto& set : atlas.finishedSets()) scene.insert(set);
+	}
+
+	/** Facades go into atlas textures, each building's four walls side by
+	 * side at up to 10 px a metre. */
 	void buildings()
 	{
-		const int atlas_size = 4096, gap = 2;
 		struct Placed
 		{
 			size_t building;
-			int atlas;
-			cv::Rect rect;
+			TextureAtlases::Place place;
 			std::array<double, 4> walls;  // lengths, metres, in texture order
 		};
-		std::vector<cv::Mat> atlases;
+		TextureAtlases atlas;
 		std::vector<Placed> placed;
-		int x = 0, y = 0, shelf = 0;
 		for (size_t i = 0; i < world.buildings.size(); i++)
 		{
 			const Building& b = world.buildings[i];
 			const Box& box = world.boxes[b.box];
 			const std::array<double, 4> walls{2 * box.half_x, 2 * box.half_y, 2 * box.half_x, 2 * box.half_y};
 			const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
-			const double ppm = std::min(10.0, (atlas_size - 2 * gap) / perimeter);
-			const cv::Mat tex = facadeTexture(b.style, walls.data(), box.height, ppm);
-			if (x + tex.cols > atlas_size)
-			{
-				x = 0;
-				y += shelf + gap;
-				shelf = 0;
-			}
-			if (atlases.empty() || y + tex.rows > atlas_size)
-			{
-				atlases.emplace_back(atlas_size, atlas_size, CV_8UC3, cv::Scalar(128, 128, 128));
-				x = y = shelf = 0;
-			}
-			const cv::Rect rect(x, y, tex.cols, tex.rows);
-			tex.copyTo(atlases.back()(rect));
-			placed.push_back({i, int(atlases.size()) - 1, rect, walls});
-			x += tex.cols + gap;
-			shelf = std::max(shelf, tex.rows);
+			const double ppm = std::min(10.0, (4096 - 4) / perimeter);
+			placed.push_back({i, atlas.add(facadeTexture(b.style, walls.data(), box.height, ppm)), walls});
 		}
-		if (!atlases.empty()) atlases.back() = atlases.back().rowRange(0, std::max(1, y + shelf)).clone();
-
-		std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> sets;
-		for (const cv::Mat& a : atlases)
-		{
-			sets.push_back(mrpt::opengl::CSetOfTexturedTriangles::Create());
-			sets.back()->assignImage(toImage(a));
-		}
+		atlas.finish();
 		for (const Placed& p : placed)
 		{
 			const Box& box = world.boxes[world.buildings[p.building].box];
-			const cv::Mat& atlas = atlases[size_t(p.atlas)];
 			const auto& walls = p.walls;
 			const double perimeter = walls[0] + walls[1] + walls[2] + walls[3];
 			const double c = std::cos(box.yaw), s = std::sin(box.yaw);
 			auto P = [&](double lx, double ly, double z)
 			{ return TPoint3Df(float(box.cx + c * lx - s * ly), float(box.cy + s * lx + c * ly), float(z)); };
-			auto U = [&](double along) { return float((p.rect.x + along / perimeter * p.rect.width) / atlas.cols); };
-			const float v0 = float(double(p.rect.y) / atlas.rows), v1 = float(double(p.rect.y + p.rect.height) / atlas.rows);
 			const double xs[4] = {-box.half_x, box.half_x, box.half_x, -box.half_x};
 			const double ys[4] = {-box.half_y, -box.half_y, box.half_y, box.half_y};
 			double u = 0;
@@ -365,14 +466,16 @@ struct StereoRenderer::Impl
 			for (int k = 0; k < 4; k++)
 			{
 				const int n = (k + 1) % 4;
-				texturedQuad(*sets[size_t(p.atlas)], P(xs[k], ys[k], box.z0), P(xs[n], ys[n], box.z0),
-							 P(xs[n], ys[n], top), P(xs[k], ys[k], top), U(u), U(u + walls[k]), v0, v1);
+				const auto bl = atlas.uv(p.place, u / perimeter, 1), br = atlas.uv(p.place, (u + walls[k]) / perimeter, 1);
+				const auto tr = atlas.uv(p.place, (u + walls[k]) / perimeter, 0), tl = atlas.uv(p.place, u / perimeter, 0);
+				texturedQuadUV(atlas.set(p.place), P(xs[k], ys[k], box.z0), P(xs[n], ys[n], box.z0), P(xs[n], ys[n], top),
+							   P(xs[k], ys[k], top), {{{bl[0], bl[1]}, {br[0], br[1]}, {tr[0], tr[1]}, {tl[0], tl[1]}}});
 				u += walls[k];
 			}
 			solids.quad(P(-box.half_x, -box.half_y, top), P(box.half_x, -box.half_y, top),
 						P(box.half_x, box.half_y, top), P(-box.half_x, box.half_y, top), colourOf(box.colour, 0.45));
 		}
-		for (auto& set : sets) scene.insert(set);
+		for (auto& set : atlas.finishedSets()) scene.insert(set);
 	}
 
 	void props()

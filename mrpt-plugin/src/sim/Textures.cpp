@@ -262,7 +262,7 @@ void rows(cv::Mat& img, cv::RNG& rng, int period, const cv::Scalar& colour, int 
 
 cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
 {
-	const double ppm = gravel ? 32 : 16;
+	const double ppm = gravel ? 24 : 16;
 	const int W = int(length_m * ppm), H = int(width_m * ppm);
 	cv::RNG rng(seed | 1);
 	cv::Mat img(H, W, CV_8UC3, gravel ? cv::Scalar(120, 140, 150) : cv::Scalar(72, 72, 75));
@@ -310,53 +310,57 @@ cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
 	return img;
 }
 
-cv::Mat groundTexture(GroundCover cover, uint64_t seed)
+cv::Mat groundPatch(GroundCover cover, double width_m, double height_m, double px_per_m, uint64_t seed)
 {
-	// 512 px for the 8 m the renderer repeats it over: 64 px a metre,
-	// detail from single blades (2 cm) to patches of a metre or more.
-	const int N = 512;
+	// Painted at 64 px a metre, detail from single blades (2 cm) to
+	// patches of a metre or more, then resampled to px_per_m. Counts are
+	// per 8 m square.
+	const int W = std::max(8, int(std::lround(width_m * 64))), H = std::max(8, int(std::lround(height_m * 64)));
+	const double per = double(W) * H / (512.0 * 512.0);
+	auto n = [per](int count) { return std::max(1, int(std::lround(count * per))); };
+	const cv::Size N(W, H);
 	cv::RNG rng((seed * 31 + uint64_t(cover)) | 1);
 	cv::Mat img;
 	switch (cover)
 	{
 		case GroundCover::Meadow:
-			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(55, 125, 100));
+			img = cv::Mat(N, CV_8UC3, cv::Scalar(55, 125, 100));
 			weather(img, rng, 16.0, 10.0);
-			speckles(img, rng, 14, 4, 40, 14, 30, cv::Scalar(65, 140, 120), 0.15);  // lush patches
-			speckles(img, rng, 40, 12, 18, 4, 10, cv::Scalar(40, 95, 70), 0.15);	// dark clumps
-			blades(img, rng, 2500, cv::Scalar(60, 150, 125), 9);
-			speckles(img, rng, 25, 10, 14, 1, 2, cv::Scalar(60, 220, 240), 0.1);	 // buttercups
-			speckles(img, rng, 20, 8, 12, 1, 2, cv::Scalar(235, 235, 240), 0.05);  // daisies
-			speckles(img, rng, 8, 6, 10, 1, 2, cv::Scalar(170, 90, 160), 0.1);	// clover
+			speckles(img, rng, n(14), 4, 40, 14, 30, cv::Scalar(65, 140, 120), 0.15);  // lush patches
+			speckles(img, rng, n(40), 12, 18, 4, 10, cv::Scalar(40, 95, 70), 0.15);	// dark clumps
+			blades(img, rng, n(2500), cv::Scalar(60, 150, 125), 9);
+			speckles(img, rng, n(25), 10, 14, 1, 2, cv::Scalar(60, 220, 240), 0.1);	 // buttercups
+			speckles(img, rng, n(20), 8, 12, 1, 2, cv::Scalar(235, 235, 240), 0.05);  // daisies
+			speckles(img, rng, n(8), 6, 10, 1, 2, cv::Scalar(170, 90, 160), 0.1);	// clover
 			break;
 		case GroundCover::Pasture:
-			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(70, 140, 120));
+			img = cv::Mat(N, CV_8UC3, cv::Scalar(70, 140, 120));
 			weather(img, rng, 20.0, 8.0);
-			speckles(img, rng, 10, 4, 40, 14, 30, cv::Scalar(50, 115, 95), 0.15);  // rank grass
-			speckles(img, rng, 14, 5, 20, 6, 16, cv::Scalar(70, 110, 125), 0.15);  // bare, trodden earth
-			blades(img, rng, 1600, cv::Scalar(65, 155, 130), 6);
-			speckles(img, rng, 30, 3, 30, 5, 12, cv::Scalar(45, 100, 80), 0.2);  // tussocks
+			speckles(img, rng, n(10), 4, 40, 14, 30, cv::Scalar(50, 115, 95), 0.15);  // rank grass
+			speckles(img, rng, n(14), 5, 20, 6, 16, cv::Scalar(70, 110, 125), 0.15);  // bare, trodden earth
+			blades(img, rng, n(1600), cv::Scalar(65, 155, 130), 6);
+			speckles(img, rng, n(30), 3, 30, 5, 12, cv::Scalar(45, 100, 80), 0.2);  // tussocks
 			break;
 		case GroundCover::Wheat:
-			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(80, 170, 200));
+			img = cv::Mat(N, CV_8UC3, cv::Scalar(80, 170, 200));
 			weather(img, rng, 14.0, 10.0);
 			rows(img, rng, 12, cv::Scalar(60, 140, 175), 2, 1.5);
-			blades(img, rng, 3000, cv::Scalar(95, 190, 220), 7);
-			speckles(img, rng, 12, 6, 16, 2, 5, cv::Scalar(55, 115, 140), 0.2);  // lodged patches
+			blades(img, rng, n(3000), cv::Scalar(95, 190, 220), 7);
+			speckles(img, rng, n(12), 6, 16, 2, 5, cv::Scalar(55, 115, 140), 0.2);  // lodged patches
 			break;
 		case GroundCover::Ploughed:
-			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(55, 80, 105));
+			img = cv::Mat(N, CV_8UC3, cv::Scalar(55, 80, 105));
 			weather(img, rng, 14.0, 12.0);
 			rows(img, rng, 26, cv::Scalar(35, 55, 75), 4, 3.0);  // furrows
-			speckles(img, rng, 400, 3, 6, 1, 4, cv::Scalar(80, 110, 135), 0.25);  // clods catching the light
-			speckles(img, rng, 200, 2, 5, 1, 3, cv::Scalar(30, 45, 60), 0.2);
-			speckles(img, rng, 40, 1, 0, 2, 4, cv::Scalar(170, 175, 180), 0.15);	// stones
+			speckles(img, rng, n(400), 3, 6, 1, 4, cv::Scalar(80, 110, 135), 0.25);  // clods catching the light
+			speckles(img, rng, n(200), 2, 5, 1, 3, cv::Scalar(30, 45, 60), 0.2);
+			speckles(img, rng, n(40), 1, 0, 2, 4, cv::Scalar(170, 175, 180), 0.15);	// stones
 			break;
 		case GroundCover::CropRows:
-			img = cv::Mat(N, N, CV_8UC3, cv::Scalar(60, 85, 110));
+			img = cv::Mat(N, CV_8UC3, cv::Scalar(60, 85, 110));
 			weather(img, rng, 12.0, 10.0);
-			for (int y = 24; y < N; y += 48)
-				for (int x = rng.uniform(0, 10); x < N; x += rng.uniform(14, 24))
+			for (int y = 24; y < H; y += 48)
+				for (int x = rng.uniform(0, 10); x < W; x += rng.uniform(14, 24))
 				{
 					// A plant: a rosette of leaves on the row.
 					const cv::Point c(x, y + rng.uniform(-3, 4));
@@ -369,9 +373,12 @@ cv::Mat groundTexture(GroundCover cover, uint64_t seed)
 									a * 180 / M_PI, 0, 360, leaf * rng.uniform(0.8, 1.2), cv::FILLED, cv::LINE_AA);
 					}
 				}
-			speckles(img, rng, 150, 2, 6, 1, 2, cv::Scalar(85, 115, 140), 0.2);
+			speckles(img, rng, n(150), 2, 6, 1, 2, cv::Scalar(85, 115, 140), 0.2);
 			break;
 	}
+	if (std::abs(px_per_m - 64) > 1e-9)
+		cv::resize(img, img, cv::Size(std::max(2, int(std::lround(width_m * px_per_m))), std::max(2, int(std::lround(height_m * px_per_m)))),
+				   0, 0, cv::INTER_AREA);
 	return img;
 }
 

@@ -15,9 +15,9 @@ namespace placerec::sim
 cv::Mat facadeTexture(const FacadeStyle& style, const double walls[4], double height_m, double px_per_m);
 /** One piece of road, `length_m` long, across its width. */
 cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed);
-/** A tile of ground, 8 m square, of the given cover (its rows, if any,
- * along the tile's x axis). */
-cv::Mat groundTexture(GroundCover cover, uint64_t seed);
+/** A patch of ground of the given cover, `width_m` x `height_m` at
+ * `px_per_m` (its rows, if any, along the width); every seed its own. */
+cv::Mat groundPatch(GroundCover cover, double width_m, double height_m, double px_per_m, uint64_t seed);
 /** Leaves for crowns, hedges and bushes, 4 m square; four variants of
  * colour. */
 cv::Mat leafTexture(int variant, uint64_t seed);
