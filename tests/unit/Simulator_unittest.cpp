@@ -19,6 +19,7 @@
 #include <iostream>
 
 #include "TestData.h"
+#include "sim/Textures.h"
 
 using namespace placerec;
 using namespace placerec::sim;
@@ -263,6 +264,22 @@ TEST(SimLidar, FoliageReturnsComeFromInsideTheCrownAndSomeBeamsPassThrough)
 	EXPECT_LT(through, 0.35);
 	// ... and those that return come from leaves inside the clump.
 	EXPECT_GT(double(leaves.inside) / double(leaves.on_crown), 0.25);
+}
+
+TEST(SimTextures, EveryPieceOfGroundIsItsOwn)
+{
+	// Consecutive seeds are consecutive pieces of a road or verge: two
+	// equal pieces would show the camera the same stones at two places.
+	for (uint64_t s = 100; s < 108; s++)
+	{
+		const cv::Mat a = roadTexture(true, 6, 6, s), b = roadTexture(true, 6, 6, s + 1);
+		ASSERT_EQ(a.size(), b.size());
+		EXPECT_GT(cv::norm(a, b, cv::NORM_L1) / double(a.total()), 10.0) << "road pieces " << s << ", " << s + 1;
+		const cv::Mat c = groundPatch(GroundCover::Meadow, 6, 5, 24, s), d = groundPatch(GroundCover::Meadow, 6, 5, 24, s + 1);
+		EXPECT_GT(cv::norm(c, d, cv::NORM_L1) / double(c.total()), 10.0) << "verges " << s << ", " << s + 1;
+	}
+	const cv::Mat again = roadTexture(true, 6, 6, 100);
+	EXPECT_EQ(cv::norm(again, roadTexture(true, 6, 6, 100), cv::NORM_L1), 0.0);
 }
 
 TEST(SimCamera, RuralFramesHaveDetailAtEveryScaleOfARealPhotograph)

@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "Textures.h"
 
+#include <placerec/core/SplitMix64.h>
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -10,6 +12,16 @@ namespace placerec::sim
 {
 namespace
 {
+/** A generator for one texture: the seed mixed (SplitMix64), so that
+ * neighbouring seeds (consecutive pieces of ground) give unrelated
+ * textures. Seeding cv::RNG with `seed | 1` gave seeds 2k and 2k + 1 the
+ * same texture: pairs of identical road pieces 6 m apart. */
+cv::RNG textureRng(uint64_t seed)
+{
+	SplitMix64 mix{seed};
+	return cv::RNG(mix.next() | 1);
+}
+
 cv::Scalar bgr(const Rgb& c, double f = 1.0)
 {
 	return cv::Scalar(std::min(255.0, c[2] * f), std::min(255.0, c[1] * f), std::min(255.0, c[0] * f));
@@ -264,7 +276,7 @@ cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
 {
 	const double ppm = gravel ? 24 : 16;
 	const int W = int(length_m * ppm), H = int(width_m * ppm);
-	cv::RNG rng(seed | 1);
+	cv::RNG rng = gravel ? textureRng(seed) : cv::RNG(seed | 1);
 	cv::Mat img(H, W, CV_8UC3, gravel ? cv::Scalar(120, 140, 150) : cv::Scalar(72, 72, 75));
 	weather(img, rng, gravel ? 10.0 : 5.0, gravel ? 14.0 : 6.0);
 	if (gravel)
@@ -319,7 +331,7 @@ cv::Mat groundPatch(GroundCover cover, double width_m, double height_m, double p
 	const double per = double(W) * H / (512.0 * 512.0);
 	auto n = [per](int count) { return std::max(1, int(std::lround(count * per))); };
 	const cv::Size N(W, H);
-	cv::RNG rng((seed * 31 + uint64_t(cover)) | 1);
+	cv::RNG rng = textureRng(seed * 31 + uint64_t(cover));
 	cv::Mat img;
 	switch (cover)
 	{
@@ -387,7 +399,7 @@ cv::Mat leafTexture(int variant, uint64_t seed)
 	// 512 px for 4 m of crown: leaves of 3-10 cm in clusters, lit and
 	// shadowed, with dark holes into the crown between them.
 	const int N = 512;
-	cv::RNG rng((seed * 131 + uint64_t(variant)) | 1);
+	cv::RNG rng = textureRng(seed * 131 + uint64_t(variant));
 	static const cv::Scalar hues[] = {{30, 85, 45}, {35, 100, 60}, {25, 75, 55}, {40, 110, 80}};
 	const cv::Scalar base = hues[variant % 4];
 	cv::Mat img(N, N, CV_8UC3, base * 0.55);
