@@ -130,9 +130,11 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 	{
 		if (c.name == "video")
 		{
-			// Vision alone accepts a few exact copies of a scene (the
-			// simulator reuses objects and textures): every one of them must
-			// be a loop the scans contradict, which the fusion leaves out.
+			// Vision alone still accepts a rare wrong transform (2 of 594
+			// accepted video loops in the ten worlds: a stretch of urban
+			// road whose texture repeats, a rural frame's stereo depths):
+			// every one must be a loop the scans contradict, which the
+			// fusion leaves out.
 			for (const auto& l : c.loops)
 			{
 				if (l.correct_transform) continue;
@@ -167,17 +169,15 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-16 on the per-seed street networks (OR recall,
-		// lidar same-direction accepted): urban 0.690 0.714, 0.596 0.603,
-		// 0.671 0.648, 0.524 0.520, 0.645 0.571; rural 0.282 0.593, 0.116
-		// 0.125, 0.146 0.203, 0.259 0.495, 0.030 0.000 (rural 205: open
-		// road, the scans' structure overlap rejects its same-direction
-		// lidar revisits).
-		HeldOutWorld{"urban", 101, 1360, 0.64, 0.66}, HeldOutWorld{"urban", 102, 1360, 0.55, 0.55},
-		HeldOutWorld{"urban", 103, 1360, 0.62, 0.60}, HeldOutWorld{"urban", 104, 1360, 0.47, 0.47},
-		HeldOutWorld{"urban", 105, 1360, 0.59, 0.52}, HeldOutWorld{"rural", 201, 2400, 0.23, 0.54},
-		HeldOutWorld{"rural", 202, 2400, 0.07, 0.08}, HeldOutWorld{"rural", 203, 2400, 0.10, 0.15},
-		HeldOutWorld{"rural", 204, 2400, 0.21, 0.45}, HeldOutWorld{"rural", 205, 2400, 0.02, 0.0}),
+		// Measured 2026-12-16 after the rural-realism work (OR recall, lidar
+		// same-direction accepted): urban 0.726 0.649, 0.615 0.683, 0.647
+		// 0.562, 0.476 0.480, 0.616 0.514; rural 0.300 0.712, 0.354 0.534,
+		// 0.281 0.430, 0.434 0.659, 0.206 0.286.
+		HeldOutWorld{"urban", 101, 1360, 0.69, 0.62}, HeldOutWorld{"urban", 102, 1360, 0.58, 0.65},
+		HeldOutWorld{"urban", 103, 1360, 0.61, 0.53}, HeldOutWorld{"urban", 104, 1360, 0.44, 0.45},
+		HeldOutWorld{"urban", 105, 1360, 0.58, 0.48}, HeldOutWorld{"rural", 201, 2400, 0.27, 0.68},
+		HeldOutWorld{"rural", 202, 2400, 0.32, 0.50}, HeldOutWorld{"rural", 203, 2400, 0.25, 0.40},
+		HeldOutWorld{"rural", 204, 2400, 0.40, 0.62}, HeldOutWorld{"rural", 205, 2400, 0.17, 0.25}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

@@ -106,6 +106,56 @@ void makeStereoPair(const mrpt::math::TPose3D& T_match_query, size_t n, LocatedF
 }
 }  // namespace
 
+namespace
+{
+/** The features' pixels in a forward camera at the vehicle's origin (fx
+ * 772 px, 640 x 480): what the 2D-3D verification needs. */
+void addPixels(LocatedFeatures& f)
+{
+	PinholeCamera cam;
+	cam.fx = cam.fy = 772;
+	cam.cx = 320;
+	cam.cy = 240;
+	cam.T_vehicle_camera << 0, 0, 1, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 1;
+	f.camera = cam;
+	f.pixels.clear();
+	for (const auto& p : f.positions)
+		f.pixels.emplace_back(float(cam.fx * -p.y() / p.x() + cam.cx), float(cam.fy * -p.z() / p.x() + cam.cy));
+}
+}  // namespace
+
+// Each way of a 2D-3D verification rests on one frame's stereo depths. A
+// match frame whose depths are all twice the truth (its pixels right) fits
+// the query at twice the true motion, exactly; the other way (the query's
+// depths into the match's image) finds the true motion, so the two
+// disagree and the loop is rejected.
+TEST(GeometricVerifier, TwoWayProjectionRejectsAFrameWhoseDepthsAreWrong)
+{
+	const mrpt::math::TPose3D truth{-1.8, 0.1, 0.0, 0.01, 0.0, 0.0};
+	LocatedFeatures q, m;
+	makeStereoPair(truth, 80, q, m);
+	addPixels(q);
+	addPixels(m);
+	VerificationOptions one_way;
+	one_way.two_way_tolerance_m = 0;
+	const VerificationOptions two_way;
+	const VerificationResult good = GeometricVerifier(two_way).verify(q, m);
+	EXPECT_TRUE(good.accepted) << good.reason;
+	EXPECT_NE(good.reason.find("the other way"), std::string::npos) << good.reason;
+	EXPECT_LT(distanceBetween(good.T_match_query, truth), 0.25);
+
+	LocatedFeatures deep = m;
+	for (auto& p : deep.positions) p *= 2.f;
+	for (auto& c : deep.covariances) c *= 4.f;
+	const VerificationResult fooled = GeometricVerifier(one_way).verify(q, deep);
+	const VerificationResult checked = GeometricVerifier(two_way).verify(q, deep);
+	std::printf("depths doubled: one way %s, %.2f m from the truth; two ways: %s\n", fooled.accepted ? "accepted" : "rejected",
+				distanceBetween(fooled.T_match_query, truth), checked.reason.c_str());
+	EXPECT_TRUE(fooled.accepted) << fooled.reason;
+	EXPECT_GT(distanceBetween(fooled.T_match_query, truth), 1.0);
+	EXPECT_FALSE(checked.accepted);
+}
+
 // Far stereo points are off by metres along their rays: a plain distance
 // test finds few inliers, the points' covariances find them and keep the
 // transform right.

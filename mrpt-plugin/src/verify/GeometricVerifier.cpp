@@ -229,8 +229,41 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	if (!projectable || m_opts.stereo_verification == StereoVerification::Points)
 		return verifyPoints(query, match, pairs);
 	VerificationResult projected = verifyByProjection(query, match, pairs, m_opts);
+	if (projected.accepted) confirmTheOtherWay(projected, query, match, pairs);
 	if (m_opts.stereo_verification == StereoVerification::Projection || projected.accepted) return projected;
 	return verifyPoints(query, match, pairs);
+}
+
+void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const LocatedFeatures& query,
+										   const LocatedFeatures& match,
+										   const std::vector<std::pair<size_t, size_t>>& pairs) const
+{
+	if (m_opts.two_way_tolerance_m <= 0 || !match.camera || match.pixels.size() != match.size()) return;
+	std::vector<std::pair<size_t, size_t>> swapped;
+	swapped.reserve(pairs.size());
+	for (const auto& [i, j] : pairs) swapped.emplace_back(j, i);
+	const VerificationResult back = verifyByProjection(match, query, swapped, m_opts);
+	char why[200];
+	if (!back.accepted)
+	{
+		forward.accepted = false;
+		forward.reason = "not verified the other way: " + back.reason;
+		return;
+	}
+	// forward: the query in the match's frame; back: the match in the
+	// query's. Their product is the identity when the two ways agree.
+	const Eigen::Isometry3d loop = toIsometry(forward.T_match_query) * toIsometry(back.T_match_query);
+	const double apart_m = loop.translation().norm();
+	const double apart_deg = Eigen::AngleAxisd(loop.linear()).angle() * 180 / M_PI;
+	if (apart_m > m_opts.two_way_tolerance_m || apart_deg > m_opts.two_way_tolerance_deg)
+	{
+		forward.accepted = false;
+		std::snprintf(why, sizeof why, "the two ways disagree (%.2f m, %.2f deg apart)", apart_m, apart_deg);
+		forward.reason = why;
+		return;
+	}
+	std::snprintf(why, sizeof why, "; the other way %.2f m, %.2f deg apart", apart_m, apart_deg);
+	forward.reason += why;
 }
 
 VerificationResult GeometricVerifier::verifyPoints(

@@ -98,6 +98,11 @@ class GeometricVerifier
 	VerificationResult verifyPoints(
 		const LocatedFeatures& query, const LocatedFeatures& match,
 		const std::vector<std::pair<size_t, size_t>>& pairs) const;
+	/** 2D-3D the other way (two_way_tolerance_m): rejects `forward` when the
+	 * match's features do not verify against the query's points, or put
+	 * the pose elsewhere. */
+	void confirmTheOtherWay(VerificationResult& forward, const LocatedFeatures& query, const LocatedFeatures& match,
+							const std::vector<std::pair<size_t, size_t>>& pairs) const;
 
 	VerificationOptions m_opts;
 };

@@ -66,6 +66,14 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * known to 5 m, seen from 2 m aside, lands about 3 px off). */
 	StereoVerification stereo_verification = StereoVerification::Projection;
 	double reprojection_threshold_px = 3.0;
+	/** A stereo loop accepted by projection is verified the other way too
+	 * (the query's points projected into the match's image), and rejected
+	 * unless that is accepted within these of the first pose: each way
+	 * rests on one frame's stereo depths, and one frame's can be wrong
+	 * throughout (a rural frame's points put its loop at twice the true
+	 * 1.8 m; the other way was 5 mm off). 0 m: one way only. */
+	double two_way_tolerance_m = 0.5;
+	double two_way_tolerance_deg = 2.0;
 	/** Seed of RANSAC's sampling (results are reproducible). */
 	int seed = 1;
 	/** Where both frames have a lidar scan, an accepted loop's transform is
@@ -123,6 +131,8 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 				  {"either", StereoVerification::Either}},
 				 "stereo loops' geometry");
 		v.real("reprojection_threshold_px", reprojection_threshold_px, 0.1, 100.0, "pixels");
+		v.real("two_way_tolerance_m", two_way_tolerance_m, 0.0, 100.0, "metres, 0: off");
+		v.real("two_way_tolerance_deg", two_way_tolerance_deg, 0.0, 180.0, "degrees");
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
 		v.flag("scan_refinement", scan_refinement, "refine accepted loops by ICP of the scans");
 		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");
