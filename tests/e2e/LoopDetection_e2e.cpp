@@ -171,13 +171,14 @@ INSTANTIATE_TEST_SUITE_P(
 	::testing::Values(
 		// Measured 2026-12-16 after the rural-realism work (OR recall, lidar
 		// same-direction accepted): urban 0.726 0.649, 0.615 0.683, 0.647
-		// 0.562, 0.476 0.480, 0.616 0.514; rural 0.300 0.712, 0.354 0.534,
-		// 0.281 0.430, 0.434 0.659, 0.206 0.286.
+		// 0.562, 0.476 0.480, 0.616 0.514; rural (with the scans' structure
+		// overlap at the lidar's sample spacing) 0.306 0.729, 0.399 0.557,
+		// 0.324 0.468, 0.439 0.670, 0.297 0.386.
 		HeldOutWorld{"urban", 101, 1360, 0.69, 0.62}, HeldOutWorld{"urban", 102, 1360, 0.58, 0.65},
 		HeldOutWorld{"urban", 103, 1360, 0.61, 0.53}, HeldOutWorld{"urban", 104, 1360, 0.44, 0.45},
-		HeldOutWorld{"urban", 105, 1360, 0.58, 0.48}, HeldOutWorld{"rural", 201, 2400, 0.27, 0.68},
-		HeldOutWorld{"rural", 202, 2400, 0.32, 0.50}, HeldOutWorld{"rural", 203, 2400, 0.25, 0.40},
-		HeldOutWorld{"rural", 204, 2400, 0.40, 0.62}, HeldOutWorld{"rural", 205, 2400, 0.17, 0.25}),
+		HeldOutWorld{"urban", 105, 1360, 0.58, 0.48}, HeldOutWorld{"rural", 201, 2400, 0.27, 0.69},
+		HeldOutWorld{"rural", 202, 2400, 0.36, 0.52}, HeldOutWorld{"rural", 203, 2400, 0.29, 0.43},
+		HeldOutWorld{"rural", 204, 2400, 0.40, 0.63}, HeldOutWorld{"rural", 205, 2400, 0.26, 0.35}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

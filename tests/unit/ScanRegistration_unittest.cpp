@@ -190,3 +190,31 @@ TEST(ScanRefinement, AStreetWhoseStructureDiffersIsRefusedThoughItsRoadOverlaps)
 	EXPECT_EQ(ok.check, ScanCheck::Refined) << same.reason;
 	EXPECT_GT(ok.structure_overlap, 0.8);
 }
+
+TEST(ScanRegistration, FarStructureSampledAtOtherSpotsStillOverlaps)
+{
+	// The street corner plus a wall of trees 70 m out (a tenth of the
+	// structure points), which each scan samples every 0.6 m (0.5 degrees
+	// at 70 m) at spots half a spacing apart: with a fixed 0.4 m, none of
+	// the far structure overlaps; with the lidar's sample spacing all of it
+	// does. Structure that is not there at all still does not.
+	auto withFarRow = [](std::vector<Eigen::Vector3f> pts, float phase) {
+		for (float y = -20 + phase; y <= 20; y += 0.6f)
+			for (float z = 0.6f + phase; z <= 8; z += 0.6f) pts.emplace_back(70.f, y, z);
+		return pts;
+	};
+	const auto match = withFarRow(street(1), 0.0f), query = withFarRow(street(2), 0.3f);
+	ScanRegistrationParams fixed, spaced;
+	spaced.structure_spacing_rad = 0.5 * M_PI / 180;
+	const auto a = registerScans(query, match, pose(0.1, 0, 0, 0, 0, 0), fixed);
+	const auto b = registerScans(query, match, pose(0.1, 0, 0, 0, 0, 0), spaced);
+	std::printf("structure overlap with a far row: %.2f at 0.4 m, %.2f at the sample spacing\n", a.structure_overlap,
+				b.structure_overlap);
+	EXPECT_LT(a.structure_overlap, 0.93);
+	EXPECT_GT(b.structure_overlap, 0.98);
+	EXPECT_DOUBLE_EQ(a.overlap, b.overlap);	 // the whole-scan overlap keeps its fixed distance
+	const auto c = registerScans(street(2), withFarRow(street(1), 0.0f), pose(0.1, 0, 0, 0, 0, 0), spaced);
+	const auto d = registerScans(withFarRow(street(2), 0.3f), street(1), pose(0.1, 0, 0, 0, 0, 0), spaced);
+	EXPECT_GT(c.structure_overlap, 0.98);  // the query's structure is all in the match
+	EXPECT_LT(d.structure_overlap, 0.93) << "a far row the match does not have";
+}

@@ -67,7 +67,9 @@ ScanRefinementResult refineWithScanRegistration(
 {
 	ScanRefinementResult out;
 	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
-	const ScanRegistrationResult reg = registerScans(query, match, initial);
+	ScanRegistrationParams params;
+	params.structure_spacing_rad = o.scan_sample_spacing_deg * M_PI / 180;
+	const ScanRegistrationResult reg = registerScans(query, match, initial, params);
 	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;
 	const double moved_m = correction.translation().norm();
 	const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;

@@ -106,12 +106,13 @@ ScanRegistrationResult registerScans(
 		const Eigen::Vector3f qs = (T * qf.cast<double>()).cast<float>();
 		size_t j;
 		float d2;
-		const bool near = tree.knnSearch(qs.data(), 1, &j, &d2) == 1 && d2 <= p.final_distance_m * p.final_distance_m;
-		close += near;
+		const bool found = tree.knnSearch(qs.data(), 1, &j, &d2) == 1;
+		close += found && d2 <= p.final_distance_m * p.final_distance_m;
 		if (qf.z() > p.structure_height_m)
 		{
+			const double within = std::max(p.final_distance_m, double(qf.norm()) * std::tan(p.structure_spacing_rad) * 1.5);
 			structure++;
-			structure_close += near;
+			structure_close += found && d2 <= within * within;
 		}
 	}
 	out.overlap = double(close) / double(query.size());

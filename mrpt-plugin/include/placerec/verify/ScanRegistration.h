@@ -21,6 +21,11 @@ struct ScanRegistrationParams
 	 * structure (walls, poles, trees) for ScanRegistrationResult's
 	 * structure_overlap; the road below is the same everywhere. */
 	double structure_height_m = 0.5;
+	/** A structure point overlaps when a match point lies within
+	 * final_distance_m, or within 1.5 of the lidar's sample spacing at its
+	 * range (this angle, radians): the two scans sample a far tree or wall
+	 * at spots that far apart (0: final_distance_m at every range). */
+	double structure_spacing_rad = 0.0;
 };
 
 struct ScanRegistrationResult
@@ -31,7 +36,8 @@ struct ScanRegistrationResult
 	 * as a fraction of the query points, and their RMS point-to-plane
 	 * distance. */
 	double overlap = 0, rms_m = 0;
-	/** The overlap of the query's structure points alone. */
+	/** The overlap of the query's structure points alone, within the
+	 * range-dependent distance of structure_spacing_rad. */
 	double structure_overlap = 0;
 	size_t pairs = 0;
 	int iterations = 0;

@@ -91,6 +91,11 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * on simulated drives: false loops' structure 0.31 - 0.50, true loops'
 	 * 0.81 - 0.98). */
 	double scan_min_structure_overlap = 0.65;
+	/** The lidar's sample spacing (degrees): a structure point overlaps
+	 * when a match point lies within 0.4 m or 1.5 spacings at its range,
+	 * as two scans sample a far tree or wall at different spots (0: 0.4 m
+	 * at every range). An HDL-64E's rings are 0.4 degrees apart. */
+	double scan_sample_spacing_deg = 0.5;
 	double scan_max_correction_m = 2.0;
 	double scan_max_correction_deg = 5.0;
 	/** ... or when the registration is degenerate: its weakest translation
@@ -138,6 +143,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");
 		v.real("scan_min_overlap", scan_min_overlap, 0.0, 1.0, "fraction of the query scan");
 		v.real("scan_min_structure_overlap", scan_min_structure_overlap, 0.0, 1.0, "fraction of the structure points");
+		v.real("scan_sample_spacing_deg", scan_sample_spacing_deg, 0.0, 10.0, "degrees, 0: a fixed distance");
 		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
 		v.real("scan_min_constraint", scan_min_constraint, 0.0, 1.0, "mean squared normal component");
