@@ -112,27 +112,6 @@ struct SolidMesh
 	}
 };
 
-/** A textured quad; (u0, v0) at a, anticlockwise a-b-c-d, v grows down the
- * texture image. */
-void texturedQuad(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a, const TPoint3Df& b,
-				  const TPoint3Df& c, const TPoint3Df& d, float u0, float u1, float v0, float v1)
-{
-	auto tri = [&](const TPoint3Df& p, float pu, float pv, const TPoint3Df& q, float qu, float qv,
-				   const TPoint3Df& r, float ru, float rv)
-	{
-		TTriangle t(p, q, r);
-		t.vertices[0].uv = {pu, pv};
-		t.vertices[1].uv = {qu, qv};
-		t.vertices[2].uv = {ru, rv};
-		for (auto& v : t.vertices) v.setColor({255, 255, 255});
-		set.insertTriangle(t);
-	};
-	// a=(u0,v1) bottom-left, b=(u1,v1), c=(u1,v0), d=(u0,v0): walls are
-	// given bottom edge first.
-	tri(a, u0, v1, b, u1, v1, c, u1, v0);
-	tri(a, u0, v1, c, u1, v0, d, u0, v0);
-}
-
 /** A textured quad with each corner's texture coordinates (u, v). */
 void texturedQuadUV(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a, const TPoint3Df& b,
 					const TPoint3Df& c, const TPoint3Df& d, const std::array<std::array<float, 2>, 4>& uv)
@@ -148,6 +127,15 @@ void texturedQuadUV(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df&
 		}
 		set.insertTriangle(t);
 	}
+}
+
+/** A textured quad; (u0, v0) at a, anticlockwise a-b-c-d, v grows down the
+ * texture image: a=(u0,v1) bottom-left, b=(u1,v1), c=(u1,v0), d=(u0,v0)
+ * (walls are given bottom edge first). */
+void texturedQuad(mrpt::opengl::CSetOfTexturedTriangles& set, const TPoint3Df& a, const TPoint3Df& b,
+				  const TPoint3Df& c, const TPoint3Df& d, float u0, float u1, float v0, float v1)
+{
+	texturedQuadUV(set, a, b, c, d, {{{u0, v1}, {u1, v1}, {u1, v0}, {u0, v0}}});
 }
 
 /** Packs many textures into a few large atlas images, shelf by shelf:
