@@ -218,3 +218,82 @@ TEST(ScanRegistration, FarStructureSampledAtOtherSpotsStillOverlaps)
 	EXPECT_GT(c.structure_overlap, 0.98);  // the query's structure is all in the match
 	EXPECT_LT(d.structure_overlap, 0.93) << "a far row the match does not have";
 }
+
+namespace
+{
+/** A straight country road between hedges (2 m high, 5 m either side of
+ * the road's axis) lined by trees at `tree_x`: the hedges pin the road
+ * across, the trees along it. */
+std::vector<Eigen::Vector3f> avenue(uint64_t seed, const std::vector<float>& tree_x)
+{
+	SplitMix64 rng{seed};
+	auto noise = [&] { return float((double(rng.below(1000001)) / 1e6 - 0.5) * 0.04); };
+	std::vector<Eigen::Vector3f> pts;
+	for (float x = -40; x <= 40; x += 0.3f)
+	{
+		for (float y = -5; y <= 5; y += 0.3f) pts.emplace_back(x, y, noise());
+		for (float z = 0; z <= 2; z += 0.3f)
+		{
+			pts.emplace_back(x, 5 + noise(), z);
+			pts.emplace_back(x, -5 + noise(), z);
+		}
+	}
+	for (float tx : tree_x)
+		for (float z = 0; z <= 4; z += 0.3f)
+			for (int a = 0; a < 8; a++)
+				pts.emplace_back(tx + 0.3f * std::cos(a * 0.785f), 6.5f + 0.3f * std::sin(a * 0.785f), z);
+	return pts;
+}
+}  // namespace
+
+TEST(ScanRefinement, ARoadWhoseTreesRepeatIsAmbiguousAlongIt)
+{
+	// Trees every 6.3 m: the features matched the wrong tree, and ICP from
+	// there converges one tree along with every check passed, the
+	// point-to-plane information included (the trees constrain the road's
+	// axis locally). Restarted from the pose slid along the road, ICP finds
+	// the true pose, whose structure overlaps as well: ambiguous.
+	std::vector<float> every;
+	for (float x = -37.8f; x <= 38; x += 6.3f) every.push_back(x);
+	const auto match = avenue(1, every);
+	const Eigen::Isometry3d truth = pose(0.5, 0.1, 0, 0.01, 0, 0);
+	const auto query = seenFrom(avenue(2, every), truth);
+	const Eigen::Isometry3d wrong = Eigen::Translation3d(6.3, 0, 0) * truth;
+
+	VerificationOptions o;
+	o.scan_rival_search_m = 0;
+	VerificationResult slid;
+	slid.accepted = true;
+	slid.T_match_query = toTPose(wrong);
+	const ScanRefinementResult unchecked = refineWithScanRegistration(slid, query, match, o);
+	ASSERT_EQ(unchecked.check, ScanCheck::Refined) << slid.reason;
+	EXPECT_GT((toIsometry(slid.T_match_query).translation() - truth.translation()).norm(), 5.0)
+		<< "without the slide rivals the loop is accepted a tree off";
+	EXPECT_GT(unchecked.weakest_constraint, VerificationOptions().scan_min_constraint);
+
+	o = VerificationOptions();
+	VerificationResult v;
+	v.accepted = true;
+	v.T_match_query = toTPose(wrong);
+	const ScanRefinementResult r = refineWithScanRegistration(v, query, match, o);
+	EXPECT_EQ(r.check, ScanCheck::Degenerate) << v.reason;
+	EXPECT_FALSE(v.accepted);
+	EXPECT_NE(v.reason.find("ambiguous along the road"), std::string::npos) << v.reason;
+	ASSERT_TRUE(r.slide_rival.found);
+	EXPECT_NEAR(r.slide_rival.distance_m, 6.3, 0.3);
+	EXPECT_GE(r.slide_rival.structure_overlap, r.structure_overlap - o.scan_rival_margin);
+
+	// Trees at irregular spots pin the road down: the true pose from a
+	// start half a metre off is refined, its rivals overlap far less.
+	const std::vector<float> irregular = {-33.0f, -21.5f, -17.0f, -4.2f, 3.1f, 11.8f, 14.0f, 26.5f, 35.0f};
+	const auto unique_match = avenue(1, irregular);
+	const auto unique_query = seenFrom(avenue(2, irregular), truth);
+	VerificationResult u;
+	u.accepted = true;
+	u.T_match_query = toTPose(Eigen::Translation3d(0.5, 0, 0) * truth);
+	const ScanRefinementResult ok = refineWithScanRegistration(u, unique_query, unique_match, o);
+	EXPECT_EQ(ok.check, ScanCheck::Refined) << u.reason;
+	EXPECT_TRUE(u.accepted);
+	EXPECT_LT((toIsometry(u.T_match_query).translation() - truth.translation()).norm(), 0.05);
+	if (ok.slide_rival.found) EXPECT_LT(ok.slide_rival.structure_overlap, ok.structure_overlap - o.scan_rival_margin);
+}

@@ -61,6 +61,44 @@ std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
 	return {std::max(0.0, eig.eigenvalues()(0)) / double(pairs), eig.eigenvectors().col(0)};
 }
 
+SlideRival bestSlideRival(
+	const PreparedScan& match, const std::vector<Eigen::Vector3f>& query, const ScanRegistrationResult& found,
+	const VerificationOptions& o)
+{
+	SlideRival best;
+	if (o.scan_rival_search_m <= 0 || found.pairs == 0) return best;
+	// The road: the horizontal direction the fewest surface normals point
+	// along (the horizontal block of sum n n^T). The weakest direction with
+	// the rotation marginalised out leans off the road where a small turn
+	// absorbs part of a slide, and a slide along it leaves the hedges.
+	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> horizontal(found.hessian.topLeftCorner<2, 2>());
+	const Eigen::Vector3d along(horizontal.eigenvectors()(0, 0), horizontal.eigenvectors()(1, 0), 0.0);
+	// ICP restarted every 2 m along the road (within ICP's 1.5 m reach of
+	// any local optimum between), on every 8th point: an eighth of the
+	// cost, and still thousands of points; each rival then scored on every
+	// point, as the found pose was.
+	constexpr double kStep = 2.0;
+	constexpr size_t kEvery = 8;
+	std::vector<Eigen::Vector3f> sparse;
+	sparse.reserve(query.size() / kEvery + 1);
+	for (size_t i = 0; i < query.size(); i += kEvery) sparse.push_back(query[i]);
+	for (double s = kStep; s <= o.scan_rival_search_m + 1e-9; s += kStep)
+		for (const double sign : {-1.0, 1.0})
+		{
+			const ScanRegistrationResult r =
+				match.align(sparse, Eigen::Translation3d(sign * s * along) * found.T_match_query);
+			if (!r.converged) continue;
+			const double apart = (found.T_match_query.inverse() * r.T_match_query).translation().norm();
+			// ICP that fell back onto the found pose is no rival.
+			if (apart <= o.rival_distance_m) continue;
+			const ScanOverlap at = match.overlapAt(query, r.T_match_query);
+			if (at.overlap < o.scan_min_overlap) continue;
+			if (!best.found || at.structure_overlap > best.structure_overlap)
+				best = {true, at.structure_overlap, apart};
+		}
+	return best;
+}
+
 ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const VerificationOptions& o)
@@ -69,7 +107,8 @@ ScanRefinementResult refineWithScanRegistration(
 	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
 	ScanRegistrationParams params;
 	params.structure_spacing_rad = o.scan_sample_spacing_deg * M_PI / 180;
-	const ScanRegistrationResult reg = registerScans(query, match, initial, params);
+	const PreparedScan prepared(match, params);
+	const ScanRegistrationResult reg = prepared.align(query, initial);
 	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;
 	const double moved_m = correction.translation().norm();
 	const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;
@@ -110,6 +149,14 @@ ScanRefinementResult refineWithScanRegistration(
 		std::snprintf(why, sizeof why, "translation too large after scan refinement (%.2f m)",
 					  reg.T_match_query.translation().norm());
 	}
+	else if ((out.slide_rival = bestSlideRival(prepared, query, reg, o)).found &&
+			 out.slide_rival.structure_overlap >= reg.structure_overlap - o.scan_rival_margin)
+	{
+		out.check = ScanCheck::Degenerate;
+		std::snprintf(why, sizeof why,
+					  "scans ambiguous along the road (structure overlap %.2f, %.2f with the pose slid %.1f m)",
+					  reg.structure_overlap, out.slide_rival.structure_overlap, out.slide_rival.distance_m);
+	}
 	else
 	{
 		out.check = ScanCheck::Refined;
@@ -117,9 +164,14 @@ ScanRefinementResult refineWithScanRegistration(
 		// Floored at 2 cm, as the features' residuals are at 1 cm.
 		const double sigma = std::max(reg.rms_m, 0.02);
 		v.information = toMrptInformation(reg.hessian / (sigma * sigma));
-		std::snprintf(
-			why, sizeof why, "accepted (scan-refined, overlap %.2f, structure %.2f, constraint %.3f)", reg.overlap,
-			reg.structure_overlap, out.weakest_constraint);
+		if (out.slide_rival.found)
+			std::snprintf(why, sizeof why,
+						  "accepted (scan-refined, overlap %.2f, structure %.2f, constraint %.3f, slid %.1f m: %.2f)",
+						  reg.overlap, reg.structure_overlap, out.weakest_constraint, out.slide_rival.distance_m,
+						  out.slide_rival.structure_overlap);
+		else
+			std::snprintf(why, sizeof why, "accepted (scan-refined, overlap %.2f, structure %.2f, constraint %.3f)",
+						  reg.overlap, reg.structure_overlap, out.weakest_constraint);
 		v.reason = why;
 		return out;
 	}

@@ -48,17 +48,71 @@ Eigen::Matrix3d rotationOf(const Eigen::Vector3d& w)
 }
 }  // namespace
 
+struct PreparedScan::Index
+{
+	PointCloudView view;
+	KdTree tree;
+	std::vector<Eigen::Vector3f> normals;
+	Index(const std::vector<Eigen::Vector3f>& match, int normal_neighbours)
+		: view{match}, tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(16))
+	{
+		tree.buildIndex();
+		normals = normalsOf(match, tree, normal_neighbours);
+	}
+};
+
+PreparedScan::PreparedScan(const std::vector<Eigen::Vector3f>& match, const ScanRegistrationParams& params)
+	: m_match(match), m_params(params)
+{
+	if (match.size() >= 10) m_index = std::make_unique<Index>(match, params.normal_neighbours);
+}
+
+PreparedScan::~PreparedScan() = default;
+
 ScanRegistrationResult registerScans(
 	const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const Eigen::Isometry3d& initial, const ScanRegistrationParams& p)
 {
+	return PreparedScan(match, p).align(query, initial);
+}
+
+ScanOverlap PreparedScan::overlapAt(const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T) const
+{
+	ScanOverlap out;
+	if (query.empty() || !m_index) return out;
+	const ScanRegistrationParams& p = m_params;
+	size_t close = 0, structure = 0, structure_close = 0;
+	for (const auto& qf : query)
+	{
+		const Eigen::Vector3f qs = (T * qf.cast<double>()).cast<float>();
+		size_t j;
+		float d2;
+		const bool found = m_index->tree.knnSearch(qs.data(), 1, &j, &d2) == 1;
+		close += found && d2 <= p.final_distance_m * p.final_distance_m;
+		if (qf.z() > p.structure_height_m)
+		{
+			const double within =
+				std::max(p.final_distance_m, double(qf.norm()) * std::tan(p.structure_spacing_rad) * 1.5);
+			structure++;
+			structure_close += found && d2 <= within * within;
+		}
+	}
+	out.overlap = double(close) / double(query.size());
+	out.structure_overlap = structure ? double(structure_close) / double(structure) : 0.0;
+	return out;
+}
+
+ScanRegistrationResult PreparedScan::align(
+	const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations) const
+{
 	ScanRegistrationResult out;
 	out.T_match_query = initial;
-	if (query.size() < 10 || match.size() < 10) return out;
-	const CloudView view{match};
-	KdTree tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-	tree.buildIndex();
-	const auto normals = normalsOf(match, tree, p.normal_neighbours);
+	if (query.size() < 10 || !m_index) return out;
+	ScanRegistrationParams p = m_params;
+	if (max_iterations > 0) p.max_iterations = max_iterations;
+	const std::vector<Eigen::Vector3f>& match = m_match;
+	const KdTree& tree = m_index->tree;
+	const std::vector<Eigen::Vector3f>& normals = m_index->normals;
 
 	Eigen::Isometry3d T = initial;
 	for (int it = 0; it < p.max_iterations; it++)
@@ -98,25 +152,9 @@ ScanRegistrationResult registerScans(
 		out.rms_m = std::sqrt(sum2 / double(pairs));
 		if (f >= 0.5 && x.head<3>().norm() < 1e-4 && x.tail<3>().norm() < 1e-5) break;
 	}
-	// Overlap at the final pairing distance, of all points and of the
-	// structure above the road.
-	size_t close = 0, structure = 0, structure_close = 0;
-	for (const auto& qf : query)
-	{
-		const Eigen::Vector3f qs = (T * qf.cast<double>()).cast<float>();
-		size_t j;
-		float d2;
-		const bool found = tree.knnSearch(qs.data(), 1, &j, &d2) == 1;
-		close += found && d2 <= p.final_distance_m * p.final_distance_m;
-		if (qf.z() > p.structure_height_m)
-		{
-			const double within = std::max(p.final_distance_m, double(qf.norm()) * std::tan(p.structure_spacing_rad) * 1.5);
-			structure++;
-			structure_close += found && d2 <= within * within;
-		}
-	}
-	out.overlap = double(close) / double(query.size());
-	out.structure_overlap = structure ? double(structure_close) / double(structure) : 0.0;
+	const ScanOverlap o = overlapAt(query, T);
+	out.overlap = o.overlap;
+	out.structure_overlap = o.structure_overlap;
 	out.T_match_query = T;
 	out.converged = true;
 	return out;

@@ -4,6 +4,7 @@
 #include <placerec/core/LidarCloud.h>
 #include <placerec/verify/GeometricVerifier.h>
 #include <placerec/verify/ScanCheck.h>
+#include <placerec/verify/ScanRegistration.h>
 
 #include <vector>
 
@@ -12,6 +13,15 @@ namespace placerec
 /** A scan as the refinement registers it: in the vehicle frame, thinned to
  * one point per voxel of `voxel_m`. */
 std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m);
+
+/** The best registration of ICP restarted from the found pose slid along
+ * the road (bestSlideRival), when one converged elsewhere. */
+struct SlideRival
+{
+	bool found = false;
+	double structure_overlap = 0;
+	double distance_m = 0;	///< from the found pose
+};
 
 struct ScanRefinementResult
 {
@@ -27,7 +37,24 @@ struct ScanRefinementResult
 	Eigen::Vector3d weakest_direction = Eigen::Vector3d::Zero();
 	/** ScanRegistrationResult::structure_overlap. */
 	double structure_overlap = 0;
+	SlideRival slide_rival;
 };
+
+/** The best rival of `found`'s pose along the road: the query's structure
+ * overlap with the pose slid every 0.5 m up to
+ * VerificationOptions::scan_rival_search_m each way along the road (the
+ * horizontal direction that the fewest of the registration's surface
+ * normals point along: the axis of a road lined by hedges or facades),
+ * its two highest
+ * peaks refined by ICP; the converged pose farther than rival_distance_m
+ * from the found one whose structure overlaps most. The point-to-plane
+ * information only sees how the overlap changes within centimetres of the
+ * found pose; a road whose hedges, trees or facades repeat along it
+ * overlaps as well metres further on, and ICP from the features' estimate
+ * may have stopped at the wrong one. */
+SlideRival bestSlideRival(
+	const PreparedScan& match, const std::vector<Eigen::Vector3f>& query, const ScanRegistrationResult& found,
+	const VerificationOptions& options);
 
 /** The weakest translation constraint of a point-to-plane registration
  * from its J^T J (translation, rotation vector order) over `pairs`. */
@@ -40,7 +67,10 @@ std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
  * "scan-refined"; otherwise `v` is rejected, its reason saying whether the
  * scans, or the structure above the road, did not overlap, ICP moved the transform beyond the correction
  * limits, or the registration is degenerate (weakest constraint under
- * scan_min_constraint: ICP may have slid along the road). */
+ * scan_min_constraint: ICP may have slid along the road), or ambiguous
+ * along the road: a slide rival's structure overlaps within
+ * scan_rival_margin of the found pose's, or more (ScanCheck::Degenerate
+ * too: the scans cannot say where along the road the loop is). */
 ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const VerificationOptions& options);

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <memory>
 #include <vector>
 
 namespace placerec
@@ -26,6 +27,12 @@ struct ScanRegistrationParams
 	 * range (this angle, radians): the two scans sample a far tree or wall
 	 * at spots that far apart (0: final_distance_m at every range). */
 	double structure_spacing_rad = 0.0;
+};
+
+/** ScanRegistrationResult's overlaps of a query at one pose. */
+struct ScanOverlap
+{
+	double overlap = 0, structure_overlap = 0;
 };
 
 struct ScanRegistrationResult
@@ -54,6 +61,33 @@ struct ScanRegistrationResult
  * the match points' planes (normals from their neighbourhoods). Sliding
  * along a plane costs nothing, which is why it converges where
  * point-to-point ICP crawls on roads and walls. Deterministic. */
+/** A match scan prepared for registration: its k-d tree and surface
+ * normals, built once, so that several starts (ScanRefinement's slide
+ * rivals) cost one ICP each. Keeps a reference to `match`, which must
+ * outlive it. */
+class PreparedScan
+{
+   public:
+	PreparedScan(const std::vector<Eigen::Vector3f>& match, const ScanRegistrationParams& params = {});
+	~PreparedScan();
+	PreparedScan(const PreparedScan&) = delete;
+	PreparedScan& operator=(const PreparedScan&) = delete;
+
+	/** registerScans of `query` to this scan from `initial`, with
+	 * `max_iterations` instead of the parameters' when positive. */
+	ScanRegistrationResult align(
+		const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations = 0) const;
+	/** How `query` moved by `T` overlaps this scan (no ICP). */
+	ScanOverlap overlapAt(const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T) const;
+	const ScanRegistrationParams& params() const { return m_params; }
+
+   private:
+	struct Index;
+	const std::vector<Eigen::Vector3f>& m_match;
+	ScanRegistrationParams m_params;
+	std::unique_ptr<Index> m_index;	 ///< null for a scan too small to register
+};
+
 ScanRegistrationResult registerScans(
 	const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const Eigen::Isometry3d& initial, const ScanRegistrationParams& params = {});

@@ -102,6 +102,12 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * direction's constraint (ScanRefinementResult::weakest_constraint, the
 	 * mean squared normal component along it) is under this. */
 	double scan_min_constraint = 0.005;
+	/** ... or when it is ambiguous along the road (bestSlideRival): the
+	 * structure overlap with the found pose slid up to this far along the
+	 * weakest direction, its best peaks refined by ICP, reaches within
+	 * scan_rival_margin of the found pose's (0: off). */
+	double scan_rival_search_m = 6.0;
+	double scan_rival_margin = 0.1;
 
 	/** These options as the stream uses them (its own min_inliers). */
 	VerificationOptions forStream(const std::string& stream) const
@@ -147,6 +153,8 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
 		v.real("scan_min_constraint", scan_min_constraint, 0.0, 1.0, "mean squared normal component");
+		v.real("scan_rival_search_m", scan_rival_search_m, 0.0, 100.0, "metres each way, 0: off");
+		v.real("scan_rival_margin", scan_rival_margin, -1.0, 1.0, "structure overlap");
 	}
 };
 
