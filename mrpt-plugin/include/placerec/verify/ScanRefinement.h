@@ -40,18 +40,17 @@ struct ScanRefinementResult
 	SlideRival slide_rival;
 };
 
-/** The best rival of `found`'s pose along the road: the query's structure
- * overlap with the pose slid every 0.5 m up to
+/** The best rival of `found`'s pose along the road: ICP of `query`
+ * restarted from the pose slid every 2 m up to
  * VerificationOptions::scan_rival_search_m each way along the road (the
  * horizontal direction that the fewest of the registration's surface
- * normals point along: the axis of a road lined by hedges or facades),
- * its two highest
- * peaks refined by ICP; the converged pose farther than rival_distance_m
- * from the found one whose structure overlaps most. The point-to-plane
- * information only sees how the overlap changes within centimetres of the
- * found pose; a road whose hedges, trees or facades repeat along it
- * overlaps as well metres further on, and ICP from the features' estimate
- * may have stopped at the wrong one. */
+ * normals point along: the axis of a road lined by hedges or facades), on
+ * every 8th point; the converged pose farther than rival_distance_m from
+ * the found one whose structure, scored on every point, overlaps most.
+ * The point-to-plane information only sees how the overlap changes within
+ * centimetres of the found pose; a road whose hedges, trees or facades
+ * repeat along it overlaps as well metres further on, and ICP from the
+ * features' estimate may have stopped at the wrong one. */
 SlideRival bestSlideRival(
 	const PreparedScan& match, const std::vector<Eigen::Vector3f>& query, const ScanRegistrationResult& found,
 	const VerificationOptions& options);

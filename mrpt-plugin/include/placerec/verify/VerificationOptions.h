@@ -102,10 +102,11 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * direction's constraint (ScanRefinementResult::weakest_constraint, the
 	 * mean squared normal component along it) is under this. */
 	double scan_min_constraint = 0.005;
-	/** ... or when it is ambiguous along the road (bestSlideRival): the
-	 * structure overlap with the found pose slid up to this far along the
-	 * weakest direction, its best peaks refined by ICP, reaches within
-	 * scan_rival_margin of the found pose's (0: off). */
+	/** ... or when it is ambiguous along the road (bestSlideRival): ICP
+	 * restarted from the found pose slid every 2 m up to this far each way
+	 * along the road converges more than rival_distance_m away to a pose
+	 * whose structure overlaps within scan_rival_margin of the found
+	 * pose's (0: off). */
 	double scan_rival_search_m = 6.0;
 	double scan_rival_margin = 0.1;
 
