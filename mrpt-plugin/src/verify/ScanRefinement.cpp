@@ -74,20 +74,25 @@ SlideRival bestSlideRival(
 	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> horizontal(found.hessian.topLeftCorner<2, 2>());
 	const Eigen::Vector3d along(horizontal.eigenvectors()(0, 0), horizontal.eigenvectors()(1, 0), 0.0);
 	// ICP restarted every 2 m along the road (within ICP's 1.5 m reach of
-	// any local optimum between), on every 8th point: an eighth of the
-	// cost, and still thousands of points; each rival then scored on every
-	// point, as the found pose was.
+	// any local optimum between), on every 16th point with 20 iterations:
+	// a twentieth of a registration's cost, and still a thousand points or
+	// more. A rival whose sparse structure overlap comes within 0.1 of the
+	// rejection line is scored on every point, as the found pose was; the
+	// first to cross it ends the search.
 	constexpr double kStep = 2.0;
-	constexpr size_t kEvery = 8;
+	constexpr size_t kEvery = 16;
+	constexpr int kIterations = 10;
 	std::vector<Eigen::Vector3f> sparse;
 	sparse.reserve(query.size() / kEvery + 1);
 	for (size_t i = 0; i < query.size(); i += kEvery) sparse.push_back(query[i]);
+	const double line = found.structure_overlap - o.scan_rival_margin;
+	const double sparse_line = match.overlapAt(sparse, found.T_match_query).structure_overlap - o.scan_rival_margin;
 	for (double s = kStep; s <= o.scan_rival_search_m + 1e-9; s += kStep)
 		for (const double sign : {-1.0, 1.0})
 		{
 			const ScanRegistrationResult r =
-				match.align(sparse, Eigen::Translation3d(sign * s * along) * found.T_match_query);
-			if (!r.converged) continue;
+				match.align(sparse, Eigen::Translation3d(sign * s * along) * found.T_match_query, kIterations);
+			if (!r.converged || r.structure_overlap < sparse_line - 0.1) continue;
 			const double apart = (found.T_match_query.inverse() * r.T_match_query).translation().norm();
 			// ICP that fell back onto the found pose is no rival.
 			if (apart <= o.rival_distance_m) continue;
@@ -95,6 +100,7 @@ SlideRival bestSlideRival(
 			if (at.overlap < o.scan_min_overlap) continue;
 			if (!best.found || at.structure_overlap > best.structure_overlap)
 				best = {true, at.structure_overlap, apart};
+			if (best.structure_overlap >= line) return best;
 		}
 	return best;
 }

@@ -45,8 +45,10 @@ struct ScanRefinementResult
  * VerificationOptions::scan_rival_search_m each way along the road (the
  * horizontal direction that the fewest of the registration's surface
  * normals point along: the axis of a road lined by hedges or facades), on
- * every 8th point; the converged pose farther than rival_distance_m from
- * the found one whose structure, scored on every point, overlaps most.
+ * every 16th point; the converged pose farther than rival_distance_m from
+ * the found one whose structure, scored on every point, overlaps most
+ * (rivals far below the rejection line are not scored on every point, and
+ * the search stops at the first that reaches it).
  * The point-to-plane information only sees how the overlap changes within
  * centimetres of the found pose; a road whose hedges, trees or facades
  * repeat along it overlaps as well metres further on, and ICP from the
