@@ -74,9 +74,9 @@ SlideRival bestSlideRival(
 	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> horizontal(found.hessian.topLeftCorner<2, 2>());
 	const Eigen::Vector3d along(horizontal.eigenvectors()(0, 0), horizontal.eigenvectors()(1, 0), 0.0);
 	// ICP restarted every 2 m along the road (within ICP's 1.5 m reach of
-	// any local optimum between), on every 16th point with 20 iterations:
-	// a twentieth of a registration's cost, and still a thousand points or
-	// more. A rival whose sparse structure overlap comes within 0.1 of the
+	// any local optimum between), on every 16th point with 10 iterations:
+	// a fiftieth of a 30-iteration registration's cost, and still a
+	// thousand points or more. A rival whose sparse structure overlap comes within 0.1 of the
 	// rejection line is scored on every point, as the found pose was; the
 	// first to cross it ends the search.
 	constexpr double kStep = 2.0;

@@ -12,7 +12,6 @@ namespace placerec
 {
 namespace
 {
-using CloudView = PointCloudView;
 using KdTree = PointKdTree;
 
 /** Each point's surface normal: the least-spread axis of its neighbours;
@@ -81,6 +80,8 @@ ScanOverlap PreparedScan::overlapAt(const std::vector<Eigen::Vector3f>& query, c
 	ScanOverlap out;
 	if (query.empty() || !m_index) return out;
 	const ScanRegistrationParams& p = m_params;
+	// Once, not per point (std::tan is not hoisted where errno is kept).
+	const double tan_spacing = std::tan(p.structure_spacing_rad);
 	size_t close = 0, structure = 0, structure_close = 0;
 	for (const auto& qf : query)
 	{
@@ -91,8 +92,7 @@ ScanOverlap PreparedScan::overlapAt(const std::vector<Eigen::Vector3f>& query, c
 		close += found && d2 <= p.final_distance_m * p.final_distance_m;
 		if (qf.z() > p.structure_height_m)
 		{
-			const double within =
-				std::max(p.final_distance_m, double(qf.norm()) * std::tan(p.structure_spacing_rad) * 1.5);
+			const double within = std::max(p.final_distance_m, double(qf.norm()) * tan_spacing * 1.5);
 			structure++;
 			structure_close += found && d2 <= within * within;
 		}

@@ -54,13 +54,6 @@ struct ScanRegistrationResult
 	Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
-/** Point-to-plane ICP (Chen and Medioni): aligns `query` to `match` (both
- * in their vehicle frames, ideally voxel-thinned) from `initial`, each
- * iteration pairing every query point with its nearest match point (k-d
- * tree) and solving the linearised 6-DOF least squares of the distances to
- * the match points' planes (normals from their neighbourhoods). Sliding
- * along a plane costs nothing, which is why it converges where
- * point-to-point ICP crawls on roads and walls. Deterministic. */
 /** A match scan prepared for registration: its k-d tree and surface
  * normals, built once, so that several starts (ScanRefinement's slide
  * rivals) cost one ICP each. Keeps a reference to `match`, which must
@@ -79,7 +72,6 @@ class PreparedScan
 		const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations = 0) const;
 	/** How `query` moved by `T` overlaps this scan (no ICP). */
 	ScanOverlap overlapAt(const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T) const;
-	const ScanRegistrationParams& params() const { return m_params; }
 
    private:
 	struct Index;
@@ -88,6 +80,13 @@ class PreparedScan
 	std::unique_ptr<Index> m_index;	 ///< null for a scan too small to register
 };
 
+/** Point-to-plane ICP (Chen and Medioni): aligns `query` to `match` (both
+ * in their vehicle frames, ideally voxel-thinned) from `initial`, each
+ * iteration pairing every query point with its nearest match point (k-d
+ * tree) and solving the linearised 6-DOF least squares of the distances to
+ * the match points' planes (normals from their neighbourhoods). Sliding
+ * along a plane costs nothing, which is why it converges where
+ * point-to-point ICP crawls on roads and walls. Deterministic. */
 ScanRegistrationResult registerScans(
 	const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const Eigen::Isometry3d& initial, const ScanRegistrationParams& params = {});
