@@ -35,6 +35,7 @@ set(PLACEREC_SOURCES
   src/io/KittiFiles.cpp
   src/io/LidarAdaptor.cpp
   src/io/MotionAdaptor.cpp
+  src/io/NeighbourSweeps.cpp
   src/io/PclCloudFiles.cpp
   src/io/RawlogReader.cpp
   src/io/RawlogWriter.cpp

@@ -12,6 +12,17 @@ namespace placerec
 {
 namespace
 {
+/** VD-LSD of the sweep and its local map (LidarCloud::neighbour_points_sensor). */
+VdLsdFeatures describe(const VdLsdExtractor& x, const LidarCloud& cloud)
+{
+	if (cloud.neighbour_points_sensor.empty()) return x.extract(cloud.points_sensor);
+	std::vector<Eigen::Vector3f> map;
+	map.reserve(cloud.points_sensor.size() + cloud.neighbour_points_sensor.size());
+	map.insert(map.end(), cloud.points_sensor.begin(), cloud.points_sensor.end());
+	map.insert(map.end(), cloud.neighbour_points_sensor.begin(), cloud.neighbour_points_sensor.end());
+	return x.extract(map);
+}
+
 class LidarFeatures : public StreamFeatures
 {
    public:
@@ -22,12 +33,12 @@ class LidarFeatures : public StreamFeatures
 	std::optional<DescriptorMatrix> descriptors(const SensorFrame& f) const override
 	{
 		if (!f.lidar) return std::nullopt;
-		return m_x.extract(f.lidar->points_sensor).descriptors;
+		return describe(m_x, *f.lidar).descriptors;
 	}
 	std::optional<StreamFrameFeatures> extract(const SensorFrame& f) const override
 	{
 		if (!f.lidar) return std::nullopt;
-		VdLsdFeatures v = m_x.extract(f.lidar->points_sensor);
+		VdLsdFeatures v = describe(m_x, *f.lidar);
 		StreamFrameFeatures out;
 		out.located.descriptors = v.descriptors;
 		out.descriptors = std::move(v.descriptors);

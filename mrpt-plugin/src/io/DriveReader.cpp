@@ -5,6 +5,7 @@
 #include <placerec/io/InputError.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/MotionAdaptor.h>
+#include <placerec/io/NeighbourSweeps.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/StereoAdaptor.h>
 
@@ -49,6 +50,7 @@ DriveSummary DriveReader::read(
 	} forget{m_odometry_live};
 	GpsToEnu gps(m_options.gps);
 	DriveSummary summary;
+	NeighbourSweeps neighbours(m_options.lidar);
 
 	// Observations waiting for the grouper to settle their frame.
 	std::map<size_t, std::pair<mrpt::obs::CObservation::Ptr, size_t>> pending;
@@ -117,45 +119,56 @@ DriveSummary DriveReader::read(
 			if (summary.frames == 0) summary.first_frame_s = frame.timestamp_s;
 			summary.last_frame_s = frame.timestamp_s;
 			summary.frames++;
-			on_frame(frame);
+			neighbours.push(std::move(frame), odometry.trajectory(), on_frame);
 		}
 	};
 
 	RawlogItem item;
-	while (reader.next(item))
+	try
 	{
-		if (item.action)
+		while (reader.next(item))
 		{
-			if (odometry.add(*item.action)) m_odometry_records_read = ++summary.odometry_records;
-			else summary.ignored_records++;
-			continue;
+			if (item.action)
+			{
+				if (odometry.add(*item.action)) m_odometry_records_read = ++summary.odometry_records;
+				else summary.ignored_records++;
+				continue;
+			}
+			const auto& obs = *item.observation;
+			const double t = mrpt::Clock::toDouble(obs.timestamp);
+			if (isLidarObservation(obs) &&
+				labelMatches(m_options.grouping.lidar_sensor_label, obs.sensorLabel))
+			{
+				summary.lidar_observations++;
+				pending[next_id] = {item.observation, item.entry_index};
+				emit(grouper.push(SensorKind::Lidar, t, next_id++));
+			}
+			else if (
+				dynamic_cast<const mrpt::obs::CObservationStereoImages*>(&obs) &&
+				labelMatches(m_options.grouping.camera_sensor_label, obs.sensorLabel))
+			{
+				summary.stereo_observations++;
+				pending[next_id] = {item.observation, item.entry_index};
+				emit(grouper.push(SensorKind::Camera, t, next_id++));
+			}
+			else if (odometry.add(obs))
+				m_odometry_records_read = ++summary.odometry_records;
+			else if (gps.enu(obs))
+				summary.gps_fixes++;
+			else
+				summary.ignored_records++;
+			if (on_progress) on_progress(reader.progress());
 		}
-		const auto& obs = *item.observation;
-		const double t = mrpt::Clock::toDouble(obs.timestamp);
-		if (isLidarObservation(obs) &&
-			labelMatches(m_options.grouping.lidar_sensor_label, obs.sensorLabel))
-		{
-			summary.lidar_observations++;
-			pending[next_id] = {item.observation, item.entry_index};
-			emit(grouper.push(SensorKind::Lidar, t, next_id++));
-		}
-		else if (
-			dynamic_cast<const mrpt::obs::CObservationStereoImages*>(&obs) &&
-			labelMatches(m_options.grouping.camera_sensor_label, obs.sensorLabel))
-		{
-			summary.stereo_observations++;
-			pending[next_id] = {item.observation, item.entry_index};
-			emit(grouper.push(SensorKind::Camera, t, next_id++));
-		}
-		else if (odometry.add(obs))
-			m_odometry_records_read = ++summary.odometry_records;
-		else if (gps.enu(obs))
-			summary.gps_fixes++;
-		else
-			summary.ignored_records++;
-		if (on_progress) on_progress(reader.progress());
+	}
+	catch (const InputError&)
+	{
+		// A drive cut by a bad entry still hands on the frames read before
+		// it that were waiting for their neighbour sweeps.
+		neighbours.flush(odometry.trajectory(), on_frame);
+		throw;
 	}
 	emit(grouper.flush());
+	neighbours.flush(odometry.trajectory(), on_frame);
 	if (on_progress) on_progress(1.0);
 	m_odometry = odometry.trajectory();
 	m_gps = gps.track();

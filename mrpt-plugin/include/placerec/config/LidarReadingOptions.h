@@ -18,6 +18,16 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 	 * removes the vehicle's own body). */
 	double min_range_m = 1.0;
 	double max_range_m = 130.0;
+	/** The local map a sweep's descriptors see (NeighbourSweeps.h): the
+	 * sweeps this many sweeps before and after it (0: the sweep alone),
+	 * every `local_map_stride`-th sweep, placed by the drive's odometry.
+	 * One sweep lives in the lane driven; a revisit in the other lane sees
+	 * the same roadside from 3 - 6 m away, and the neighbours fill in what
+	 * each lane's sweep misses. Frames are handed on that many sweeps late. */
+	int local_map_sweeps = 0;
+	int local_map_stride = 1;
+	/** A neighbour further in time from the sweep is left out. */
+	double local_map_max_gap_s = 3.0;
 
 	template <class V>
 	void visitFields(V& v)
@@ -29,6 +39,9 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 			"beam table when the observation names none");
 		v.real("min_range_m", min_range_m, 0.0, 1000.0, "metres");
 		v.real("max_range_m", max_range_m, 0.1, 1000.0, "metres");
+		v.integer("local_map_sweeps", local_map_sweeps, 0, 20, "sweeps each side, 0: off");
+		v.integer("local_map_stride", local_map_stride, 1, 100, "sweeps");
+		v.real("local_map_max_gap_s", local_map_max_gap_s, 0.0, 1000.0, "seconds");
 	}
 };
 

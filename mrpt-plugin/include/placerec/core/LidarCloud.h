@@ -37,6 +37,11 @@ struct LidarCloud
 	std::string sensor_label;
 	/** Lidar model name (e.g. "VLP16", "HDL64") where known, else empty. */
 	std::string lidar_model;
+	/** The neighbouring sweeps' points in this sweep's sensor frame, placed
+	 * by odometry (LidarReadingOptions::local_map_sweeps; empty when off):
+	 * with points_sensor, the local map the VD-LSD descriptors see. The
+	 * scan registration uses the sweep alone. */
+	std::vector<Eigen::Vector3f> neighbour_points_sensor;
 
 	size_t size() const { return points_sensor.size(); }
 	bool empty() const { return points_sensor.empty(); }
