@@ -63,6 +63,7 @@ LidarReadingOptions withSweeps(int sweeps, int stride = 1)
 	LidarReadingOptions o;
 	o.local_map_sweeps = sweeps;
 	o.local_map_stride = stride;
+	o.local_map_icp = false;  // odometry alone: the placements are exact here
 	return o;
 }
 }  // namespace

@@ -28,6 +28,11 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 	int local_map_stride = 1;
 	/** A neighbour further in time from the sweep is left out. */
 	double local_map_max_gap_s = 3.0;
+	/** Each neighbour's odometry placement refined by ICP of the two sweeps:
+	 * planar odometry knows nothing of slopes, and a 2 degree pitch puts a
+	 * point 20 m out 0.7 m off. A neighbour ICP cannot align (overlap under
+	 * 0.3, or more than 2 m or 5 degrees from odometry) is left out. */
+	bool local_map_icp = true;
 
 	template <class V>
 	void visitFields(V& v)
@@ -42,6 +47,7 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 		v.integer("local_map_sweeps", local_map_sweeps, 0, 20, "sweeps each side, 0: off");
 		v.integer("local_map_stride", local_map_stride, 1, 100, "sweeps");
 		v.real("local_map_max_gap_s", local_map_max_gap_s, 0.0, 1000.0, "seconds");
+		v.flag("local_map_icp", local_map_icp, "refine the neighbours' placement by ICP");
 	}
 };
 

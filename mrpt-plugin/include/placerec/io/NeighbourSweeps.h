@@ -5,11 +5,16 @@
 #include <placerec/core/Trajectory.h>
 #include <placerec/io/DriveReader.h>
 
+#include <Eigen/Geometry>
 #include <deque>
 #include <functional>
+#include <memory>
+#include <optional>
 
 namespace placerec
 {
+class PreparedScan;
+
 /** Gives each lidar sweep its local map (LidarReadingOptions::local_map_*):
  * the points of the sweeps local_map_stride, 2 local_map_stride, ...
  * local_map_sweeps * local_map_stride sweeps before and after it, in its
@@ -21,7 +26,10 @@ namespace placerec
  * on once the sweeps after it have been read (or the drive has ended), in
  * index order: frames without a sweep wait behind the sweep before them.
  * A neighbour without an odometry pose at its time or at the sweep's, or
- * further than local_map_max_gap_s in time, is left out. */
+ * further than local_map_max_gap_s in time, is left out; with local_map_icp
+ * the odometry placement is the start of an ICP of the neighbour's sweep to
+ * the sweep's (voxel-thinned), and a neighbour that does not align is left
+ * out too. */
 class NeighbourSweeps
 {
    public:
@@ -40,21 +48,32 @@ class NeighbourSweeps
 	void flush(const Trajectory& odometry, const Sink& sink);
 
    private:
+	using Cloud = std::vector<Eigen::Vector3f>;
 	struct Sweep
 	{
 		double timestamp_s = 0;
 		mrpt::math::TPose3D sensor_pose_on_vehicle;
-		std::vector<Eigen::Vector3f> points_sensor;
+		std::shared_ptr<const Cloud> points_sensor;
+		/** Voxel-thinned, for the ICP (local_map_icp). */
+		std::shared_ptr<const Cloud> thinned;
 	};
-	static Sweep sweepOf(const LidarCloud& cloud);
+	Sweep sweepOf(const LidarCloud& cloud) const;
 	/** Lidar frames waiting after the front one. */
 	size_t sweepsWaitingAfterFront() const;
 	void handOnFront(const Trajectory& odometry, const Sink& sink);
-	void addNeighbour(LidarCloud& cloud, const Sweep& neighbour, const Trajectory& odometry) const;
+	/** Where the neighbour's sensor sits in the sweep's sensor frame. */
+	std::optional<Eigen::Isometry3d> placement(
+		const Sweep& own, const Sweep& neighbour, const Trajectory& odometry, const PreparedScan* own_scan) const;
 
 	size_t m_sweeps = 0, m_stride = 1;
 	double m_max_gap_s = 0;
-	std::deque<SensorFrame> m_waiting;
+	bool m_icp = true;
+	struct Waiting
+	{
+		SensorFrame frame;
+		std::optional<Sweep> sweep;	 ///< set for a frame with a sweep
+	};
+	std::deque<Waiting> m_waiting;
 	/** The sweeps handed on last, oldest first (the past neighbours). */
 	std::deque<Sweep> m_past;
 };
