@@ -3,11 +3,14 @@
 // 1241x376 stereo pair a frame, through the loop detector with the default
 // model (both streams in parallel, FAB-MAP, verification, scan refinement),
 // on every core. The frames are simulated once and held in memory, so the
-// rate excludes reading the rawlog.
+// rate excludes reading the rawlog; building each sweep's local map (the
+// neighbours' ICP, done as the drive is read) is the part of reading that is
+// the main job's, timed alone by BM_LocalMapKittiSize.
 #include <benchmark/benchmark.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
 #include <placerec/io/DriveReader.h>
+#include <placerec/io/NeighbourSweeps.h>
 #include <placerec/pipeline/LoopDetector.h>
 #include <placerec/pipeline/ModelFiles.h>
 
@@ -25,6 +28,10 @@ struct KittiSizeDrive
 {
 	test::TempDir dir;
 	std::vector<SensorFrame> frames;
+	/** The same frames, each sweep without its local map, and the drive's
+	 * odometry (to build the maps again). */
+	std::vector<SensorFrame> sweeps_alone;
+	Trajectory odometry;
 	LoopDetectorSettings settings;
 	std::vector<StreamModel> models;
 
@@ -43,6 +50,11 @@ struct KittiSizeDrive
 		if (test::runCommand(cmd, out) != 0) throw std::runtime_error("simulation failed: " + out);
 		settings.load(*openAppConfig(defaultConfigPath()));
 		DriveReader(dir.file("d/drive.rawlog"), settings.reading).read([&](SensorFrame& f) { frames.push_back(f); });
+		DriveReaderOptions alone = settings.reading;
+		alone.lidar.local_map_sweeps = 0;
+		DriveReader reader(dir.file("d/drive.rawlog"), alone);
+		reader.read([&](SensorFrame& f) { sweeps_alone.push_back(f); });
+		odometry = reader.odometry();
 		models = loadModel(defaultModelPath(), settings.vdlsd, settings.sift, settings.quantisation);
 	}
 };
@@ -53,9 +65,12 @@ const KittiSizeDrive& drive()
 	return d;
 }
 
-void runDetector(benchmark::State& state, bool parallel)
+/** `local_maps` false: each sweep described alone (the default model was
+ * trained on local maps, so only the time means anything there). */
+void runDetector(benchmark::State& state, bool parallel, bool local_maps = true)
 {
 	const auto& d = drive();
+	const auto& frames = local_maps ? d.frames : d.sweeps_alone;
 	LoopDetectionOptions o = d.settings.loops;
 	o.parallel_streams = parallel;
 	size_t loops = 0;
@@ -66,7 +81,7 @@ void runDetector(benchmark::State& state, bool parallel)
 		LoopDetector detector(d.models, d.settings.fabmap, d.settings.verification, o);
 		loops = 0;
 		stage_ms.clear();
-		for (const auto& f : d.frames)
+		for (const auto& f : frames)
 		{
 			const FrameResult r = detector.process(f);
 			loops += r.fused ? 1 : 0;
@@ -91,6 +106,36 @@ BENCHMARK(BM_LoopDetectorKittiSizeParallelStreams)->Unit(benchmark::kMillisecond
 
 static void BM_LoopDetectorKittiSizeOneThreadPerFrame(benchmark::State& state) { runDetector(state, false); }
 BENCHMARK(BM_LoopDetectorKittiSizeOneThreadPerFrame)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+/** The baseline of the local maps, in the same run: every sweep alone. */
+static void BM_LoopDetectorKittiSizeParallelStreamsSweepsAlone(benchmark::State& state)
+{
+	runDetector(state, true, false);
+}
+BENCHMARK(BM_LoopDetectorKittiSizeParallelStreamsSweepsAlone)
+	->Unit(benchmark::kMillisecond)
+	->Iterations(1)
+	->UseRealTime();
+
+/** Building the sweeps' local maps ([lidar_reading] local_map_*): the
+ * neighbours' ICP and placement, per frame. */
+static void BM_LocalMapKittiSize(benchmark::State& state)
+{
+	const auto& d = drive();
+	size_t points = 0;
+	for (auto _ : state)
+	{
+		NeighbourSweeps sweeps(d.settings.reading.lidar);
+		points = 0;
+		auto sink = [&](SensorFrame& f) { points += f.lidar ? f.lidar->neighbour_points_sensor.size() : 0; };
+		for (const auto& f : d.sweeps_alone) sweeps.push(f, d.odometry, sink);
+		sweeps.flush(d.odometry, sink);
+	}
+	state.counters["ms_per_frame"] = benchmark::Counter(
+		double(d.sweeps_alone.size()) * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+	state.counters["neighbour_points_per_frame"] = double(points) / double(d.sweeps_alone.size());
+}
+BENCHMARK(BM_LocalMapKittiSize)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 /** Each stream's features of one frame alone (the parts of the rate). */
 static void BM_StreamFeaturesKittiSize(benchmark::State& state)

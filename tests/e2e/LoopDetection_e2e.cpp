@@ -84,7 +84,7 @@ struct HeldOutWorld
 	const char* profile;
 	int seed;
 	int length_m;
-	double or_recall_floor, lidar_same_direction_floor;
+	double or_recall_floor, lidar_same_direction_floor, lidar_reverse_floor;
 };
 
 void PrintTo(const HeldOutWorld& w, std::ostream* os) { *os << w.profile << w.seed; }
@@ -164,21 +164,24 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 	const auto& lidar = breakdownOf(e, "lidar", RevisitDirection::Same);
 	ASSERT_GT(lidar.revisit_queries, 0u);
 	EXPECT_GE(double(lidar.accepted_true) / double(lidar.revisit_queries), w.lidar_same_direction_floor);
+	const auto& reverse = breakdownOf(e, "lidar", RevisitDirection::Reverse);
+	ASSERT_GT(reverse.revisit_queries, 0u);
+	EXPECT_GE(double(reverse.accepted_true) / double(reverse.revisit_queries), w.lidar_reverse_floor);
 }
 
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-16 after the rural-realism work (OR recall, lidar
-		// same-direction accepted): urban 0.726 0.649, 0.615 0.683, 0.647
-		// 0.562, 0.476 0.480, 0.616 0.514; rural (with the scans' structure
-		// overlap at the lidar's sample spacing) 0.306 0.729, 0.399 0.557,
-		// 0.324 0.468, 0.439 0.670, 0.297 0.386.
-		HeldOutWorld{"urban", 101, 1360, 0.69, 0.62}, HeldOutWorld{"urban", 102, 1360, 0.58, 0.65},
-		HeldOutWorld{"urban", 103, 1360, 0.61, 0.53}, HeldOutWorld{"urban", 104, 1360, 0.44, 0.45},
-		HeldOutWorld{"urban", 105, 1360, 0.58, 0.48}, HeldOutWorld{"rural", 201, 2400, 0.27, 0.69},
-		HeldOutWorld{"rural", 202, 2400, 0.36, 0.52}, HeldOutWorld{"rural", 203, 2400, 0.29, 0.43},
-		HeldOutWorld{"rural", 204, 2400, 0.40, 0.63}, HeldOutWorld{"rural", 205, 2400, 0.26, 0.35}),
+		// Measured 2026-12-16 with the lidar local maps (OR recall, lidar
+		// same-direction and reverse accepted, of the revisits): urban 0.779
+		// 0.805 0.389, 0.661 0.714 0.391, 0.676 0.590 0.246, 0.505 0.520
+		// 0.182, 0.587 0.471 0.279; rural 0.324 0.695 0.054, 0.439 0.648
+		// 0.091, 0.389 0.468 0.179, 0.460 0.626 0.071, 0.315 0.329 0.084.
+		HeldOutWorld{"urban", 101, 1360, 0.75, 0.77, 0.36}, HeldOutWorld{"urban", 102, 1360, 0.63, 0.68, 0.36},
+		HeldOutWorld{"urban", 103, 1360, 0.64, 0.56, 0.22}, HeldOutWorld{"urban", 104, 1360, 0.47, 0.48, 0.16},
+		HeldOutWorld{"urban", 105, 1360, 0.55, 0.44, 0.25}, HeldOutWorld{"rural", 201, 2400, 0.30, 0.66, 0.04},
+		HeldOutWorld{"rural", 202, 2400, 0.41, 0.61, 0.07}, HeldOutWorld{"rural", 203, 2400, 0.36, 0.43, 0.16},
+		HeldOutWorld{"rural", 204, 2400, 0.43, 0.59, 0.05}, HeldOutWorld{"rural", 205, 2400, 0.29, 0.30, 0.06}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

@@ -24,7 +24,7 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 	 * One sweep lives in the lane driven; a revisit in the other lane sees
 	 * the same roadside from 3 - 6 m away, and the neighbours fill in what
 	 * each lane's sweep misses. Frames are handed on that many sweeps late. */
-	int local_map_sweeps = 0;
+	int local_map_sweeps = 1;
 	int local_map_stride = 1;
 	/** A neighbour further in time from the sweep is left out. */
 	double local_map_max_gap_s = 3.0;
