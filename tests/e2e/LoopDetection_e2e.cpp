@@ -172,16 +172,17 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-16 with the lidar local maps (OR recall, lidar
-		// same-direction and reverse accepted, of the revisits): urban 0.779
-		// 0.805 0.389, 0.661 0.714 0.391, 0.676 0.590 0.246, 0.505 0.520
-		// 0.182, 0.587 0.471 0.279; rural 0.324 0.695 0.054, 0.439 0.648
-		// 0.091, 0.389 0.468 0.179, 0.460 0.626 0.071, 0.315 0.329 0.084.
-		HeldOutWorld{"urban", 101, 1360, 0.75, 0.77, 0.36}, HeldOutWorld{"urban", 102, 1360, 0.63, 0.68, 0.36},
-		HeldOutWorld{"urban", 103, 1360, 0.64, 0.56, 0.22}, HeldOutWorld{"urban", 104, 1360, 0.47, 0.48, 0.16},
-		HeldOutWorld{"urban", 105, 1360, 0.55, 0.44, 0.25}, HeldOutWorld{"rural", 201, 2400, 0.30, 0.66, 0.04},
-		HeldOutWorld{"rural", 202, 2400, 0.41, 0.61, 0.07}, HeldOutWorld{"rural", 203, 2400, 0.36, 0.43, 0.16},
-		HeldOutWorld{"rural", 204, 2400, 0.43, 0.59, 0.05}, HeldOutWorld{"rural", 205, 2400, 0.29, 0.30, 0.06}),
+		// Measured 2026-12-16 with the lidar local maps and the lidar
+		// stream's inlier share 0.05 (OR recall, lidar same-direction and
+		// reverse accepted, of the revisits): urban 0.788 0.805 0.417, 0.688
+		// 0.730 0.457, 0.712 0.648 0.338, 0.543 0.540 0.255, 0.623 0.529
+		// 0.338; rural 0.394 0.763 0.135, 0.500 0.727 0.182, 0.443 0.519
+		// 0.245, 0.540 0.681 0.204, 0.406 0.457 0.189.
+		HeldOutWorld{"urban", 101, 1360, 0.75, 0.77, 0.38}, HeldOutWorld{"urban", 102, 1360, 0.65, 0.69, 0.42},
+		HeldOutWorld{"urban", 103, 1360, 0.68, 0.61, 0.30}, HeldOutWorld{"urban", 104, 1360, 0.51, 0.50, 0.22},
+		HeldOutWorld{"urban", 105, 1360, 0.59, 0.49, 0.30}, HeldOutWorld{"rural", 201, 2400, 0.36, 0.72, 0.11},
+		HeldOutWorld{"rural", 202, 2400, 0.47, 0.69, 0.15}, HeldOutWorld{"rural", 203, 2400, 0.41, 0.48, 0.21},
+		HeldOutWorld{"rural", 204, 2400, 0.51, 0.64, 0.17}, HeldOutWorld{"rural", 205, 2400, 0.37, 0.42, 0.16}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

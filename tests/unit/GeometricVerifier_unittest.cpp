@@ -337,3 +337,25 @@ TEST(MatchApp, BadArgumentsAreUsageErrors)
 		EXPECT_NE(std::string(e.what()).find("has no frame 9 (it has 4 frames)"), std::string::npos) << e.what();
 	}
 }
+
+TEST(VerificationOptions, EachStreamVerifiesWithItsOwnInlierGates)
+{
+	VerificationOptions o;
+	o.min_inliers = 12;
+	o.min_inliers_lidar = 6;
+	o.min_inliers_lidar_unrefined = 15;
+	o.min_inlier_ratio = 0.1;
+	o.min_inlier_ratio_lidar = 0.05;
+	const VerificationOptions video = o.forStream("video");
+	EXPECT_EQ(video.min_inliers, 12);
+	EXPECT_DOUBLE_EQ(video.min_inlier_ratio, 0.1);
+	// The lidar stream's scans decide: fewer inliers, a lower share.
+	const VerificationOptions lidar = o.forStream("lidar");
+	EXPECT_EQ(lidar.min_inliers, 6);
+	EXPECT_DOUBLE_EQ(lidar.min_inlier_ratio, 0.05);
+	// Without scan refinement its features decide alone: the stricter gates.
+	o.scan_refinement = false;
+	const VerificationOptions unrefined = o.forStream("lidar");
+	EXPECT_EQ(unrefined.min_inliers, 15);
+	EXPECT_DOUBLE_EQ(unrefined.min_inlier_ratio, 0.1);
+}

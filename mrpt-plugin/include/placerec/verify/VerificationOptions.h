@@ -40,8 +40,13 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * `min_inliers_lidar_unrefined`. */
 	int min_inliers_lidar = 6;
 	int min_inliers_lidar_unrefined = 15;
-	/** ... nor when the inliers are under this fraction of the matches. */
+	/** ... nor when the inliers are under this fraction of the matches;
+	 * the lidar stream, whose scans decide, `min_inlier_ratio_lidar`: a
+	 * sweep described with its local map has more salient points, so more
+	 * putative matches for the same inliers (tuning worlds, 0.1 -> 0.05:
+	 * lidar loops +7 to +41%, no false loop). */
 	double min_inlier_ratio = 0.1;
+	double min_inlier_ratio_lidar = 0.05;
 	/** Gates: a ground vehicle revisiting a place is near the earlier pose
 	 * and level with it. "Near" is the place radius the evaluation judges
 	 * loops by ([evaluation] true_distance_m): a view of the same street
@@ -114,7 +119,13 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	VerificationOptions forStream(const std::string& stream) const
 	{
 		VerificationOptions o = *this;
-		if (stream == "lidar") o.min_inliers = scan_refinement ? min_inliers_lidar : min_inliers_lidar_unrefined;
+		if (stream == "lidar" && scan_refinement)
+		{
+			o.min_inliers = min_inliers_lidar;
+			o.min_inlier_ratio = min_inlier_ratio_lidar;
+		}
+		else if (stream == "lidar")
+			o.min_inliers = min_inliers_lidar_unrefined;
 		return o;
 	}
 
@@ -130,6 +141,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.integer("min_inliers_lidar_unrefined", min_inliers_lidar_unrefined, 3, 1000000,
 				  "matches, lidar stream, no scan refinement");
 		v.real("min_inlier_ratio", min_inlier_ratio, 0.0, 1.0, "of the matches");
+		v.real("min_inlier_ratio_lidar", min_inlier_ratio_lidar, 0.0, 1.0, "of the matches, lidar stream, scans decide");
 		v.real("max_translation_m", max_translation_m, 0.0, 1000.0, "metres");
 		v.real("max_roll_deg", max_roll_deg, 0.0, 180.0, "degrees");
 		v.real("max_pitch_deg", max_pitch_deg, 0.0, 90.0, "degrees");
