@@ -66,19 +66,25 @@ LidarReadingOptions withSweeps(int sweeps, int stride = 1)
 	o.local_map_icp = false;  // odometry alone: the placements are exact here
 	return o;
 }
+
+/** The frames pushed through one by one, then the drive ended: every frame
+ * handed on, in the order it came out. */
+std::vector<SensorFrame> handedOn(
+	const LidarReadingOptions& options, std::vector<SensorFrame> frames, const Trajectory& odometry)
+{
+	NeighbourSweeps sweeps(options);
+	std::vector<SensorFrame> out;
+	auto sink = [&](SensorFrame& f) { out.push_back(f); };
+	for (auto& f : frames) sweeps.push(std::move(f), odometry, sink);
+	sweeps.flush(odometry, sink);
+	return out;
+}
 }  // namespace
 
 TEST(NeighbourSweeps, NeighboursLandOnTheWorldPointsTheyMeasured)
 {
 	const auto a = pointsNear(-5, 20), b = pointsNear(8, 20), c = pointsNear(20, 20);
-	const Trajectory odo = odometry(3);
-	NeighbourSweeps sweeps(withSweeps(1));
-	std::vector<SensorFrame> out;
-	auto sink = [&](SensorFrame& f) { out.push_back(f); };
-	sweeps.push(frameAt(0, 0.0, &a), odo, sink);
-	sweeps.push(frameAt(1, 1.1, &b), odo, sink);
-	sweeps.push(frameAt(2, 2.2, &c), odo, sink);
-	sweeps.flush(odo, sink);
+	const auto out = handedOn(withSweeps(1), {frameAt(0, 0.0, &a), frameAt(1, 1.1, &b), frameAt(2, 2.2, &c)}, odometry(3));
 	ASSERT_EQ(out.size(), 3u);
 	// The middle sweep's map: the first and the last sweeps' points as the
 	// middle vehicle's sensor sees them.
@@ -128,12 +134,9 @@ TEST(NeighbourSweeps, StrideSkipsSweepsAndFarOrUnplacedNeighboursAreLeftOut)
 	const auto w = pointsNear(0, 10), far = pointsNear(0, 3);
 	{
 		// Stride 2: sweep 2's neighbours are sweeps 0 and 4.
-		const Trajectory odo = odometry(5);
-		NeighbourSweeps sweeps(withSweeps(1, 2));
-		std::vector<SensorFrame> out;
-		auto sink = [&](SensorFrame& f) { out.push_back(f); };
-		for (size_t i = 0; i < 5; i++) sweeps.push(frameAt(i, 0.5 * double(i), i == 0 || i == 4 ? &far : &w), odo, sink);
-		sweeps.flush(odo, sink);
+		std::vector<SensorFrame> frames;
+		for (size_t i = 0; i < 5; i++) frames.push_back(frameAt(i, 0.5 * double(i), i == 0 || i == 4 ? &far : &w));
+		const auto out = handedOn(withSweeps(1, 2), std::move(frames), odometry(5));
 		ASSERT_EQ(out.size(), 5u);
 		EXPECT_EQ(out[2].lidar->neighbour_points_sensor.size(), 2 * far.size());
 		EXPECT_EQ(out[1].lidar->neighbour_points_sensor.size(), w.size()) << "sweep 1: sweep 3 only";
@@ -141,14 +144,8 @@ TEST(NeighbourSweeps, StrideSkipsSweepsAndFarOrUnplacedNeighboursAreLeftOut)
 	{
 		// Odometry ends at 1.5 s: the sweep at 4.5 s has no pose, and is
 		// beyond local_map_max_gap_s (3 s) of the one at 1 s.
-		const Trajectory odo = odometry(1.5);
-		NeighbourSweeps sweeps(withSweeps(1));
-		std::vector<SensorFrame> out;
-		auto sink = [&](SensorFrame& f) { out.push_back(f); };
-		sweeps.push(frameAt(0, 0.0, &w), odo, sink);
-		sweeps.push(frameAt(1, 1.0, &w), odo, sink);
-		sweeps.push(frameAt(2, 4.5, &w), odo, sink);
-		sweeps.flush(odo, sink);
+		const auto out =
+			handedOn(withSweeps(1), {frameAt(0, 0.0, &w), frameAt(1, 1.0, &w), frameAt(2, 4.5, &w)}, odometry(1.5));
 		ASSERT_EQ(out.size(), 3u);
 		EXPECT_EQ(out[0].lidar->neighbour_points_sensor.size(), w.size());
 		EXPECT_EQ(out[1].lidar->neighbour_points_sensor.size(), w.size()) << "sweep 2 has no odometry pose";
