@@ -95,6 +95,7 @@ add_library(placerec_sim SHARED
   src/sim/RoadMap.cpp
   src/sim/Route.cpp
   src/sim/RoutePlan.cpp
+  src/sim/SensorRig.cpp
   src/sim/StereoRenderer.cpp
   src/sim/StreetNetwork.cpp
   src/sim/Textures.cpp

@@ -28,14 +28,16 @@ const Entry kSubcommands[] = {
 	 "--out OUT.rawlog [--poses POSES.tum] [--rate HZ] [--label NAME] FILE...\n"
 	 "      point-cloud files (.bin KITTI, .pcd, .ply) to a rawlog"},
 	{"simulate", simulate,
-	 "--profile urban|rural|lighting --seed N --out DIR [--length M] [--rate HZ]\n"
-	 "      [--speed MPS] [--max-frames N] [--hour H] [--hours 9,13,21]\n"
-	 "      [--lidar hdl64e|hdl32e|vlp16|none] [--lidar-format rotating|pointcloud]\n"
-	 "      [--azimuth-resolution DEG] [--max-range M] [--camera on|off]\n"
-	 "      [--image-size 640x480] [--image-format png|jpg]\n"
+	 "--profile urban|rural|lighting|kitti --seed N --out DIR [--rig reference|kitti]\n"
+	 "      [--length M] [--rate HZ] [--speed MPS] [--max-frames N] [--hour H]\n"
+	 "      [--hours 9,13,21] [--lidar hdl64e|hdl32e|vlp16|none]\n"
+	 "      [--lidar-format rotating|pointcloud] [--azimuth-resolution DEG]\n"
+	 "      [--max-range M] [--camera on|off] [--image-size 640x480]\n"
+	 "      [--image-format png|jpg]\n"
 	 "      a multi-sensor drive with exact ground truth: DIR/drive.rawlog (images\n"
 	 "      in DIR/drive_Images), DIR/ground_truth.txt (TUM), DIR/world.json;\n"
-	 "      lighting: one run per hour 09:00-21:00 in DIR/hour_HH/"},
+	 "      lighting: one run per hour 09:00-21:00 in DIR/hour_HH/; kitti: the urban\n"
+	 "      world seen by KITTI's HDL-64E and 1241x376 stereo pair at 10 Hz"},
 	{"info", info,
 	 "RAWLOG\n"
 	 "      what a rawlog holds: sensors, counts, rates, time span, and which\n"

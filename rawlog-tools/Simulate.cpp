@@ -17,13 +17,24 @@ namespace
 sim::DriveOptions parse(const CommandLine& cl)
 {
 	sim::DriveOptions o;
+	// `kitti` is the urban world seen by KITTI's sensors at their rate:
+	// a profile to the user, a rig to the simulator.
+	const std::string profile = cl.required("profile");
 	try
 	{
-		o.profile = sim::parseProfile(cl.required("profile"));
+		o.profile = profile == "kitti" ? sim::Profile::Urban : sim::parseProfile(profile);
 	}
 	catch (const std::invalid_argument& e)
 	{
-		throw UsageError(std::string("--profile: ") + e.what());
+		throw UsageError(std::string("--profile: ") + e.what() + "; or kitti (the urban world, KITTI's sensors, 10 Hz)");
+	}
+	try
+	{
+		sim::useSensorRig(o, sim::parseSensorRig(cl.get("rig", profile == "kitti" ? "kitti" : "reference")));
+	}
+	catch (const std::invalid_argument& e)
+	{
+		throw UsageError(std::string("--rig: ") + e.what());
 	}
 	const std::string seed = cl.required("seed");
 	try
@@ -59,7 +70,7 @@ sim::DriveOptions parse(const CommandLine& cl)
 			}
 		}
 	}
-	const std::string lidar = cl.get("lidar", "hdl64e");
+	const std::string lidar = cl.get("lidar", o.lidar.model);
 	o.with_lidar = lidar != "none";
 	if (o.with_lidar) o.lidar.model = lidar;
 	o.lidar_format = cl.get("lidar-format", o.lidar_format);
@@ -86,7 +97,7 @@ sim::DriveOptions parse(const CommandLine& cl)
 int simulate(const std::vector<std::string>& args, std::ostream& out)
 {
 	const CommandLine cl(args,
-						 {"profile", "seed", "out", "length", "rate", "speed", "max-frames", "hour", "hours", "lidar",
+						 {"profile", "rig", "seed", "out", "length", "rate", "speed", "max-frames", "hour", "hours", "lidar",
 						  "lidar-format", "azimuth-resolution", "max-range", "camera", "image-size", "image-format"},
 						 {});
 	const sim::DriveOptions options = parse(cl);

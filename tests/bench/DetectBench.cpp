@@ -1,6 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
-// The main job's rate at KITTI size: an HDL-64E sweep at 0.2 degrees and a
-// 1241x376 stereo pair a frame, through the loop detector with the default
+// The main job's rate at KITTI size: the simulator's KITTI profile (an
+// HDL-64E sweep of about 120,000 points and a 1241x376 stereo pair a frame), through the loop detector with the default
 // model (both streams in parallel, FAB-MAP, verification, scan refinement),
 // on every core. The frames are simulated once and held in memory, so the
 // rate excludes reading the rawlog; building each sweep's local map (the
@@ -41,11 +41,11 @@ struct KittiSizeDrive
 		// block loop (272 m). Only frames 74 - 77, closing it, come within
 		// 8 m of earlier ones (frames 0 and 1), so nearly every tentative
 		// loop is a false candidate that verification rejects, the
-		// verifiers' worst case.
+		// verifiers' worst case (with KITTI's rig none is accepted).
 		std::string out;
 		const std::string cmd = test::binPath("placerec-rawlog") +
-								" simulate --profile urban --seed 31 --length 160 --rate 2 --speed 10"
-								" --max-frames 80 --image-size 1241x376 --out " +
+								" simulate --profile kitti --seed 31 --length 160 --rate 2 --speed 10"
+								" --max-frames 80 --out " +
 								dir.file("d");
 		if (test::runCommand(cmd, out) != 0) throw std::runtime_error("simulation failed: " + out);
 		settings.load(*openAppConfig(defaultConfigPath()));

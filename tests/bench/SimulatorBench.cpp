@@ -61,11 +61,13 @@ BENCHMARK(BM_StereoPair640x480Urban)->Unit(benchmark::kMillisecond);
 
 // The whole tool, per profile: world, scene, then 40 frames written (PNG
 // pairs, rawlog, ground truth, world.json, world.png). frames_per_second
-// counts the frames only, setup_s is the world and scene set-up.
-static void BM_SimulateDrive40Frames(benchmark::State& state, Profile profile)
+// counts the frames only, setup_s is the world and scene set-up. `kitti`
+// is `--profile kitti`: the urban world, KITTI's rig.
+static void BM_SimulateDrive40Frames(benchmark::State& state, Profile profile, SensorRig rig)
 {
 	test::TempDir tmp;
 	DriveOptions o;
+	useSensorRig(o, rig);
 	o.profile = profile;
 	o.seed = 1;
 	o.out_dir = tmp.path();
@@ -87,7 +89,17 @@ static void BM_SimulateDrive40Frames(benchmark::State& state, Profile profile)
 	}
 	state.counters["setup_s"] = setup;
 }
-BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, urban, Profile::Urban)->UseManualTime()->Iterations(2)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, rural, Profile::Rural)->UseManualTime()->Iterations(2)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, urban, Profile::Urban, SensorRig::Reference)
+	->UseManualTime()
+	->Iterations(2)
+	->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, rural, Profile::Rural, SensorRig::Reference)
+	->UseManualTime()
+	->Iterations(2)
+	->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SimulateDrive40Frames, kitti, Profile::Urban, SensorRig::Kitti)
+	->UseManualTime()
+	->Iterations(2)
+	->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

@@ -105,6 +105,39 @@ TEST(SimulateTool, DriveReadsBackWithPairedFramesOdometryGpsAndTruth)
 		EXPECT_NE(world.find(key), std::string::npos) << key;
 }
 
+/** The KITTI profile against the calibration of KITTI's odometry sequences
+ * (tests/data/kitti00/calib.txt) and the size of its sweeps there. */
+TEST(SimulateTool, KittiProfileHasKittisCameraLidarAndRate)
+{
+	TempDir tmp;
+	std::string out;
+	ASSERT_EQ(simulate("--profile kitti --seed 5 --max-frames 3 --image-format jpg --out " + tmp.path(), out), 0)
+		<< out;
+	DriveReader reader(tmp.file("drive.rawlog"), DriveReaderOptions{});
+	std::vector<SensorFrame> frames;
+	reader.read([&](SensorFrame& f) { frames.push_back(std::move(f)); });
+	ASSERT_EQ(frames.size(), 3u);
+	const double fx = 7.188560e+02, baseline_px = 3.861448e+02;
+	for (const SensorFrame& f : frames)
+	{
+		ASSERT_TRUE(f.lidar && f.stereo);
+		EXPECT_EQ(f.lidar->rows, 64);
+		// KITTI 00's sweeps 94, 95, 198, 199: 121,618 - 123,034 points.
+		EXPECT_GT(f.lidar->size(), 110000u);
+		EXPECT_LT(f.lidar->size(), 135000u);
+		EXPECT_NEAR(f.lidar->sensor_pose_on_vehicle.z, 1.73, 1e-9);
+		EXPECT_EQ(f.stereo->left.cols, 1241);
+		EXPECT_EQ(f.stereo->left.rows, 376);
+		EXPECT_NEAR(f.stereo->fx, fx, 1e-6);
+		EXPECT_NEAR(f.stereo->baseline_m, baseline_px / fx, 1e-9);
+		EXPECT_NEAR(f.stereo->left_camera_pose_on_vehicle.z, 1.65, 1e-9);
+	}
+	EXPECT_NEAR(frames[1].timestamp_s - frames[0].timestamp_s, 0.1, 1e-6) << "10 Hz";
+	const std::string world = readFile(tmp.file("world.json"));
+	for (const char* key : {"\"profile\": \"urban\"", "\"sensor_rig\": \"kitti\"", "\"image_size\": [1241, 376]"})
+		EXPECT_NE(world.find(key), std::string::npos) << key;
+}
+
 TEST(SimulateTool, LightingProfileWritesOneRunPerHourOverTheSameLoop)
 {
 	TempDir tmp;
@@ -165,6 +198,8 @@ TEST(SimulateTool, BadOptionsAreRefusedBeforeAnyWork)
 		{"--profile urban --seed 1 --image-size 640by480" + out_dir, "--image-size must look like 640x480"},
 		{"--profile urban --seed 1 --hours 9" + out_dir, "--hours is for --profile lighting"},
 		{"--profile urban --seed 1 --colour red" + out_dir, "colour"},
+		{"--profile kittti --seed 1" + out_dir, "or kitti"},
+		{"--profile urban --rig kitty --seed 1" + out_dir, "unknown sensor rig 'kitty' (valid: reference, kitti)"},
 	};
 	for (const Case& c : cases)
 	{

@@ -2,6 +2,7 @@
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/io/NeighbourSweeps.h>
+#include <placerec/verify/GeometricVerifier.h>
 #include <placerec/verify/ScanRegistration.h>
 
 #include <cmath>
@@ -22,14 +23,6 @@ constexpr size_t kIcpQueryEvery = 4;
 // sparse; simulated rural drive).
 constexpr double kIcpMinOverlap = 0.3;
 constexpr double kIcpMaxCorrectionM = 2.0, kIcpMaxCorrectionDeg = 5.0;
-
-Eigen::Isometry3d isometryOf(const mrpt::poses::CPose3D& p)
-{
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.linear() = p.getRotationMatrix().asEigen();
-	T.translation() = Eigen::Vector3d(p.x(), p.y(), p.z());
-	return T;
-}
 }  // namespace
 
 NeighbourSweeps::NeighbourSweeps(const LidarReadingOptions& options)
@@ -40,9 +33,10 @@ NeighbourSweeps::NeighbourSweeps(const LidarReadingOptions& options)
 {
 }
 
-NeighbourSweeps::Sweep NeighbourSweeps::sweepOf(const LidarCloud& cloud) const
+NeighbourSweeps::Sweep NeighbourSweeps::sweepOf(const LidarCloud& cloud)
 {
 	Sweep s;
+	s.sequence = m_next_sequence++;
 	s.timestamp_s = cloud.timestamp_s;
 	s.sensor_pose_on_vehicle = cloud.sensor_pose_on_vehicle;
 	s.points_sensor = std::make_shared<const Cloud>(cloud.points_sensor);
@@ -94,28 +88,37 @@ void NeighbourSweeps::handOnFront(const Trajectory& odometry, const Sink& sink)
 	m_waiting.pop_front();
 	if (front.sweep)
 	{
-		const Sweep& own = *front.sweep;
-		std::vector<const Sweep*> neighbours;
-		// Past: m_past.back() is one sweep back.
+		Sweep& own = *front.sweep;
+		auto& out = front.frame.lidar->neighbour_points_sensor;
+		auto add = [&out](const Sweep& n, const Eigen::Isometry3d& T)
+		{
+			const Eigen::Matrix3f R = T.linear().cast<float>();
+			const Eigen::Vector3f t = T.translation().cast<float>();
+			out.reserve(out.size() + n.points_sensor->size());
+			for (const auto& p : *n.points_sensor) out.emplace_back(R * p + t);
+		};
+		// Past: m_past.back() is one sweep back; each placed this sweep
+		// when it was handed on.
 		for (size_t k = 1; k <= m_sweeps && k * m_stride <= m_past.size(); k++)
-			neighbours.push_back(&m_past[m_past.size() - k * m_stride]);
+		{
+			const Sweep& n = m_past[m_past.size() - k * m_stride];
+			for (const auto& [sequence, T] : n.placed_ahead)
+				if (sequence == own.sequence && T) add(n, T->inverse());
+		}
 		// Future: the waiting sweeps, one sweep ahead first.
+		std::vector<const Sweep*> ahead_sweeps;
 		size_t ahead = 0;
 		for (const auto& w : m_waiting)
-			if (w.sweep && ++ahead % m_stride == 0 && ahead / m_stride <= m_sweeps) neighbours.push_back(&*w.sweep);
-
+			if (w.sweep && ++ahead % m_stride == 0 && ahead / m_stride <= m_sweeps) ahead_sweeps.push_back(&*w.sweep);
 		std::unique_ptr<PreparedScan> own_scan;
-		if (m_icp && !neighbours.empty()) own_scan = std::make_unique<PreparedScan>(*own.thinned);
-		auto& out = front.frame.lidar->neighbour_points_sensor;
-		for (const Sweep* n : neighbours)
+		if (m_icp && !ahead_sweeps.empty()) own_scan = std::make_unique<PreparedScan>(*own.thinned);
+		for (const Sweep* n : ahead_sweeps)
 		{
 			const auto T = placement(own, *n, odometry, own_scan.get());
-			if (!T) continue;
-			const Eigen::Matrix3f R = T->linear().cast<float>();
-			const Eigen::Vector3f t = T->translation().cast<float>();
-			out.reserve(out.size() + n->points_sensor->size());
-			for (const auto& p : *n->points_sensor) out.emplace_back(R * p + t);
+			own.placed_ahead.emplace_back(n->sequence, T);
+			if (T) add(*n, *T);
 		}
+		own.thinned.reset();  // the sweeps after it align to their own
 		m_past.push_back(own);
 		while (m_past.size() > m_sweeps * m_stride) m_past.pop_front();
 	}
@@ -130,9 +133,10 @@ std::optional<Eigen::Isometry3d> NeighbourSweeps::placement(
 	const auto there = odometry.poseNear(neighbour.timestamp_s, kOdometryMaxGapS);
 	if (!here || !there) return std::nullopt;
 	// Neighbour sensor -> its vehicle -> odometry frame -> this vehicle -> this sensor.
-	const Eigen::Isometry3d by_odometry = isometryOf(
-		-(mrpt::poses::CPose3D(*here) + mrpt::poses::CPose3D(own.sensor_pose_on_vehicle)) +
-		(mrpt::poses::CPose3D(*there) + mrpt::poses::CPose3D(neighbour.sensor_pose_on_vehicle)));
+	const Eigen::Isometry3d by_odometry = toIsometry(
+		(-(mrpt::poses::CPose3D(*here) + mrpt::poses::CPose3D(own.sensor_pose_on_vehicle)) +
+		 (mrpt::poses::CPose3D(*there) + mrpt::poses::CPose3D(neighbour.sensor_pose_on_vehicle)))
+			.asTPose());
 	if (!own_scan) return by_odometry;
 	Cloud query;
 	query.reserve(neighbour.thinned->size() / kIcpQueryEvery + 1);

@@ -57,6 +57,15 @@ std::vector<double> runHours(const DriveOptions& o)
 
 }  // namespace
 
+void useSensorRig(DriveOptions& o, SensorRig rig)
+{
+	const RigSensors s = sensorsOf(rig);
+	o.rig = rig;
+	o.lidar = s.lidar;
+	o.camera = s.camera;
+	o.rate_hz = s.rate_hz;
+}
+
 std::string runFolder(const DriveOptions& o, double hour)
 {
 	if (o.profile != Profile::Lighting) return o.out_dir;
@@ -319,7 +328,8 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 	writeTextFileAtomically(path, [&](std::ostream& j)
 	{
 		j << "{\n  \"generator\": \"placerec-rawlog simulate\",\n  \"format_version\": 2,\n";
-		j << "  \"profile\": \"" << profileName(o.profile) << "\",\n  \"seed\": " << o.seed << ",\n";
+		j << "  \"profile\": \"" << profileName(o.profile) << "\",\n  \"sensor_rig\": \"" << sensorRigName(o.rig)
+		  << "\",\n  \"seed\": " << o.seed << ",\n";
 		j << "  \"options\": {\"route_length_m\": " << num(o.route_length_m) << ", \"rate_hz\": " << num(o.rate_hz)
 		  << ", \"cruise_speed_mps\": " << num(cruiseSpeed(o)) << ", \"max_frames\": " << o.max_frames
 		  << ", \"lidar\": " << (o.with_lidar ? "\"" + o.lidar.model + "\"" : "null")

@@ -41,11 +41,11 @@ uint8_t reflectivity(const RayHit& hit)
 }
 
 /** Whether a ray from the sensor (in the vehicle frame at `mount`) meets
- * the vehicle body: a utility vehicle 3.0 x 1.5 m whose cab roof is 1.6 m
- * high, 0.4 m below the lidar. */
-bool hitsVehicle(const double mount[3], const double d[3])
+ * the vehicle body (LidarSimOptions::body_*). */
+bool hitsVehicle(const LidarSimOptions& o, const double mount[3], const double d[3])
 {
-	const double lo[3] = {-1.6, -0.75, 0.0}, hi[3] = {1.4, 0.75, 1.6};
+	const double lo[3] = {o.body_rear_m, -o.body_half_width_m, 0.0},
+				 hi[3] = {o.body_front_m, o.body_half_width_m, o.body_height_m};
 	double t0 = 0, t1 = 1e9;
 	for (int a = 0; a < 3; a++)
 	{
@@ -112,7 +112,7 @@ LidarSimulator::LidarSimulator(const World& world, const LidarSimOptions& option
 			const double a = c * step;
 			const std::array<double, 3> dir{std::cos(e) * std::cos(a), -std::cos(e) * std::sin(a), std::sin(e)};
 			m_directions.push_back(dir);
-			m_ego_blocked.push_back(hitsVehicle(mount, dir.data()));
+			m_ego_blocked.push_back(hitsVehicle(options, mount, dir.data()));
 		}
 	}
 }

@@ -29,7 +29,10 @@ class PreparedScan;
  * further than local_map_max_gap_s in time, is left out; with local_map_icp
  * the odometry placement is the start of an ICP of the neighbour's sweep to
  * the sweep's (voxel-thinned), and a neighbour that does not align is left
- * out too. */
+ * out too. Each pair of sweeps is aligned once: the later sweep places the
+ * earlier one by the inverse of the placement the earlier one found for it
+ * (or leaves it out where that failed), which halves the ICPs and keeps
+ * the two maps consistent. */
 class NeighbourSweeps
 {
    public:
@@ -56,8 +59,13 @@ class NeighbourSweeps
 		std::shared_ptr<const Cloud> points_sensor;
 		/** Voxel-thinned, for the ICP (local_map_icp). */
 		std::shared_ptr<const Cloud> thinned;
+		/** Its place in the drive's order of sweeps. */
+		size_t sequence = 0;
+		/** Where it placed the sweeps after it (sequence, placement; none
+		 * where they were left out), for their own maps. */
+		std::vector<std::pair<size_t, std::optional<Eigen::Isometry3d>>> placed_ahead;
 	};
-	Sweep sweepOf(const LidarCloud& cloud) const;
+	Sweep sweepOf(const LidarCloud& cloud);
 	/** Lidar frames waiting after the front one. */
 	size_t sweepsWaitingAfterFront() const;
 	void handOnFront(const Trajectory& odometry, const Sink& sink);
@@ -68,6 +76,7 @@ class NeighbourSweeps
 	size_t m_sweeps = 0, m_stride = 1;
 	double m_max_gap_s = 0;
 	bool m_icp = true;
+	size_t m_next_sequence = 0;
 	struct Waiting
 	{
 		SensorFrame frame;

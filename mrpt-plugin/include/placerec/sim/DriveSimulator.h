@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/sim/LidarSimulator.h>
+#include <placerec/sim/SensorRig.h>
 #include <placerec/sim/StereoRenderer.h>
 #include <placerec/sim/World.h>
 
@@ -25,6 +26,10 @@ struct DriveOptions
 	double speed_mps = 0;
 	/** Stop after this many frames (0: drive the whole route). */
 	size_t max_frames = 0;
+
+	/** The rig `lidar`, `camera` and `rate_hz` were set from (useSensorRig;
+	 * recorded in world.json). */
+	SensorRig rig = SensorRig::Reference;
 
 	bool with_lidar = true;
 	LidarSimOptions lidar;
@@ -50,6 +55,10 @@ struct DriveOptions
 	 * the reference system was tested). */
 	double origin_latitude_deg = 50.2667, origin_longitude_deg = -111.1667, origin_height_m = 750;
 };
+
+/** Sets `lidar`, `camera` and `rate_hz` to the rig's (sensorsOf), and
+ * `rig`; options set after it refine the rig. */
+void useSensorRig(DriveOptions& options, SensorRig rig);
 
 /** An option the simulator cannot work with; the message says which and
  * why. */

@@ -27,6 +27,10 @@ struct LidarSimOptions
 	double foliage_depth_m = 0.35;
 	/** The lidar's position on the vehicle: on a mast at about 2 m. */
 	double mount_x_m = 0.2, mount_z_m = 2.0;
+	/** The vehicle body the beams cannot pass, a box in the vehicle frame
+	 * (x forward, z up from the road): by default a utility vehicle 3.0 x
+	 * 1.5 m whose cab roof is 1.6 m high, 0.4 m below the lidar. */
+	double body_rear_m = -1.6, body_front_m = 1.4, body_half_width_m = 0.75, body_height_m = 1.6;
 };
 
 /** The beam table name a simulated model writes into `lidarModel`
