@@ -32,6 +32,7 @@ set(PLACEREC_SOURCES
   src/io/ChecksummedFile.cpp
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp
+  src/io/FrameSelector.cpp
   src/io/KittiFiles.cpp
   src/io/LidarAdaptor.cpp
   src/io/MotionAdaptor.cpp

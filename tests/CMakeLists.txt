@@ -35,6 +35,7 @@ add_executable(placerec_unittests
   unit/LidarAdaptor_unittest.cpp
   unit/MotionAdaptor_unittest.cpp
   unit/NeighbourSweeps_unittest.cpp
+  unit/FrameSelector_unittest.cpp
   unit/ObservationAppearance_unittest.cpp
   unit/Options_unittest.cpp
   unit/PoseGraph_unittest.cpp

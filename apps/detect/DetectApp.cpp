@@ -448,6 +448,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		  << "  \"stereo_only_frames\": " << drive.camera_only_frames << ",\n"
 		  << "  \"bad_observations_skipped\": " << drive.bad_observations << ",\n"
 		  << "  \"frames_skipped\": " << drive.skipped_frames << ",\n"
+		  << "  \"frames_not_taken\": " << drive.frames_not_taken << ",\n"
+		  << "  \"frames_taken_without_odometry\": " << drive.frames_taken_without_odometry << ",\n"
 		  << "  \"frames_with_ground_truth\": " << with_gt << ",\n"
 		  << "  \"odometry_records\": " << drive.odometry_records << ",\n"
 		  << "  \"gps_fixes\": " << drive.gps_fixes << ",\n"
@@ -494,6 +496,10 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	if (drive.bad_observations || drive.skipped_frames)
 		out << mrpt::format("  skipped           %zu bad observations, %zu frames\n", drive.bad_observations,
 							drive.skipped_frames);
+	if (drive.frames_not_taken || drive.frames_taken_without_odometry)
+		out << mrpt::format("  not taken         %zu frames (min_spacing_m %g, min_interval_s %g); %zu taken without odometry\n",
+							drive.frames_not_taken, m_options.grouping.min_spacing_m, m_options.grouping.min_interval_s,
+							drive.frames_taken_without_odometry);
 	for (const auto& f : record_fabmap)
 		out << mrpt::format(
 			"  FAB-MAP %-6s     %zu queries, %zu places, %zu tentative loops (p >= %.2f)%s\n", f.stream.c_str(),

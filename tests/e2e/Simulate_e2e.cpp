@@ -138,6 +138,40 @@ TEST(SimulateTool, KittiProfileHasKittisCameraLidarAndRate)
 		EXPECT_NE(world.find(key), std::string::npos) << key;
 }
 
+/** KITTI's 10 Hz taken every 5 m of odometry ([frame_grouping]
+ * min_spacing_m), each taken sweep's local map from the sweeps beside it
+ * that were not taken. */
+TEST(SimulateTool, KittiRateFramesAreTakenByDistanceDriven)
+{
+	TempDir tmp;
+	std::string out;
+	ASSERT_EQ(simulate("--profile kitti --seed 6 --max-frames 40 --camera off --out " + tmp.path(), out), 0) << out;
+	DriveReaderOptions o;
+	o.grouping.min_spacing_m = 5;
+	DriveReader reader(tmp.file("drive.rawlog"), o);
+	std::vector<SensorFrame> frames;
+	const DriveSummary summary = reader.read([&](SensorFrame& f) { frames.push_back(std::move(f)); });
+	ASSERT_GE(frames.size(), 3u);
+	EXPECT_EQ(summary.frames, frames.size());
+	EXPECT_EQ(summary.frames + summary.frames_not_taken, 40u);
+	EXPECT_EQ(summary.frames_taken_without_odometry, 0u);
+	const Trajectory truth = readTumTrajectory(tmp.file("ground_truth.txt"));
+	for (size_t i = 0; i < frames.size(); i++)
+	{
+		EXPECT_EQ(frames[i].index, i);
+		ASSERT_TRUE(frames[i].lidar);
+		EXPECT_FALSE(frames[i].lidar->neighbour_points_sensor.empty()) << "frame " << i;
+		if (i == 0) continue;
+		const auto a = truth.interpolate(frames[i - 1].timestamp_s), b = truth.interpolate(frames[i].timestamp_s);
+		ASSERT_TRUE(a && b);
+		// Odometry's scale is within a few per cent; a frame is at most
+		// 1 m of driving (at 10 Hz) past the spacing.
+		const double d = std::hypot(b->x - a->x, b->y - a->y);
+		EXPECT_GT(d, 4.7) << "frame " << i;
+		EXPECT_LT(d, 6.3) << "frame " << i;
+	}
+}
+
 TEST(SimulateTool, LightingProfileWritesOneRunPerHourOverTheSameLoop)
 {
 	TempDir tmp;

@@ -5,6 +5,7 @@
 #include <placerec/io/InputError.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/MotionAdaptor.h>
+#include <placerec/io/FrameSelector.h>
 #include <placerec/io/NeighbourSweeps.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/StereoAdaptor.h>
@@ -51,6 +52,25 @@ DriveSummary DriveReader::read(
 	GpsToEnu gps(m_options.gps);
 	DriveSummary summary;
 	NeighbourSweeps neighbours(m_options.lidar);
+	FrameSelector selector(m_options.grouping);
+	// After the local maps (a frame's neighbours are the sweeps around it,
+	// taken or not): the frames the pipeline takes, numbered and counted.
+	const NeighbourSweeps::Sink take = [&](SensorFrame& frame) {
+		if (!selector.take(frame, odometry.trajectory()))
+		{
+			summary.frames_not_taken++;
+			return;
+		}
+		frame.index = summary.frames;
+		if (frame.lidar && frame.stereo) summary.frames_with_both++;
+		else if (frame.lidar) summary.lidar_only_frames++;
+		else summary.camera_only_frames++;
+		if (summary.frames == 0) summary.first_frame_s = frame.timestamp_s;
+		summary.last_frame_s = frame.timestamp_s;
+		summary.frames++;
+		summary.frames_taken_without_odometry = selector.takenWithoutOdometry();
+		on_frame(frame);
+	};
 
 	// Observations waiting for the grouper to settle their frame.
 	std::map<size_t, std::pair<mrpt::obs::CObservation::Ptr, size_t>> pending;
@@ -60,7 +80,6 @@ DriveSummary DriveReader::read(
 		for (const auto& s : slots)
 		{
 			SensorFrame frame;
-			frame.index = summary.frames;
 			frame.timestamp_s = s.timestamp_s;
 			if (s.lidar)
 			{
@@ -113,13 +132,7 @@ DriveSummary DriveReader::read(
 				summary.skipped_frames++;
 				continue;
 			}
-			if (frame.lidar && frame.stereo) summary.frames_with_both++;
-			else if (frame.lidar) summary.lidar_only_frames++;
-			else summary.camera_only_frames++;
-			if (summary.frames == 0) summary.first_frame_s = frame.timestamp_s;
-			summary.last_frame_s = frame.timestamp_s;
-			summary.frames++;
-			neighbours.push(std::move(frame), odometry.trajectory(), on_frame);
+			neighbours.push(std::move(frame), odometry.trajectory(), take);
 		}
 	};
 
@@ -164,11 +177,11 @@ DriveSummary DriveReader::read(
 	{
 		// A drive cut by a bad entry still hands on the frames read before
 		// it that were waiting for their neighbour sweeps.
-		neighbours.flush(odometry.trajectory(), on_frame);
+		neighbours.flush(odometry.trajectory(), take);
 		throw;
 	}
 	emit(grouper.flush());
-	neighbours.flush(odometry.trajectory(), on_frame);
+	neighbours.flush(odometry.trajectory(), take);
 	if (on_progress) on_progress(1.0);
 	m_odometry = odometry.trajectory();
 	m_gps = gps.track();

@@ -5,7 +5,8 @@
 
 namespace placerec
 {
-/** How lidar and camera observations are paired into frames. */
+/** How lidar and camera observations are paired into frames, and which
+ * frames the pipeline takes (FrameSelector). */
 struct FrameGroupingOptions : public OptionsBase<FrameGroupingOptions>
 {
 	static constexpr const char* kSection = "frame_grouping";
@@ -16,6 +17,12 @@ struct FrameGroupingOptions : public OptionsBase<FrameGroupingOptions>
 	/** Only observations with these sensor labels are used; empty = any. */
 	std::string lidar_sensor_label;
 	std::string camera_sensor_label;
+	/** A frame is taken once the vehicle has driven this far since the
+	 * last frame taken (odometry, metres) and this long has passed
+	 * (seconds); 0 and 0: every frame. Sensors faster than the place
+	 * scale (a 10 Hz lidar at 8 m/s) give frames under a metre apart. */
+	double min_spacing_m = 0;
+	double min_interval_s = 0;
 
 	template <class V>
 	void visitFields(V& v)
@@ -29,6 +36,12 @@ struct FrameGroupingOptions : public OptionsBase<FrameGroupingOptions>
 		v.text(
 			"camera_sensor_label", camera_sensor_label,
 			"stereo observations' sensorLabel (empty: any)");
+		v.real(
+			"min_spacing_m", min_spacing_m, 0.0, 1000.0,
+			"take a frame once odometry has moved this far since the last one taken, metres (0: any)");
+		v.real(
+			"min_interval_s", min_interval_s, 0.0, 3600.0,
+			"and once this long has passed since it, seconds (0: any)");
 	}
 };
 

@@ -29,7 +29,8 @@ struct DriveReaderOptions
 };
 
 /** One frame of a drive: a lidar sweep, a rectified stereo pair, or both
- * (paired by timestamp). `index` counts frames from 0 in time order. */
+ * (paired by timestamp). `index` counts the frames taken (FrameSelector)
+ * from 0 in time order. */
 struct SensorFrame
 {
 	size_t index = 0;
@@ -49,6 +50,10 @@ struct DriveSummary
 	/** With a bad-observation handler: observations dropped, and frames
 	 * skipped because nothing was left of them. */
 	size_t bad_observations = 0, skipped_frames = 0;
+	/** FrameGroupingOptions::min_spacing_m / min_interval_s: frames not
+	 * taken (the counts above are of frames taken), and frames taken
+	 * because no odometry told their spacing. */
+	size_t frames_not_taken = 0, frames_taken_without_odometry = 0;
 };
 
 /** Reads a drive from a rawlog (RawlogReader): lidar and stereo
