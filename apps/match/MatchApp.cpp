@@ -109,8 +109,8 @@ int MatchApp::run(std::ostream& out)
 		VerificationResult r = GeometricVerifier(m_verification.forStream(stream)).verify(q, m);
 		if (r.accepted && m_verification.scan_refinement && query.lidar && match.lidar)
 			refineWithScanRegistration(
-				r, registrationCloud(*query.lidar, m_verification.scan_voxel_m),
-				registrationCloud(*match.lidar, m_verification.scan_voxel_m), m_verification);
+				r, registrationCloud(*query.lidar, m_verification.scan_voxel_m, m_verification.scan_local_map),
+				registrationCloud(*match.lidar, m_verification.scan_voxel_m, m_verification.scan_local_map), m_verification);
 		m_results.push_back({stream, q.size(), m.size(), r});
 		report(out, m_results.back());
 	};

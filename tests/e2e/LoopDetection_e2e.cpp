@@ -130,11 +130,11 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 	{
 		if (c.name == "video")
 		{
-			// Vision alone still accepts a rare wrong transform (2 of 594
-			// accepted video loops in the ten worlds: a stretch of urban
-			// road whose texture repeats, a rural frame's stereo depths):
-			// every one must be a loop the scans contradict, which the
-			// fusion leaves out.
+			// Vision alone still accepts a rare wrong transform (1 of 594
+			// accepted video loops in the ten worlds, a stretch of urban
+			// road whose texture repeats; a rural one 1.2 m off the scans'
+			// local maps refine to the truth): every one must be a loop
+			// the scans contradict, which the fusion leaves out.
 			for (const auto& l : c.loops)
 			{
 				if (l.correct_transform) continue;
@@ -173,21 +173,23 @@ INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
 		// Measured 2026-12-16 with the lidar local maps, each pair of
-		// neighbouring sweeps aligned once, and the lidar stream's inlier
-		// share 0.05 (OR recall, lidar same-direction and reverse accepted,
-		// of the revisits): urban 0.761 0.740 0.361, 0.615 0.619 0.283, 0.665
-		// 0.610 0.277, 0.590 0.540 0.291, 0.681 0.671 0.426; rural 0.376
-		// 0.814 0.108, 0.505 0.670 0.209, 0.422 0.456 0.226, 0.577 0.681
-		// 0.296, 0.394 0.429 0.242. Retraining the vocabularies on slightly
-		// different descriptors (each pair aligned both ways, the run
-		// before) moved single worlds by up to 0.08 either way with the ten
-		// together unchanged (lidar loops 678 -> 669): each floor is under
-		// the lower of the two runs.
+		// neighbouring sweeps aligned once, the scans registered as local
+		// maps, and the lidar stream's inlier share 0.05 (OR recall, lidar
+		// same-direction and reverse accepted, of the revisits): urban 0.761
+		// 0.740 0.361, 0.615 0.619 0.283, 0.665 0.610 0.277, 0.590 0.540
+		// 0.291, 0.681 0.671 0.426; rural 0.459 0.864 0.189, 0.515 0.682
+		// 0.227, 0.486 0.570 0.255, 0.582 0.692 0.306, 0.588 0.600 0.421.
+		// Retraining the vocabularies on slightly different descriptors
+		// (each pair aligned both ways, the run before) moved single worlds
+		// by up to 0.08 either way with the ten together unchanged (lidar
+		// loops 678 -> 669): each floor is under the lower of the two runs,
+		// raised by what registering the local maps gained (the same
+		// vocabularies; rural only, urban unchanged to the loop).
 		HeldOutWorld{"urban", 101, 1360, 0.74, 0.72, 0.34}, HeldOutWorld{"urban", 102, 1360, 0.59, 0.60, 0.26},
 		HeldOutWorld{"urban", 103, 1360, 0.64, 0.59, 0.25}, HeldOutWorld{"urban", 104, 1360, 0.52, 0.52, 0.23},
-		HeldOutWorld{"urban", 105, 1360, 0.60, 0.51, 0.31}, HeldOutWorld{"rural", 201, 2400, 0.35, 0.74, 0.09},
-		HeldOutWorld{"rural", 202, 2400, 0.48, 0.65, 0.16}, HeldOutWorld{"rural", 203, 2400, 0.40, 0.43, 0.20},
-		HeldOutWorld{"rural", 204, 2400, 0.52, 0.66, 0.18}, HeldOutWorld{"rural", 205, 2400, 0.37, 0.41, 0.17}),
+		HeldOutWorld{"urban", 105, 1360, 0.60, 0.51, 0.31}, HeldOutWorld{"rural", 201, 2400, 0.43, 0.79, 0.17},
+		HeldOutWorld{"rural", 202, 2400, 0.49, 0.66, 0.17}, HeldOutWorld{"rural", 203, 2400, 0.46, 0.54, 0.22},
+		HeldOutWorld{"rural", 204, 2400, 0.52, 0.67, 0.19}, HeldOutWorld{"rural", 205, 2400, 0.56, 0.58, 0.34}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

@@ -297,3 +297,19 @@ TEST(ScanRefinement, ARoadWhoseTreesRepeatIsAmbiguousAlongIt)
 	EXPECT_LT((toIsometry(u.T_match_query).translation() - truth.translation()).norm(), 0.05);
 	if (ok.slide_rival.found) EXPECT_LT(ok.slide_rival.structure_overlap, ok.structure_overlap - o.scan_rival_margin);
 }
+
+TEST(ScanRefinement, RegistrationCloudTakesTheLocalMapOnlyWhenAsked)
+{
+	LidarCloud scan;
+	scan.sensor_pose_on_vehicle = mrpt::math::TPose3D(0.2, 0, 2.0, 0, 0, 0);
+	scan.points_sensor = {{1, 0, 0}, {2, 0, 0}};
+	scan.neighbour_points_sensor = {{10, 5, -1}};
+	const auto alone = registrationCloud(scan, 0.3);
+	const auto mapped = registrationCloud(scan, 0.3, true);
+	ASSERT_EQ(alone.size(), 2u);
+	ASSERT_EQ(mapped.size(), 3u);
+	// In the vehicle frame: the sensor is 0.2 m ahead and 2 m up.
+	bool found = false;
+	for (const auto& p : mapped) found |= (p - Eigen::Vector3f(10.2f, 5, 1)).norm() < 0.15f;
+	EXPECT_TRUE(found);
+}

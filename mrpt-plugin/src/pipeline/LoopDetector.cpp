@@ -312,7 +312,7 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 	const auto& vo = m_verification;
 	std::shared_ptr<const Cloud> cloud;
 	if (vo.scan_refinement && frame.lidar)
-		cloud = std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m));
+		cloud = std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m, vo.scan_local_map));
 	for (size_t k = 0; k < out.streams.size(); k++)
 		if (out.streams[k].loop) chooseHypothesis(*out.streams[k].loop, m_streams[k]->decides_with_scans, cloud.get());
 	if (cloud)

@@ -13,17 +13,21 @@
 
 namespace placerec
 {
-std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m)
+std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m, bool local_map)
 {
 	const mrpt::poses::CPose3D sensor(scan.sensor_pose_on_vehicle);
 	std::vector<Eigen::Vector3f> vehicle;
-	vehicle.reserve(scan.points_sensor.size());
-	for (const auto& p : scan.points_sensor)
-	{
-		double x, y, z;
-		sensor.composePoint(p.x(), p.y(), p.z(), x, y, z);
-		vehicle.emplace_back(float(x), float(y), float(z));
-	}
+	vehicle.reserve(scan.points_sensor.size() + (local_map ? scan.neighbour_points_sensor.size() : 0));
+	auto add = [&](const std::vector<Eigen::Vector3f>& points) {
+		for (const auto& p : points)
+		{
+			double x, y, z;
+			sensor.composePoint(p.x(), p.y(), p.z(), x, y, z);
+			vehicle.emplace_back(float(x), float(y), float(z));
+		}
+	};
+	add(scan.points_sensor);
+	if (local_map) add(scan.neighbour_points_sensor);
 	return voxelThin(vehicle, voxel_m);
 }
 

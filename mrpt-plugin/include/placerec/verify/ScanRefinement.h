@@ -11,8 +11,9 @@
 namespace placerec
 {
 /** A scan as the refinement registers it: in the vehicle frame, thinned to
- * one point per voxel of `voxel_m`. */
-std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m);
+ * one point per voxel of `voxel_m`; with `local_map`, its neighbour sweeps'
+ * points (LidarCloud::neighbour_points_sensor) too. */
+std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m, bool local_map = false);
 
 /** The best registration of ICP restarted from the found pose slid along
  * the road (bestSlideRival), when one converged elsewhere. */

@@ -88,6 +88,13 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * the two corrections below (the features and the scans disagree). */
 	bool scan_refinement = true;
 	double scan_voxel_m = 0.3;
+	/** Register each frame's local map (the sweep and its neighbours,
+	 * LidarReadingOptions::local_map_*) rather than its sweep alone: far
+	 * structure and leaves that one sweep samples sparsely are sampled by
+	 * three, so true rural places overlap as true places do (held-out and
+	 * tuning worlds: rural lidar loops up by 0 - 40%, urban unchanged, no
+	 * false loop). */
+	bool scan_local_map = true;
 	double scan_min_overlap = 0.5;
 	/** ... or when the structure above the road (query points 0.5 m up:
 	 * walls, poles, trees) overlaps less than this: every road overlaps
@@ -160,6 +167,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
 		v.flag("scan_refinement", scan_refinement, "refine accepted loops by ICP of the scans");
 		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");
+		v.flag("scan_local_map", scan_local_map, "register the sweeps' local maps, not the sweeps alone");
 		v.real("scan_min_overlap", scan_min_overlap, 0.0, 1.0, "fraction of the query scan");
 		v.real("scan_min_structure_overlap", scan_min_structure_overlap, 0.0, 1.0, "fraction of the structure points");
 		v.real("scan_sample_spacing_deg", scan_sample_spacing_deg, 0.0, 10.0, "degrees, 0: a fixed distance");
