@@ -13,6 +13,7 @@ set(PLACEREC_SOURCES
   src/core/LidarCloud.cpp
   src/core/Trajectory.cpp
   src/config/AppConfig.cpp
+  src/config/IniSyntax.cpp
   src/config/OptionsBase.cpp
   src/eval/Evaluation.cpp
   src/eval/RunFolder.cpp

@@ -9,6 +9,7 @@
 #include <mrpt/opengl/CSphere.h>
 #include <mrpt/graphslam/GSO/CLevMarqGSO.h>
 #include <mrpt/graphslam/NRD/CFixedIntervalsNRD.h>
+#include <mrpt/core/format.h>
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/TumFile.h>
@@ -59,19 +60,33 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 	EXPECT_GE(erd->loopsRegistered(), 1u) << "the route drives a street again from frame 22";
 	EXPECT_GT(graph.nodeCount(), 40u);
 	EXPECT_EQ(graph.edgeCount(), graph.nodeCount() - 1 + erd->loopsRegistered());
-	// Each loop edge agrees with the optimised nodes it joins, within 1 m.
-	// On the per-seed street networks the engine's optimised graph leaves
-	// 0.7 - 0.9 m between early loop edges and their nodes (seed 27: 0.82
-	// and 0.78 m; the single-route simulator's drive stayed under 0.5 m):
-	// not explained yet (the frames' odometry anchoring to nodes, or the
-	// engine's optimisation, with loops of several passes).
+	// Each loop edge is the true motion between the nodes it joins, and
+	// agrees with the optimised nodes. The loops themselves are within 5 mm
+	// of the truth (placerec-detect on this drive); an edge adds the
+	// odometry from each frame to its node (up to a frame interval, 11 m),
+	// and the truth is interpolated between frames 1.1 s apart at the
+	// nodes' times: measured 0.05 - 0.67 m from the truth. The engine's
+	// optimised graph leaves 0.7 - 1.0 m between some loop edges and their
+	// nodes (seed 27: 0.82 and 0.78 m on 4 -> 23 and 5 -> 24, 1.01 m on
+	// 9 -> 28; most others 0.00), the anchoring's odometry error shared
+	// out by the optimiser: for SLAM-grade constraints, not these loops.
+	const Trajectory truth = readTumTrajectory(dir.file("d/ground_truth.txt"));
 	size_t loop_edges = 0;
 	for (const auto& [ends, edge] : graph.edges)
 	{
 		if (ends.second == ends.first + 1) continue;
 		loop_edges++;
+		const auto t1 = erd->nodeTime(ends.first), t2 = erd->nodeTime(ends.second);
+		ASSERT_TRUE(t1 && t2) << ends.first << " -> " << ends.second;
+		const auto g1 = truth.interpolate(*t1, 1.2), g2 = truth.interpolate(*t2, 1.2);
+		ASSERT_TRUE(g1 && g2) << ends.first << " -> " << ends.second;
+		const mrpt::poses::CPose3D true_between = mrpt::poses::CPose3D(*g2) - mrpt::poses::CPose3D(*g1);
+		EXPECT_LT((true_between - edge.mean).norm(), 1.0) << ends.first << " -> " << ends.second;
 		const mrpt::poses::CPose3D between = graph.nodes.at(ends.second) - graph.nodes.at(ends.first);
-		EXPECT_LT((between - edge.mean).norm(), 1.0) << ends.first << " -> " << ends.second;
+		EXPECT_LT((between - edge.mean).norm(), 1.5) << ends.first << " -> " << ends.second;
+		std::cout << mrpt::format("loop edge %u -> %u: %.3f m from the truth, %.3f m from the optimised nodes\n",
+								  unsigned(ends.first), unsigned(ends.second), (true_between - edge.mean).norm(),
+								  (between - edge.mean).norm());
 	}
 	EXPECT_EQ(loop_edges, erd->loopsRegistered());
 

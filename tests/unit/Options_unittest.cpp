@@ -283,3 +283,63 @@ TEST(Options, UnknownSectionIsAnErrorListingValidSections)
 	}
 	EXPECT_THROW(openAppConfig(dir.file("missing.ini"), {}), OptionsError);
 }
+
+TEST(Options, MalformedLinesAreErrorsNamingFileLineAndProblem)
+{
+	TempDir dir;
+	struct Case
+	{
+		std::string text, message;
+		int line;
+	};
+	const Case cases[] = {
+		{"[frame_grouping]\nmax_time_difference_s = 0.1\n[fabmap\nloop_probability_threshold = 0.9\n",
+		 "section header without its closing ']'", 3},
+		{"[frame_grouping] lidar\n", "text after the section header", 1},
+		{"[]\n", "empty section name", 1},
+		{"[frame_grouping]\nmax_time_difference_s 0.1\n", "neither a [section] header nor 'key = value'", 2},
+		{"[frame_grouping]\n= 0.1\n", "a value without a key", 2},
+		{"max_time_difference_s = 0.1\n[frame_grouping]\n", "key 'max_time_difference_s' before any [section]", 1},
+		{"[frame_grouping]\nmax_time_difference_s = 0.1\n\n# twice\nmax_time_difference_s = 0.2\n",
+		 "key 'max_time_difference_s' set twice in [frame_grouping] (first on line 2)", 5},
+	};
+	for (const Case& c : cases)
+	{
+		const std::string path = dir.file("bad.ini");
+		placerec::test::writeFile(path, c.text);
+		try
+		{
+			openAppConfig(path);
+			ADD_FAILURE() << "accepted:\n" << c.text;
+		}
+		catch (const OptionsError& e)
+		{
+			const std::string msg = e.what();
+			EXPECT_NE(msg.find(path + ":" + std::to_string(c.line) + ": "), std::string::npos) << msg;
+			EXPECT_NE(msg.find(c.message), std::string::npos) << msg;
+		}
+	}
+	// Comments, directives and a comment after a header are fine; the same
+	// key in two sections is two keys.
+	const std::string path = dir.file("good.ini");
+	placerec::test::writeFile(path,
+							  "# c\n; c\n// c\n[frame_grouping]  # grouping\nlidar_sensor_label =\n"
+							  "[lidar_reading]\nmin_range_m = 2\n[stereo_reading]\n");
+	EXPECT_NO_THROW(openAppConfig(path));
+}
+
+TEST(Options, RangesPrintTheirLimitsAsWritten)
+{
+	mrpt::config::CConfigFileMemory mem("[fabmap]\nnew_place_prior = 0\n");
+	FabMapOptions o;
+	try
+	{
+		o.load(mem);
+		FAIL();
+	}
+	catch (const OptionsError& e)
+	{
+		const std::string msg = e.what();
+		EXPECT_NE(msg.find("out of range [1e-06, 0.999999]"), std::string::npos) << msg;
+	}
+}

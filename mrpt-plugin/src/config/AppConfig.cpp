@@ -5,6 +5,7 @@
 #include <placerec/bow/VocabularyTrainingOptions.h>
 #include <placerec/config/FrameGroupingOptions.h>
 #include <placerec/config/GpsOptions.h>
+#include <placerec/config/IniSyntax.h>
 #include <placerec/config/LidarReadingOptions.h>
 #include <placerec/config/OptionsBase.h>
 #include <placerec/config/StereoReadingOptions.h>
@@ -37,6 +38,7 @@ std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(
 {
 	if (!mrpt::system::fileExists(path))
 		throw OptionsError(path + ": configuration file does not exist");
+	checkIniSyntax(path);
 	auto cfg = std::make_unique<mrpt::config::CConfigFile>(path);
 	std::vector<std::string> sections;
 	cfg->getAllSections(sections);

@@ -28,8 +28,19 @@ std::string trimmed(const std::string& s)
 	return s.substr(b, e - b + 1);
 }
 
-// Exact text for a double: 17 significant digits survive a round trip.
-std::string exactText(double v) { return mrpt::format("%.17g", v); }
+// Exact text for a double: the shortest text that reads back as the same
+// double (1e-06, not 9.9999999999999995e-07; 10, not 1e+01); 17
+// significant digits always do.
+std::string exactText(double v)
+{
+	std::string best = mrpt::format("%.17g", v);
+	for (int digits = 1; digits < 17; digits++)
+	{
+		const std::string t = mrpt::format("%.*g", digits, v);
+		if (t.size() < best.size() && std::strtod(t.c_str(), nullptr) == v) best = t;
+	}
+	return best;
+}
 
 }  // namespace
 

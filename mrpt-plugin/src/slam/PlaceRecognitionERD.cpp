@@ -64,6 +64,13 @@ void PlaceRecognitionERD::getEdgesStats(std::map<std::string, int>* edge_types_t
 	if (edge_types_to_num) (*edge_types_to_num)["ICP3D"] = int(m_loops);
 }
 
+std::optional<double> PlaceRecognitionERD::nodeTime(mrpt::graphs::TNodeID node) const
+{
+	const auto it = m->node_time.find(node);
+	if (it == m->node_time.end()) return std::nullopt;
+	return it->second;
+}
+
 bool PlaceRecognitionERD::updateState(
 	mrpt::obs::CActionCollection::Ptr, mrpt::obs::CSensoryFrame::Ptr, mrpt::obs::CObservation::Ptr observation)
 {

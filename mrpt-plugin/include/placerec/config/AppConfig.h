@@ -13,8 +13,9 @@ namespace placerec
  * configure all the tools; each loads the sections it needs. */
 const std::vector<std::string>& projectConfigSections();
 
-/** Opens an application's INI file strictly: the file must exist and hold
- * only the sections the application knows (`valid_sections`); a misspelt
+/** Opens an application's INI file strictly: the file must exist, be
+ * well formed line by line (checkIniSyntax) and hold only the sections the
+ * application knows (`valid_sections`); a misspelt
  * section is an OptionsError naming the file and listing the valid ones.
  * Each options struct then loads its own section with `load()`. */
 std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(

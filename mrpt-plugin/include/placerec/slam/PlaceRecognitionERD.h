@@ -9,6 +9,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace placerec
@@ -45,6 +46,10 @@ class PlaceRecognitionERD
 
 	size_t framesProcessed() const { return m_frames; }
 	size_t loopsRegistered() const { return m_loops; }
+	/** The time a node was placed at (the root: the drive's first
+	 * observation), for checking edges against ground truth; nullopt for a
+	 * node this decider has not seen. */
+	std::optional<double> nodeTime(mrpt::graphs::TNodeID node) const;
 
    private:
 	void processFrame(double t);
