@@ -7,8 +7,6 @@
 
 namespace placerec
 {
-namespace
-{
 std::string trimmed(const std::string& s)
 {
 	const auto b = s.find_first_not_of(" \t\r\n");
@@ -17,6 +15,8 @@ std::string trimmed(const std::string& s)
 	return s.substr(b, e - b + 1);
 }
 
+namespace
+{
 bool isComment(const std::string& s) { return s[0] == '#' || s[0] == ';' || s.rfind("//", 0) == 0; }
 }  // namespace
 

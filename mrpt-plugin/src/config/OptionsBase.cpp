@@ -2,6 +2,7 @@
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileBase.h>
 #include <mrpt/core/format.h>
+#include <placerec/config/IniSyntax.h>
 #include <placerec/config/OptionsBase.h>
 
 #include <algorithm>
@@ -18,14 +19,6 @@ std::string joined(const std::vector<std::string>& v)
 	std::string s;
 	for (const auto& k : v) s += (s.empty() ? "" : ", ") + k;
 	return s;
-}
-
-std::string trimmed(const std::string& s)
-{
-	const auto b = s.find_first_not_of(" \t\r\n");
-	if (b == std::string::npos) return {};
-	const auto e = s.find_last_not_of(" \t\r\n");
-	return s.substr(b, e - b + 1);
 }
 
 // Exact text for a double: the shortest text that reads back as the same

@@ -68,7 +68,6 @@ DriveSummary DriveReader::read(
 		if (summary.frames == 0) summary.first_frame_s = frame.timestamp_s;
 		summary.last_frame_s = frame.timestamp_s;
 		summary.frames++;
-		summary.frames_taken_without_odometry = selector.takenWithoutOdometry();
 		on_frame(frame);
 	};
 
@@ -182,6 +181,7 @@ DriveSummary DriveReader::read(
 	}
 	emit(grouper.flush());
 	neighbours.flush(odometry.trajectory(), take);
+	summary.frames_taken_without_odometry = selector.takenWithoutOdometry();
 	if (on_progress) on_progress(1.0);
 	m_odometry = odometry.trajectory();
 	m_gps = gps.track();

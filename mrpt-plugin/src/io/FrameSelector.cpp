@@ -6,13 +6,6 @@
 
 namespace placerec
 {
-namespace
-{
-/** How close in time an odometry pose must be to a frame (odometry runs
- * at tens of hertz). */
-constexpr double kOdometryMaxGapS = 1.0;
-}  // namespace
-
 FrameSelector::FrameSelector(const FrameGroupingOptions& options)
 	: m_min_spacing_m(options.min_spacing_m), m_min_interval_s(options.min_interval_s)
 {

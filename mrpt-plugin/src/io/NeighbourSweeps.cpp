@@ -11,9 +11,6 @@ namespace placerec
 {
 namespace
 {
-/** How close in time an odometry pose must be to a sweep (odometry runs at
- * tens of hertz; a sweep further from it than this has no placement). */
-constexpr double kOdometryMaxGapS = 1.0;
 /** The neighbours' ICP: sweeps thinned to this voxel, every few of the
  * neighbour's points used (the sweeps overlap over tens of metres), and
  * what an alignment must reach to be used. */

@@ -5,6 +5,7 @@
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/io/DriveReader.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/StereoAdaptor.h>
 #include <placerec/pipeline/ModelFiles.h>
@@ -113,7 +114,7 @@ void PlaceRecognitionERD::processFrame(double t)
 			dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*m->stereo), m->reading.stereo, "graph-slam");
 	m->lidar.reset();
 	m->stereo.reset();
-	auto odometryAt = [&](double when) { return m->odometry.poseNear(when, 1.0); };
+	auto odometryAt = [&](double when) { return m->odometry.poseNear(when, kOdometryMaxGapS); };
 	// The frame's anchor: the latest node registered at or before it.
 	const auto odo_frame = odometryAt(t);
 	mrpt::graphs::TNodeID node = 0;

@@ -15,4 +15,7 @@ namespace placerec
  * the file, the line and what is wrong. */
 void checkIniSyntax(const std::string& path);
 
+/** An INI line or value without the blanks around it (spaces, tabs, CR). */
+std::string trimmed(const std::string& s);
+
 }  // namespace placerec

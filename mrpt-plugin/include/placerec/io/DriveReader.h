@@ -28,6 +28,11 @@ struct DriveReaderOptions
 	void load(const mrpt::config::CConfigFileBase& config);
 };
 
+/** How close in time an odometry pose must be to a sensor reading to place
+ * it (odometry runs at tens of hertz; a reading further from it has no
+ * pose). */
+inline constexpr double kOdometryMaxGapS = 1.0;
+
 /** One frame of a drive: a lidar sweep, a rectified stereo pair, or both
  * (paired by timestamp). `index` counts the frames taken (FrameSelector)
  * from 0 in time order. */
