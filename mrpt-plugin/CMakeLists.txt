@@ -24,6 +24,7 @@ set(PLACEREC_SOURCES
   src/fabmap/FabMapModel.cpp
   src/fabmap/FabMapTerms.cpp
   src/fabmap/InvertedIndexFabMap2.cpp
+  src/fabmap/NewPlaceLikelihood.cpp
   src/features/LocalShape.cpp
   src/features/SiftExtractor.cpp
   src/features/SiftScales.cpp

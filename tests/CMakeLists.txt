@@ -34,6 +34,7 @@ add_executable(placerec_unittests
   unit/LoopFusion_unittest.cpp
   unit/LidarAdaptor_unittest.cpp
   unit/MotionAdaptor_unittest.cpp
+  unit/NewPlaceLikelihood_unittest.cpp
   unit/NeighbourSweeps_unittest.cpp
   unit/FrameSelector_unittest.cpp
   unit/ObservationAppearance_unittest.cpp

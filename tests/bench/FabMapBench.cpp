@@ -8,8 +8,10 @@
 // words a frame (SyntheticAppearance.h).
 #include <benchmark/benchmark.h>
 #include <placerec/fabmap/FabMap.h>
+#include <placerec/fabmap/NewPlaceLikelihood.h>
 
 #include <map>
+#include <random>
 
 #include "SyntheticAppearance.h"
 
@@ -110,7 +112,34 @@ static void BM_FabMap2Query(benchmark::State& state)
 BENCHMARK(BM_FabMap2Query)
 	->ArgNames({"places", "new_place_model"})
 	->ArgsProduct({{1000, 10000, 100000},
-				   {int64_t(NewPlaceModel::SampledLogNormal), int64_t(NewPlaceModel::SampledMean)}})
+				   {int64_t(NewPlaceModel::SampledTail), int64_t(NewPlaceModel::SampledLogNormal),
+					int64_t(NewPlaceModel::SampledMean)}})
 	->Unit(benchmark::kMillisecond);
+
+/** The new-place estimate alone, from 1,000 samples' log-likelihoods (the
+ * part of a query that does not depend on the map); argument: NewPlaceModel. */
+static void BM_NewPlaceEstimate_1kSamples(benchmark::State& state)
+{
+	std::mt19937_64 rng(11);
+	std::normal_distribution<double> body(-1100.0, 8.0);
+	std::vector<double> ll(1000);
+	for (double& x : ll) x = body(rng);
+	const auto model = NewPlaceModel(state.range(0));
+	for (auto _ : state)
+	{
+		switch (model)
+		{
+			case NewPlaceModel::SampledTail: benchmark::DoNotOptimize(sampledTailLogLikelihood(ll, 10000, 2.0)); break;
+			case NewPlaceModel::SampledLogNormal: benchmark::DoNotOptimize(sampledLogNormalLogLikelihood(ll)); break;
+			default: benchmark::DoNotOptimize(sampledMeanLogLikelihood(ll));
+		}
+	}
+}
+BENCHMARK(BM_NewPlaceEstimate_1kSamples)
+	->ArgName("new_place_model")
+	->Arg(int64_t(NewPlaceModel::SampledTail))
+	->Arg(int64_t(NewPlaceModel::SampledLogNormal))
+	->Arg(int64_t(NewPlaceModel::SampledMean))
+	->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -32,6 +32,23 @@ FabMapOptions optionsForTests()
 	o.exclude_recent_places = 0;
 	return o;
 }
+
+// Frames like the FAB-MAP benchmark's (and real ones): Zipf-distributed
+// words of a 10,000-word vocabulary, ~300 a frame.
+constexpr uint32_t kZipfWords = 10000;
+SyntheticScenes zipfScenes(uint64_t seed)
+{
+	SyntheticScenes scenes(kZipfWords, 350, seed);
+	scenes.useZipfWords();
+	return scenes;
+}
+
+std::vector<WordIds> observationsOfNewPlaces(SyntheticScenes& scenes, int n)
+{
+	std::vector<WordIds> frames;
+	for (int p = 0; p < n; p++) frames.push_back(scenes.observe(scenes.makePlace()));
+	return frames;
+}
 }  // namespace
 
 // FAB-MAP 2.0 must give FAB-MAP 1.0's numbers: the oracle check. Small
@@ -93,7 +110,8 @@ TEST(FabMap, BothVariantsGiveTheSamePosterior)
 	SyntheticScenes scenes(kV, 30, 2);
 	const auto model = trainedModel(scenes);
 	for (const NewPlaceModel npm :
-		 {NewPlaceModel::SampledMean, NewPlaceModel::SampledLogNormal, NewPlaceModel::MeanField})
+		 {NewPlaceModel::SampledMean, NewPlaceModel::SampledLogNormal, NewPlaceModel::SampledTail,
+		  NewPlaceModel::MeanField})
 	{
 		FabMapOptions o = optionsForTests();
 		o.new_place_model = npm;
@@ -177,12 +195,9 @@ TEST(FabMap, RevisitsAreConfidentAtTheRightPlaceAndNewPlacesAreNew)
 // words, ~300 a frame, as the FAB-MAP benchmark's (and real) frames.
 TEST(FabMap, TheLogNormalNewPlaceModelStaysCalibratedAsTheMapOutgrowsItsSamples)
 {
-	constexpr uint32_t kWords = 10000;
-	SyntheticScenes scenes(kWords, 350, 9);
-	scenes.useZipfWords();
-	std::vector<WordIds> training;
-	for (int p = 0; p < 600; p++) training.push_back(scenes.observe(scenes.makePlace()));
-	const auto model = std::make_shared<const FabMapModel>(learnFabMapModel(training, kWords, 1.0, 50));
+	SyntheticScenes scenes = zipfScenes(9);
+	const std::vector<WordIds> training = observationsOfNewPlaces(scenes, 600);
+	const auto model = std::make_shared<const FabMapModel>(learnFabMapModel(training, kZipfWords, 1.0, 50));
 	std::vector<WordIds> places;
 	for (int p = 0; p < 2000; p++) places.push_back(scenes.makePlace());
 	std::vector<WordIds> map_frames, unseen, revisits;
@@ -210,6 +225,55 @@ TEST(FabMap, TheLogNormalNewPlaceModelStaysCalibratedAsTheMapOutgrowsItsSamples)
 	// FAB-MAP benchmark's 100 places a sample: 0.86 and 0.09).
 	EXPECT_GE(mean_new_place[1], 0.75) << "log-normal, 2,000 places, 50 samples";
 	EXPECT_LE(mean_new_place[0], 0.2) << "the sampled mean lags";
+}
+
+// The map-size-aware estimate (SampledTail) from 200 samples, against maps
+// of 200 and 4,000 places of the same world: unseen scenes stay new at both
+// sizes while the sampled mean lets them drift towards revisits as the map
+// outgrows its samples; revisits keep their place and their confidence.
+TEST(FabMap, TheTailNewPlaceModelStaysCalibratedAtEveryMapSize)
+{
+	SyntheticScenes scenes = zipfScenes(10);
+	const std::vector<WordIds> training = observationsOfNewPlaces(scenes, 600);
+	// The new-place samples: observations of places the tree was not
+	// trained on, like the map's. (Samples taken from the 600 training
+	// frames score 2.5 nats lower on average against an unseen scene than
+	// the map's places do: the tree has fitted their words.)
+	FabMapModel learnt = learnFabMapModel(training, kZipfWords, 1.0, 1);
+	learnt.new_place_samples = observationsOfNewPlaces(scenes, 200);
+	const auto model = std::make_shared<const FabMapModel>(std::move(learnt));
+	std::vector<WordIds> places;
+	for (int p = 0; p < 4000; p++) places.push_back(scenes.makePlace());
+	std::vector<WordIds> map_frames, unseen;
+	for (const auto& place : places) map_frames.push_back(scenes.observe(place));
+	for (int k = 0; k < 40; k++) unseen.push_back(scenes.observe(scenes.makePlace()));
+	double tail_at[2] = {0, 0}, sampled_at[2] = {0, 0};	 // 200 and 4,000 places
+	for (const uint32_t size : {200u, 4000u})
+	{
+		for (const NewPlaceModel npm : {NewPlaceModel::SampledMean, NewPlaceModel::SampledTail})
+		{
+			FabMapOptions o = optionsForTests();
+			o.new_place_model = npm;
+			FabMap fm(model, o, FabMapVariant::InvertedIndex2);
+			for (uint32_t p = 0; p < size; p++) fm.addPlace(map_frames[p]);
+			double& mean = (npm == NewPlaceModel::SampledTail ? tail_at : sampled_at)[size > 200];
+			for (const auto& z : unseen) mean += fm.query(z).new_place_probability / double(unseen.size());
+			if (npm != NewPlaceModel::SampledTail) continue;
+			for (uint32_t k = 0; k < 40; k++)
+			{
+				const uint32_t place = k * (size / 40);
+				const FabMapQuery q = fm.query(scenes.observe(places[place]));
+				const auto loop = q.tentativeLoop(0.99);
+				ASSERT_TRUE(loop) << size << " places, revisit of " << place;
+				EXPECT_EQ(loop->place, place);
+			}
+		}
+	}
+	// Measured: tail 0.80 and 0.86, the sampled mean 0.69 and 0.31.
+	EXPECT_GE(tail_at[0], 0.75) << "tail, 200 places";
+	EXPECT_GE(tail_at[1], tail_at[0] - 0.05) << "the tail estimate does not fall as the map grows";
+	EXPECT_LE(sampled_at[1], sampled_at[0] - 0.2) << "the sampled mean does";
+	EXPECT_GE(tail_at[1], sampled_at[1] + 0.4);
 }
 
 TEST(FabMap, RecentPlacesAreNotCandidates)

@@ -1,5 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <placerec/fabmap/FabMap.h>
+#include <placerec/fabmap/NewPlaceLikelihood.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,37 +12,6 @@ namespace placerec
 {
 namespace
 {
-/** log sum exp(v). Terms more than 60 nats below the largest are skipped:
- * each is below e^-60 (1e-26) of it, so even a million of them change the
- * result by less than 1e-20, while most places of a large map fall there
- * and skipping their exp() is what keeps a query fast. */
-double logSumExp(const std::vector<double>& v)
-{
-	if (v.empty()) return -std::numeric_limits<double>::infinity();
-	const double mx = *std::max_element(v.begin(), v.end());
-	if (!std::isfinite(mx)) return mx;
-	const double cutoff = mx - 60.0;
-	double s = 0;
-	for (double x : v)
-		if (x > cutoff) s += std::exp(x - mx);
-	return mx + std::log(s);
-}
-
-/** log E[p(Z | L)] over places from the log-likelihoods of sampled ones;
- * see NewPlaceModel. */
-double sampledNewPlaceLogLikelihood(const std::vector<double>& ll, NewPlaceModel model)
-{
-	const double sampled_mean = logSumExp(ll) - std::log(double(ll.size()));
-	if (model != NewPlaceModel::SampledLogNormal) return sampled_mean;
-	double mean = 0;
-	for (double x : ll) mean += x;
-	mean /= double(ll.size());
-	double variance = 0;
-	for (double x : ll) variance += (x - mean) * (x - mean);
-	variance /= double(std::max<size_t>(1, ll.size() - 1));
-	return std::max(sampled_mean, mean + 0.5 * variance);
-}
-
 std::unique_ptr<PlaceLikelihoods> makePlaces(FabMapVariant variant, std::shared_ptr<const FabMapTerms> terms)
 {
 	return variant == FabMapVariant::Dense1 ? makeDenseFabMap1(std::move(terms))
@@ -60,7 +30,7 @@ FabMap::FabMap(std::shared_ptr<const FabMapModel> model, const FabMapOptions& op
 	{
 		if (m_model->new_place_samples.empty())
 			throw std::invalid_argument(
-				"new_place_model = sampling or sampling_lognormal, but the model holds no new-place samples");
+				"new_place_model = sampling, sampling_lognormal or sampling_tail, but the model holds no new-place samples");
 		m_samples = makePlaces(variant, m_terms);
 		for (const auto& s : m_model->new_place_samples) m_samples->addPlace(s);
 	}
@@ -72,23 +42,32 @@ FabMapQuery FabMap::query(const WordIds& z) const
 	FabMapQuery out;
 	const uint32_t N = places();
 	out.places_in_map = N;
+	// Candidates: all places but the most recent ones.
+	const uint32_t excluded = std::min<uint32_t>(N, uint32_t(m_options.exclude_recent_places));
+	const uint32_t eligible = N - excluded;
 
 	if (m_samples)
 	{
 		std::vector<double> ll;
 		m_samples->logLikelihoods(q, ll);
-		out.new_place_log_likelihood = sampledNewPlaceLogLikelihood(ll, m_options.new_place_model);
+		switch (m_options.new_place_model)
+		{
+			case NewPlaceModel::SampledLogNormal:
+				out.new_place_log_likelihood = sampledLogNormalLogLikelihood(ll);
+				break;
+			case NewPlaceModel::SampledTail:
+				out.new_place_log_likelihood = sampledTailLogLikelihood(ll, eligible, m_options.new_place_tail_margin);
+				break;
+			default:
+				out.new_place_log_likelihood = sampledMeanLogLikelihood(ll);
+		}
 	}
 	else
 		out.new_place_log_likelihood = m_terms->meanFieldLogLikelihood(q);
+	if (eligible == 0) return out;	// only a new place is possible
 
 	std::vector<double> ll;
 	m_places->logLikelihoods(q, ll);
-
-	// Candidates: all places but the most recent ones.
-	const uint32_t excluded = std::min<uint32_t>(N, uint32_t(m_options.exclude_recent_places));
-	const uint32_t eligible = N - excluded;
-	if (eligible == 0) return out;	// only a new place is possible
 
 	// Prior over eligible places: uniform, or partly the previous posterior
 	// spread over its neighbours.
@@ -133,7 +112,11 @@ FabMapQuery FabMap::query(const WordIds& z) const
 	using Entry = std::pair<double, uint32_t>;	// (log posterior, place)
 	std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> best;  // min-heap of the top k
 	double sum = std::exp(log_post_new - mx);
-	const double cutoff = mx - 60.0;  // see logSumExp()
+	// Terms more than 60 nats below the largest are skipped: each is below
+	// e^-60 (1e-26) of it, so even a million of them change the sum by less
+	// than 1e-20, while most places of a large map fall there and skipping
+	// their exp() is what keeps a query fast.
+	const double cutoff = mx - 60.0;
 	for (uint32_t j = 0; j < eligible; j++)
 	{
 		const double lp = ll[j];

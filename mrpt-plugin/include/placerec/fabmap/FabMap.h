@@ -43,8 +43,9 @@ struct FabMapStep
  * Prior: `new_place_prior` for a new place; the rest over the map's places
  * (less the most recent `exclude_recent_places`), uniform or, with a motion
  * model, partly following the previous frame's posterior.
- * New place: the mean likelihood of the model's sampled training places, or
- * the mean-field place.
+ * New place: from the likelihoods of the model's sampled training places
+ * (their mean, or the mean a map of the current size would have; see
+ * NewPlaceModel), or the mean-field place.
  * Repeated frames of one place (the paper's section V): process() adds a
  * frame as a new place only when it is not a repeat of the last place
  * (keyframe rule) and not a confident revisit to merge. */

@@ -29,6 +29,12 @@ enum class NewPlaceModel
 	 * far above the sampled mean that revisits lose their confidence. Not
 	 * the default for that reason. */
 	SampledLogNormal,
+	/** The mean a map of the current size would have: the samples' body
+	 * plus an exponential tail fitted above their 90th percentile, integrated
+	 * up to the level the map's places reach (`new_place_tail_margin`); see
+	 * sampledTailLogLikelihood(). Below about S / 10 places it is under the
+	 * sampled mean, above S it grows with the map. */
+	SampledTail,
 	/** One average place whose words have their prior probabilities. */
 	MeanField
 };
@@ -50,6 +56,9 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	double new_place_prior = 0.9;
 	/** p(Z | new place); see NewPlaceModel. */
 	NewPlaceModel new_place_model = NewPlaceModel::SampledMean;
+	/** SampledTail: the tail is integrated up to the level that the map's
+	 * places exceed with probability 1 - exp(-e^-margin) (2: 13%). */
+	double new_place_tail_margin = 2.0;
 	/** The last N places are not candidates: consecutive frames always look
 	 * alike, and are not loops. */
 	int exclude_recent_places = 5;
@@ -86,8 +95,10 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 			"new_place_model", new_place_model,
 			{{"sampling", NewPlaceModel::SampledMean},
 			 {"sampling_lognormal", NewPlaceModel::SampledLogNormal},
+			 {"sampling_tail", NewPlaceModel::SampledTail},
 			 {"mean_field", NewPlaceModel::MeanField}},
 			"p(Z | new place)");
+		v.real("new_place_tail_margin", new_place_tail_margin, 0.0, 20.0, "sampling_tail: log-count margin");
 		v.integer("exclude_recent_places", exclude_recent_places, 0, 1000000, "places");
 		v.integer("motion_spread_places", motion_spread_places, 0, 1000, "places (0: uniform prior)");
 		v.real("motion_weight", motion_weight, 0.0, 1.0, "share of the prior following motion");
