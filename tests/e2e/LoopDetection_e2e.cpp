@@ -172,24 +172,21 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-16 with the lidar local maps, each pair of
-		// neighbouring sweeps aligned once, the scans registered as local
-		// maps, and the lidar stream's inlier share 0.05 (OR recall, lidar
-		// same-direction and reverse accepted, of the revisits): urban 0.761
-		// 0.740 0.361, 0.615 0.619 0.283, 0.665 0.610 0.277, 0.590 0.540
-		// 0.291, 0.681 0.671 0.426; rural 0.459 0.864 0.189, 0.515 0.682
-		// 0.227, 0.486 0.570 0.255, 0.582 0.692 0.306, 0.588 0.600 0.421.
-		// Retraining the vocabularies on slightly different descriptors
-		// (each pair aligned both ways, the run before) moved single worlds
-		// by up to 0.08 either way with the ten together unchanged (lidar
-		// loops 678 -> 669): each floor is under the lower of the two runs,
-		// raised by what registering the local maps gained (the same
-		// vocabularies; rural only, urban unchanged to the loop).
-		HeldOutWorld{"urban", 101, 1360, 0.74, 0.72, 0.34}, HeldOutWorld{"urban", 102, 1360, 0.59, 0.60, 0.26},
-		HeldOutWorld{"urban", 103, 1360, 0.64, 0.59, 0.25}, HeldOutWorld{"urban", 104, 1360, 0.52, 0.52, 0.23},
-		HeldOutWorld{"urban", 105, 1360, 0.60, 0.51, 0.31}, HeldOutWorld{"rural", 201, 2400, 0.43, 0.79, 0.17},
-		HeldOutWorld{"rural", 202, 2400, 0.49, 0.66, 0.17}, HeldOutWorld{"rural", 203, 2400, 0.46, 0.54, 0.22},
-		HeldOutWorld{"rural", 204, 2400, 0.52, 0.67, 0.19}, HeldOutWorld{"rural", 205, 2400, 0.56, 0.58, 0.34}),
+		// Measured 2026-12-20 with every frame verifying FAB-MAP's 5 best
+		// candidates (FAB-MAP threshold and hypothesis floor 0), the lidar
+		// local maps and the scans registered as local maps (OR recall,
+		// lidar same-direction and reverse accepted, of the revisits):
+		// urban 0.876 0.909 0.639, 0.752 0.825 0.543, 0.824 0.848 0.600,
+		// 0.800 0.860 0.636, 0.841 0.914 0.706; rural 0.629 0.949 0.432,
+		// 0.621 0.841 0.355, 0.627 0.873 0.415, 0.714 0.901 0.490, 0.752
+		// 0.843 0.642. Each floor is 0.03 under its figure (the model is
+		// deterministic; retraining on slightly different descriptors once
+		// moved single worlds by up to 0.08 with the ten together unchanged).
+		HeldOutWorld{"urban", 101, 1360, 0.84, 0.87, 0.60}, HeldOutWorld{"urban", 102, 1360, 0.72, 0.79, 0.51},
+		HeldOutWorld{"urban", 103, 1360, 0.79, 0.81, 0.57}, HeldOutWorld{"urban", 104, 1360, 0.77, 0.83, 0.60},
+		HeldOutWorld{"urban", 105, 1360, 0.81, 0.88, 0.67}, HeldOutWorld{"rural", 201, 2400, 0.59, 0.91, 0.40},
+		HeldOutWorld{"rural", 202, 2400, 0.59, 0.81, 0.32}, HeldOutWorld{"rural", 203, 2400, 0.59, 0.84, 0.38},
+		HeldOutWorld{"rural", 204, 2400, 0.68, 0.87, 0.45}, HeldOutWorld{"rural", 205, 2400, 0.72, 0.81, 0.61}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

@@ -165,7 +165,7 @@ TEST(DetectWithFabMap, WritesEveryCandidateAndFindsTheRevisits)
 		<< out;
 	const auto route = writeDriveWithAppearances(dir.file("drive.rawlog"), scenes, "vocab-A");
 	// Appearance records have nothing to verify: FAB-MAP is the judge here,
-	// at the paper's threshold (the default 0.5 leaves it to verification).
+	// at the paper's threshold (the default 0 leaves it to verification).
 	writeFile(dir.file("paper.ini"), "[fabmap]\nloop_probability_threshold = 0.99\n");
 
 	ASSERT_EQ(
@@ -191,7 +191,7 @@ TEST(DetectWithFabMap, WritesEveryCandidateAndFindsTheRevisits)
 		for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
 		ASSERT_GE(f.size(), 11u) << line;
 		queried.insert(std::stoi(f[1]));
-		if (line.back() == '1') loops[std::stoi(f[1])] = std::stoi(f[8]);
+		if (line.back() == '1' && f[6] == "1") loops[std::stoi(f[1])] = std::stoi(f[8]);  // the best hypothesis
 	}
 	EXPECT_EQ(queried.size(), 50u) << "every frame is queried";
 	size_t right = 0;

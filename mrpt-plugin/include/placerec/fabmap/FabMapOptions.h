@@ -45,7 +45,7 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 {
 	static constexpr const char* kSection = "fabmap";
 	/** loop_probability_threshold's default (the evaluator counts at it). */
-	static constexpr double kDefaultLoopProbabilityThreshold = 0.5;
+	static constexpr double kDefaultLoopProbabilityThreshold = 0.0;
 
 	/** Detector model p(z|e): a word is detected with probability
 	 * `detector_true_positive` when its scene element is present, and
@@ -67,11 +67,14 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	 * the rest is uniform. 0 places: a uniform prior. */
 	int motion_spread_places = 0;
 	double motion_weight = 0.5;
-	/** A tentative loop needs a posterior above this: 0.5, a revisit more
-	 * probable than a new place. The paper's 0.99 made FAB-MAP the judge;
-	 * here verification is (the lidar stream's by registering the whole
-	 * scans), and on held-out simulated worlds 0.5 found 2 - 11 more lidar
-	 * loops a world than 0.99 with no false one in lidar, OR or AND. */
+	/** A tentative loop needs a posterior above this. 0: every frame is one
+	 * and verification judges FAB-MAP's best candidates (the loop
+	 * detector's max_hypotheses). The paper's 0.99 made FAB-MAP the judge;
+	 * 0.5 (a revisit more probable than a new place) left true revisits
+	 * unverified wherever the lidar words spread the posterior over
+	 * look-alike places: on the tuning worlds 0 found 8 - 53% more OR loops
+	 * than 0.5 (urban 301 130 -> 151, 302 112 -> 121, rural 401 36 -> 55,
+	 * 402 55 -> 65), none false. */
 	double loop_probability_threshold = kDefaultLoopProbabilityThreshold;
 	/** How many candidates each query reports. */
 	int top_candidates = 10;

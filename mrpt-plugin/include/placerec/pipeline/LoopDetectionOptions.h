@@ -34,8 +34,10 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	int max_hypotheses = 5;
 	/** ... whose posterior reaches this; the query is a tentative loop when
 	 * they reach [fabmap] loop_probability_threshold together, and the
-	 * verified hypothesis with the most inliers is the loop. */
-	double hypothesis_floor = 0.01;
+	 * verified hypothesis with the most inliers is the loop. 0 (with the
+	 * threshold 0): the best candidates of every frame, however the
+	 * posterior is spread; FAB-MAP ranks, verification decides. */
+	double hypothesis_floor = 0.0;
 	/** Odometry gate, off by default (the verifier decides): where both
 	 * frames have an odometry pose, a loop is rejected when its transform
 	 * and the odometry's relative pose differ by more than odometry_gate_m
