@@ -16,16 +16,20 @@ double logAddExp(double a, double b)
 	return a + std::log1p(std::exp(b - a));
 }
 
-/** log sum of exp(v) over values at most `upto`. */
+/** log sum of exp(v) over values at most `upto`. Terms more than 60 nats
+ * below the largest are skipped, as in FabMap::query()'s normaliser: each
+ * is below e^-60 of it, so a thousand of them change the sum by less than
+ * 1e-23, and most samples fall there. */
 double logSumExpUpTo(const std::vector<double>& v, double upto)
 {
 	double mx = -std::numeric_limits<double>::infinity();
 	for (double x : v)
 		if (x <= upto) mx = std::max(mx, x);
 	if (!std::isfinite(mx)) return mx;
+	const double cutoff = mx - 60.0;
 	double s = 0;
 	for (double x : v)
-		if (x <= upto) s += std::exp(x - mx);
+		if (x <= upto && x > cutoff) s += std::exp(x - mx);
 	return mx + std::log(s);
 }
 
