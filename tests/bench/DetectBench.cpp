@@ -90,6 +90,7 @@ void runDetector(benchmark::State& state, bool parallel, bool local_maps = true)
 				stage_ms[s.stream + "_features_ms"] += s.features_ms / double(d.frames.size());
 				stage_ms[s.stream + "_fabmap_ms"] += s.fabmap_ms / double(d.frames.size());
 				stage_ms[s.stream + "_verify_ms"] += s.verification_ms / double(d.frames.size());
+				stage_ms[s.stream + "_scan_ms"] += s.scan_ms / double(d.frames.size());
 			}
 		}
 	}

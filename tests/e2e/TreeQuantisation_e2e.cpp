@@ -18,6 +18,7 @@
 #include <cstdio>
 
 #include "DetectApp.h"
+#include "ShortUrbanDrive.h"
 #include "TestData.h"
 
 using namespace placerec;
@@ -55,19 +56,9 @@ LoopCount detectWith(const std::string& method, const std::vector<SensorFrame>& 
 TEST(TreeQuantisation, ClosesAsManyLoopsAsExactQuantisationAndNoFalseOne)
 {
 	const TempDir dir;
-	std::string out;
-	ASSERT_EQ(runCommand(binPath("placerec-rawlog") +
-							 " simulate --profile urban --seed 33 --length 400 --max-frames 70 --rate 0.9 --speed 10"
-							 " --azimuth-resolution 0.5 --image-format jpg --out " +
-							 dir.file("d"),
-						 out),
-			  0)
-		<< out;
-	LoopDetectorSettings s;
-	s.load(*openAppConfig(defaultConfigPath()));
-	std::vector<SensorFrame> frames;
-	DriveReader(dir.file("d/drive.rawlog"), s.reading).read([&](SensorFrame& f) { frames.push_back(f); });
-	const Trajectory truth = readTumTrajectory(dir.file("d/ground_truth.txt"));
+	const ShortUrbanDrive d = simulateShortUrbanDrive(dir);
+	const auto& frames = d.frames;
+	const Trajectory truth = readTumTrajectory(d.dir + "/ground_truth.txt");
 	const LoopCount exact = detectWith("exact", frames, truth), tree = detectWith("tree", frames, truth);
 	std::printf("exact: %zu true loops (%zu false), %zu tentative at true places; tree: %zu (%zu), %zu\n",
 				exact.fused_true, exact.fused_false, exact.tentative_true, tree.fused_true, tree.fused_false,

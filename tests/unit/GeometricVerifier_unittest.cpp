@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <random>
 #include <sstream>
 
@@ -154,6 +155,40 @@ TEST(GeometricVerifier, TwoWayProjectionRejectsAFrameWhoseDepthsAreWrong)
 	EXPECT_TRUE(fooled.accepted) << fooled.reason;
 	EXPECT_GT(distanceBetween(fooled.T_match_query, truth), 1.0);
 	EXPECT_FALSE(checked.accepted);
+}
+
+// The 2D-3D RANSAC skips samples whose points are not as far apart in one
+// frame as in the other (a wrong match among them), before P3P: most of a
+// wrong candidate's samples. The right pose, among three wrong matches in
+// four (each a real point of the match frame, paired with the wrong
+// keypoint), is still found, with its inliers; the frame paired with
+// itself shuffled is not a place.
+TEST(GeometricVerifier, ProjectionRansacFindsThePoseAmongMostlyWrongMatches)
+{
+	const mrpt::math::TPose3D truth{-2.5, 0.4, 0.0, 0.03, 0.0, 0.0};
+	LocatedFeatures q, m;
+	makeStereoPair(truth, 160, q, m, 11);
+	addPixels(q);
+	addPixels(m);
+	auto shuffled = [&](LocatedFeatures f, size_t wrong) {
+		// A cyclic shift of the first `wrong` features' geometry: each
+		// keeps its descriptor, so it matches the query's same index.
+		std::rotate(f.positions.begin(), f.positions.begin() + 1, f.positions.begin() + long(wrong));
+		std::rotate(f.covariances.begin(), f.covariances.begin() + 1, f.covariances.begin() + long(wrong));
+		std::rotate(f.pixels.begin(), f.pixels.begin() + 1, f.pixels.begin() + long(wrong));
+		return f;
+	};
+	const VerificationOptions o;
+	const VerificationResult right = GeometricVerifier(o).verify(q, shuffled(m, 120));
+	std::printf("40 right matches of 160: %s; %zu inliers, %.3f m, %.3f deg from the truth\n", right.reason.c_str(),
+				right.inliers, distanceBetween(right.T_match_query, truth), angleBetween(right.T_match_query, truth));
+	EXPECT_TRUE(right.accepted) << right.reason;
+	EXPECT_GE(right.inliers, 36u);
+	EXPECT_LE(right.inliers, 44u);
+	EXPECT_LT(distanceBetween(right.T_match_query, truth), 0.25);
+	EXPECT_LT(angleBetween(right.T_match_query, truth), 0.5);
+	const VerificationResult wrong = GeometricVerifier(o).verify(q, shuffled(m, 160));
+	EXPECT_FALSE(wrong.accepted) << wrong.reason;
 }
 
 // Far stereo points are off by metres along their rays: a plain distance

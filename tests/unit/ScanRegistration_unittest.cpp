@@ -73,6 +73,32 @@ TEST(ScanRegistration, RecoversAKnownTransformFromAPoorStart)
 	EXPECT_GT(r.hessian.determinant(), 0) << "a street corner constrains all six axes";
 }
 
+// Pairing a quarter of the query's points while the pair limit shrinks
+// (ScanRegistrationParams::coarse_stride, what scan refinement uses) ends
+// where pairing all of them does, from a start a metre and degrees off:
+// the same pose to millimetres, the same Hessian and residual (the last
+// half of the iterations pairs every point).
+TEST(ScanRegistration, CoarseStartEndsWhereTheFullRegistrationDoes)
+{
+	const auto match = street(1);
+	const Eigen::Isometry3d truth = pose(2.3, -0.6, 0.05, 0.12, 0.01, -0.015);
+	const auto query = seenFrom(street(2), truth);
+	ASSERT_GE(query.size(), 1000u) << "the coarse pairing is for clouds of 1,000 points or more";
+	const Eigen::Isometry3d start = truth * pose(0.8, 0.4, 0.1, 3 * M_PI / 180, 0, 0);
+	ScanRegistrationParams coarse;
+	coarse.coarse_stride = 4;
+	const ScanRegistrationResult all = registerScans(query, match, start);
+	const ScanRegistrationResult quarter = registerScans(query, match, start, coarse);
+	ASSERT_TRUE(quarter.converged);
+	const Eigen::Isometry3d apart = all.T_match_query.inverse() * quarter.T_match_query;
+	EXPECT_LT(apart.translation().norm(), 0.003) << apart.translation().transpose();
+	EXPECT_LT(angleDeg(apart.linear()), 0.01);
+	EXPECT_NEAR(quarter.rms_m, all.rms_m, 0.002);
+	EXPECT_NEAR(double(quarter.pairs), double(all.pairs), 0.01 * double(all.pairs));
+	EXPECT_LT((quarter.hessian - all.hessian).norm(), 0.02 * all.hessian.norm());
+	EXPECT_NEAR(quarter.overlap, all.overlap, 0.01);
+}
+
 TEST(ScanRegistration, HalfTurnIsRecoveredToo)
 {
 	// A revisit driven the other way: the start comes from the features.

@@ -295,26 +295,38 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 	out.frame = frame.index;
 	out.timestamp_s = frame.timestamp_s;
 	out.streams.resize(m_streams.size());
-	if (m_options.parallel_streams && m_streams.size() > 1)
+	// The scan each stream's accepted hypotheses are registered against,
+	// and each stream's frame through to its chosen hypothesis: in parallel
+	// where asked (each stream owns its state; the frame, the cloud and the
+	// place clouds are read-only until all are done).
+	const auto& vo = m_verification;
+	auto buildCloud = [&]() -> std::shared_ptr<const Cloud> {
+		if (!vo.scan_refinement || !frame.lidar) return nullptr;
+		return std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m, vo.scan_local_map));
+	};
+	const bool parallel = m_options.parallel_streams && m_streams.size() > 1;
+	const std::shared_future<std::shared_ptr<const Cloud>> cloud_future =
+		std::async(parallel ? std::launch::async : std::launch::deferred, buildCloud).share();
+	auto runStream = [this, &frame, &cloud_future](size_t k) {
+		StreamFrameResult r = processStream(*m_streams[k], frame);
+		if (r.loop)
+		{
+			const auto t0 = std::chrono::steady_clock::now();
+			chooseHypothesis(*r.loop, m_streams[k]->decides_with_scans, cloud_future.get().get());
+			r.scan_ms = msSince(t0);
+		}
+		return r;
+	};
+	if (parallel)
 	{
-		// Each stream owns its state; only the read-only frame is shared.
 		std::vector<std::future<StreamFrameResult>> others;
-		for (size_t k = 1; k < m_streams.size(); k++)
-			others.push_back(std::async(std::launch::async, [this, k, &frame] {
-				return processStream(*m_streams[k], frame);
-			}));
-		out.streams[0] = processStream(*m_streams[0], frame);
+		for (size_t k = 1; k < m_streams.size(); k++) others.push_back(std::async(std::launch::async, runStream, k));
+		out.streams[0] = runStream(0);
 		for (size_t k = 1; k < m_streams.size(); k++) out.streams[k] = others[k - 1].get();
 	}
 	else
-		for (size_t k = 0; k < m_streams.size(); k++) out.streams[k] = processStream(*m_streams[k], frame);
-
-	const auto& vo = m_verification;
-	std::shared_ptr<const Cloud> cloud;
-	if (vo.scan_refinement && frame.lidar)
-		cloud = std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m, vo.scan_local_map));
-	for (size_t k = 0; k < out.streams.size(); k++)
-		if (out.streams[k].loop) chooseHypothesis(*out.streams[k].loop, m_streams[k]->decides_with_scans, cloud.get());
+		for (size_t k = 0; k < m_streams.size(); k++) out.streams[k] = runStream(k);
+	const std::shared_ptr<const Cloud> cloud = cloud_future.get();
 	if (cloud)
 		for (const auto& s : out.streams)
 			if (s.has_sensor && s.step.update == PlaceUpdate::AddedNewPlace) m_place_clouds[frame.index] = cloud;

@@ -318,10 +318,7 @@ VerificationResult GeometricVerifier::verifyPoints(
 	// Rigid motions keep distances: a cheap rejection of mismatches, as
 	// loose as the two pairs' errors.
 	auto keepsDistance = [&](size_t a, size_t b)
-	{
-		const double tolerance = 2 * thr + 3 * std::sqrt(spread2[a] + spread2[b]);
-		return std::abs((q[b] - q[a]).norm() - (m[b] - m[a]).norm()) <= tolerance;
-	};
+	{ return keepsRigidDistance(q[a], q[b], m[a], m[b], spread2[a] + spread2[b], thr); };
 
 	// RANSAC: three distinct matches, spread out (a thin triangle fixes no
 	// rotation), give a hypothesis; the one most matches support wins.

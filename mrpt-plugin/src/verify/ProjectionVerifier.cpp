@@ -111,6 +111,24 @@ VerificationResult verifyByProjection(
 	// Samples: ransac_iterations at most, and no more than 99.9% confidence
 	// of one all-inlier sample needs at the best inlier ratio so far (at
 	// least 300, so that a rival has had its chance to be sampled).
+	// Both frames are stereo: a sample whose query points are not as far
+	// apart as their match points (rigid motions keep distances, within the
+	// points' stereo errors) holds a wrong match, and is skipped before P3P
+	// is solved: most samples of a wrong candidate's matches, few of a
+	// right one's, none of a rival's (a shift by one period of a fence keeps
+	// distances too).
+	const bool uncertain = query.covariances.size() == query.size() && match.covariances.size() == match.size();
+	std::vector<double> spread2(pairs.size(), 0.0);
+	if (uncertain)
+		for (size_t k = 0; k < pairs.size(); k++)
+			spread2[k] = double(query.covariances[pairs[k].first].trace() + match.covariances[pairs[k].second].trace());
+	auto keepsDistance = [&](size_t a, size_t b)
+	{
+		return keepsRigidDistance(
+			query.positions[pairs[a].first].cast<double>(), query.positions[pairs[b].first].cast<double>(),
+			match.positions[pairs[a].second].cast<double>(), match.positions[pairs[b].second].cast<double>(),
+			spread2[a] + spread2[b], o.inlier_threshold_m);
+	};
 	size_t best_support = 0;
 	for (int it = 0; it < o.ransac_iterations; it++)
 	{
@@ -121,6 +139,7 @@ VerificationResult verifyByProjection(
 		}
 		const size_t a = rng.below(pairs.size()), b = rng.below(pairs.size()), c = rng.below(pairs.size());
 		if (a == b || b == c || a == c) continue;
+		if (!keepsDistance(a, b) || !keepsDistance(a, c) || !keepsDistance(b, c)) continue;
 		const std::vector<cv::Point3f> ob{object[a], object[b], object[c]};
 		const std::vector<cv::Point2f> im{image[a], image[b], image[c]};
 		if (cv::norm(cv::Point3f(ob[1] - ob[0]).cross(cv::Point3f(ob[2] - ob[0]))) < 0.5) continue;

@@ -95,7 +95,7 @@ SlideRival bestSlideRival(
 		for (const double sign : {-1.0, 1.0})
 		{
 			const ScanRegistrationResult r =
-				match.align(sparse, Eigen::Translation3d(sign * s * along) * found.T_match_query, kIterations);
+				match.align(sparse, Eigen::Translation3d(sign * s * along) * found.T_match_query, kIterations, 1);
 			if (!r.converged || r.structure_overlap < sparse_line - 0.1) continue;
 			const double apart = (found.T_match_query.inverse() * r.T_match_query).translation().norm();
 			// ICP that fell back onto the found pose is no rival.
@@ -117,6 +117,9 @@ ScanRefinementResult refineWithScanRegistration(
 	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
 	ScanRegistrationParams params;
 	params.structure_spacing_rad = o.scan_sample_spacing_deg * M_PI / 180;
+	// Most refinements at sensor rate are of wrong candidates, each a whole
+	// ICP: a quarter of the query's points while the pose is found.
+	params.coarse_stride = 4;
 	const PreparedScan prepared(match, params);
 	const ScanRegistrationResult reg = prepared.align(query, initial);
 	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;

@@ -103,13 +103,15 @@ ScanOverlap PreparedScan::overlapAt(const std::vector<Eigen::Vector3f>& query, c
 }
 
 ScanRegistrationResult PreparedScan::align(
-	const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations) const
+	const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations,
+	int coarse_stride) const
 {
 	ScanRegistrationResult out;
 	out.T_match_query = initial;
 	if (query.size() < 10 || !m_index) return out;
 	ScanRegistrationParams p = m_params;
 	if (max_iterations > 0) p.max_iterations = max_iterations;
+	if (coarse_stride > 0) p.coarse_stride = coarse_stride;
 	const std::vector<Eigen::Vector3f>& match = m_match;
 	const KdTree& tree = m_index->tree;
 	const std::vector<Eigen::Vector3f>& normals = m_index->normals;
@@ -123,9 +125,10 @@ ScanRegistrationResult PreparedScan::align(
 		Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
 		size_t pairs = 0;
 		double sum2 = 0;
-		for (const auto& qf : query)
+		const size_t stride = f < 0.5 && query.size() >= 1000 ? size_t(std::max(1, p.coarse_stride)) : 1;
+		for (size_t i = 0; i < query.size(); i += stride)
 		{
-			const Eigen::Vector3d q = T * qf.cast<double>();
+			const Eigen::Vector3d q = T * query[i].cast<double>();
 			const Eigen::Vector3f qs = q.cast<float>();
 			size_t j;
 			float d2;

@@ -4,6 +4,7 @@
 #include <placerec/verify/GeometricVerifier.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -18,6 +19,20 @@ void applyVerificationGates(VerificationResult& res, const VerificationOptions& 
 /** d(T q) / d(left perturbation of T) at the moved point p = T q, in
  * (translation, rotation vector) order: [I, -[p]x]. */
 Eigen::Matrix<double, 3, 6> movedPointJacobian(const Eigen::Vector3d& p);
+
+/** Whether two matches a and b can both be right under some rigid motion:
+ * the distance between the query's two points equals that between the
+ * match's two, within 2 * inlier_threshold_m plus three sigma of the four
+ * points' errors (`spread2`: the sum of the traces of the four position
+ * covariances; 0 without them). A cheap rejection of a RANSAC sample
+ * before its model is fitted. */
+inline bool keepsRigidDistance(
+	const Eigen::Vector3d& query_a, const Eigen::Vector3d& query_b, const Eigen::Vector3d& match_a,
+	const Eigen::Vector3d& match_b, double spread2, double inlier_threshold_m)
+{
+	const double tolerance = 2 * inlier_threshold_m + 3 * std::sqrt(spread2);
+	return std::abs((query_b - query_a).norm() - (match_b - match_a).norm()) <= tolerance;
+}
 
 /** A RANSAC hypothesis: the matches that support it and its T_match_query. */
 using SupportedHypothesis = std::pair<std::vector<size_t>, Eigen::Isometry3d>;

@@ -74,6 +74,9 @@ struct StreamFrameResult
 	std::vector<size_t> candidate_frames;
 	std::optional<StreamLoop> loop;
 	double features_ms = 0, fabmap_ms = 0, verification_ms = 0;
+	/** Registering the scans of the stream's accepted hypotheses (its
+	 * scan refinement, after verification). */
+	double scan_ms = 0;
 };
 
 /** A loop handed to SLAM: the streams' verified loops fused as

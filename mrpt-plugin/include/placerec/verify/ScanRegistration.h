@@ -16,6 +16,12 @@ struct ScanRegistrationParams
 	 * shrinks to `final_distance_m` over the iterations, so a start a metre
 	 * off still converges and the end uses close pairs only. */
 	double start_distance_m = 1.5, final_distance_m = 0.4;
+	/** While the pair limit shrinks (the first half of the iterations), only
+	 * every coarse_stride-th query point of a cloud of 1,000 or more is
+	 * paired: the pose is still metres off, and a sample finds the way as
+	 * well as all points; the last half, which the result's pose, Hessian
+	 * and residual come from, pairs every point. */
+	int coarse_stride = 1;
 	/** Neighbours for each match point's normal. */
 	int normal_neighbours = 8;
 	/** Query points higher than this in their vehicle frame are
@@ -67,9 +73,11 @@ class PreparedScan
 	PreparedScan& operator=(const PreparedScan&) = delete;
 
 	/** registerScans of `query` to this scan from `initial`, with
-	 * `max_iterations` instead of the parameters' when positive. */
+	 * `max_iterations` and `coarse_stride` instead of the parameters' when
+	 * positive. */
 	ScanRegistrationResult align(
-		const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations = 0) const;
+		const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& initial, int max_iterations = 0,
+		int coarse_stride = 0) const;
 	/** How `query` moved by `T` overlaps this scan (no ICP). */
 	ScanOverlap overlapAt(const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T) const;
 
