@@ -108,9 +108,6 @@ VerificationResult verifyByProjection(
 	SplitMix64 rng{uint64_t(o.seed) * 0x2545F4914F6CDD1Dull + 3};
 	std::vector<SupportedHypothesis> supported;  // T_match_query, as 3D-3D's
 	std::vector<cv::Mat> rvecs, tvecs;
-	// Samples: ransac_iterations at most, and no more than 99.9% confidence
-	// of one all-inlier sample needs at the best inlier ratio so far (at
-	// least 300, so that a rival has had its chance to be sampled).
 	// Both frames are stereo: a sample whose query points are not as far
 	// apart as their match points (rigid motions keep distances, within the
 	// points' stereo errors) holds a wrong match, and is skipped before P3P
@@ -129,6 +126,9 @@ VerificationResult verifyByProjection(
 			match.positions[pairs[a].second].cast<double>(), match.positions[pairs[b].second].cast<double>(),
 			spread2[a] + spread2[b], o.inlier_threshold_m);
 	};
+	// Samples: ransac_iterations at most, and no more than 99.9% confidence
+	// of one all-inlier sample needs at the best inlier ratio so far (at
+	// least 300, so that a rival has had its chance to be sampled).
 	size_t best_support = 0;
 	for (int it = 0; it < o.ransac_iterations; it++)
 	{
