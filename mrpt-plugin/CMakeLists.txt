@@ -52,6 +52,7 @@ set(PLACEREC_SOURCES
   src/verify/ProjectionVerifier.cpp
   src/verify/ScanRefinement.cpp
   src/verify/ScanRegistration.cpp
+  src/verify/TranslationProfile.cpp
 )
 
 add_library(placerec SHARED ${PLACEREC_SOURCES})

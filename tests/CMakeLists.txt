@@ -46,6 +46,7 @@ add_executable(placerec_unittests
   unit/Simulator_unittest.cpp
   unit/StreetNetwork_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
+  unit/TranslationProfile_unittest.cpp
   unit/TumFile_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
   unit/Vocabulary_unittest.cpp

@@ -126,29 +126,14 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 	std::cout << mrpt::format(
 		"%s video same-direction revisits: %zu tentative at a true place, %zu accepted\n", name.c_str(),
 		video.tentative_true, video.accepted_true);
+	// Every column, video included: a loop with its transform off by more
+	// than 1 m or 5 degrees counts as false. (Vision alone once accepted a
+	// rare wrong transform, urban 105's 204 -> 21, 2.1 m off: far points
+	// whose depth errors absorb a sideways shift, and a near point whose
+	// stereo depth was wrong in one frame; the translation profile and the
+	// inliers' 3-D consistency reject such loops.)
 	for (const auto& c : e.columns)
 	{
-		if (c.name == "video")
-		{
-			// Vision alone still accepts a rare wrong transform (1 of 594
-			// accepted video loops in the ten worlds, a stretch of urban
-			// road whose texture repeats; a rural one 1.2 m off the scans'
-			// local maps refine to the truth): every one must be a loop
-			// the scans contradict, which the fusion leaves out.
-			for (const auto& l : c.loops)
-			{
-				if (l.correct_transform) continue;
-				const auto row = std::find_if(run.loops.begin(), run.loops.end(), [&](const RunLoop& r) {
-					return r.stream == "video" && r.accepted && r.query_frame == l.query_frame &&
-						   r.match_frame == l.match_frame;
-				});
-				ASSERT_NE(row, run.loops.end());
-				EXPECT_TRUE(row->scan_check == ScanCheck::NoOverlap || row->scan_check == ScanCheck::Disagrees)
-					<< "video loop " << l.query_frame << " -> " << l.match_frame << " (" << l.distance_m
-					<< " m, error " << l.translation_error_m << " m): " << row->reason;
-			}
-			continue;
-		}
 		EXPECT_EQ(c.false_positives, 0u) << c.name;
 		EXPECT_EQ(c.wrong_transforms, 0u) << c.name;
 	}
@@ -176,10 +161,10 @@ INSTANTIATE_TEST_SUITE_P(
 		// candidates (FAB-MAP threshold and hypothesis floor 0), the lidar
 		// local maps and the scans registered as local maps (OR recall,
 		// lidar same-direction and reverse accepted, of the revisits):
-		// urban 0.876 0.909 0.639, 0.752 0.825 0.543, 0.824 0.848 0.600,
-		// 0.800 0.860 0.636, 0.841 0.914 0.706; rural 0.629 0.949 0.432,
-		// 0.621 0.841 0.355, 0.627 0.873 0.415, 0.714 0.901 0.490, 0.752
-		// 0.843 0.642. Each floor is 0.03 under its figure (the model is
+		// urban 0.867 0.909 0.639, 0.752 0.825 0.543, 0.829 0.848 0.600,
+		// 0.800 0.860 0.636, 0.848 0.914 0.706; rural 0.629 0.949 0.432,
+		// 0.616 0.841 0.355, 0.627 0.873 0.415, 0.714 0.901 0.490, 0.758
+		// 0.843 0.642 (OR as of the translation profile, 2026-12-20). Each floor is 0.03 under its figure (the model is
 		// deterministic; retraining on slightly different descriptors once
 		// moved single worlds by up to 0.08 with the ten together unchanged).
 		HeldOutWorld{"urban", 101, 1360, 0.84, 0.87, 0.60}, HeldOutWorld{"urban", 102, 1360, 0.72, 0.79, 0.51},

@@ -2,6 +2,7 @@
 #include <placerec/core/SplitMix64.h>
 #include <placerec/verify/ProjectionVerifier.h>
 
+#include "TranslationProfile.h"
 #include "VerificationGates.h"
 
 #include <Eigen/Geometry>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <tuple>
 
 namespace placerec
@@ -78,14 +80,38 @@ VerificationResult verifyByProjection(
 	}
 	const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
 	const double thr2 = o.reprojection_threshold_px * o.reprojection_threshold_px;
+	const double key_var = cam.pixel_sigma_px * cam.pixel_sigma_px;
+	const bool match_uncertain = match.covariances.size() == match.size();
+	// A match's pixel covariance as the query camera (T_cm) sees it: the
+	// keypoint's error, and the match point's own error projected.
+	auto pixelCovarianceAt = [&](const Eigen::Isometry3d& T_cm, const Eigen::Matrix<double, 2, 3>& Jp, size_t mj) {
+		Eigen::Matrix2d S = key_var * Eigen::Matrix2d::Identity();
+		if (match_uncertain)
+			S += Jp * T_cm.linear() * match.covariances[mj].cast<double>() * T_cm.linear().transpose() * Jp.transpose();
+		return S;
+	};
+	// A match supports a pose where it reprojects within the threshold,
+	// widened by its own pixel covariance (chi-square, 2 dof, 99%): a far
+	// point's depth error, seen from a few metres aside, moves its
+	// projection by pixels, and a fixed threshold would count the far
+	// points for the pose that puts the query camera where the match
+	// camera was (their depth errors project to nothing there) and not
+	// for the true one. Only matches within ten thresholds are weighed.
+	auto supports = [&](const Eigen::Isometry3d& T_cm, size_t k) {
+		const Projection p = project(cam, T_cm, match.positions[pairs[k].second].cast<double>());
+		if (!p.in_front) return false;
+		const Eigen::Vector2d r = p.pixel - query.pixels[pairs[k].first].cast<double>();
+		const double r2 = r.squaredNorm();
+		if (r2 < thr2) return true;
+		if (r2 > 100 * thr2) return false;
+		const Eigen::Matrix2d S = pixelCovarianceAt(T_cm, projectionJacobian(cam, p.in_camera), pairs[k].second) +
+								  (thr2 / 9.21) * Eigen::Matrix2d::Identity();
+		return r.dot(S.inverse() * r) < 9.21;
+	};
 	auto scoreInliers = [&](const Eigen::Isometry3d& T_cm) {
 		std::vector<size_t> in;
 		for (size_t k = 0; k < pairs.size(); k++)
-		{
-			const Projection p = project(cam, T_cm, match.positions[pairs[k].second].cast<double>());
-			if (p.in_front && (p.pixel - query.pixels[pairs[k].first].cast<double>()).squaredNorm() < thr2)
-				in.push_back(k);
-		}
+			if (supports(T_cm, k)) in.push_back(k);
 		return in;
 	};
 	auto toEigen = [](const cv::Mat& rvec, const cv::Mat& tvec) {
@@ -193,18 +219,13 @@ VerificationResult verifyByProjection(
 	// metres aside, moves its projection by pixels and must not pull the
 	// pose as a near point does.
 	Eigen::Isometry3d T_cm = toEigen(rvec, tvec);
-	const double key_var = cam.pixel_sigma_px * cam.pixel_sigma_px;
-	auto pixelCovariance = [&](const Eigen::Matrix<double, 2, 3>& Jp, size_t mj) {
-		Eigen::Matrix2d S = key_var * Eigen::Matrix2d::Identity();
-		if (match.covariances.size() == match.size())
-			S += Jp * T_cm.linear() * match.covariances[mj].cast<double>() * T_cm.linear().transpose() * Jp.transpose();
-		return S;
-	};
+	auto pixelCovariance = [&](const Eigen::Matrix<double, 2, 3>& Jp, size_t mj) { return pixelCovarianceAt(T_cm, Jp, mj); };
+	auto refineWeighted = [&](const std::vector<size_t>& set) {
 	for (int iteration = 0; iteration < 10; iteration++)
 	{
 		Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
 		Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-		for (size_t k : best)
+		for (size_t k : set)
 		{
 			const auto& [qi, mj] = pairs[k];
 			const Eigen::Vector3d X = match.positions[mj].cast<double>();
@@ -227,22 +248,50 @@ VerificationResult verifyByProjection(
 		T_cm = delta * T_cm;
 		if (step.head<3>().norm() < 1e-5 && w.norm() < 1e-7) break;
 	}
-	{
-		// Inliers at the weighted pose: within the reprojection threshold
-		// widened by each match's own pixel covariance (chi-square, 2 dof,
-		// 99%).
+	};
+	// Inliers at the weighted pose: supporting it (above); and, both frames
+	// being stereo, where the query triangulated the feature too, within
+	// both points' covariances of the match point (chi-square, 3 dof,
+	// 99.9%). A feature whose stereo depth is wrong in one frame still
+	// projects right at the pose it supports, and a near one pins the
+	// translation to a wrong pose (measured: a point 1.5 m ahead in one
+	// frame, far in the other, held a loop 2 m off the truth). The
+	// covariances' scale is the supporting matches' own (their median
+	// chi-square over its expected 2.37, at least 1): a frame's stereo can
+	// be biased as a whole (measured: every point 10 m ahead 0.85 m
+	// further in one frame than in the other, 25 - 75 chi-square), which
+	// says nothing against any one feature.
+	auto consistentInliers = [&]() {
 		std::vector<size_t> in;
 		for (size_t k = 0; k < pairs.size(); k++)
+			if (supports(T_cm, k)) in.push_back(k);
+		if (!uncertain || in.empty()) return in;
+		const Eigen::Isometry3d T_mq = toQuery(T_cm);
+		std::vector<double> chi2;
+		for (size_t k : in)
 		{
-			const Eigen::Vector3d X = match.positions[pairs[k].second].cast<double>();
-			const Projection p = project(cam, T_cm, X);
-			if (!p.in_front) continue;
-			const Eigen::Vector2d r = p.pixel - query.pixels[pairs[k].first].cast<double>();
-			const Eigen::Matrix2d S = pixelCovariance(projectionJacobian(cam, p.in_camera), pairs[k].second) +
-									  (thr2 / 9.21) * Eigen::Matrix2d::Identity();
-			if (r.dot(S.inverse() * r) < 9.21) in.push_back(k);
+			const auto& [qi, mj] = pairs[k];
+			const Eigen::Vector3d d = T_mq * query.positions[qi].cast<double>() - match.positions[mj].cast<double>();
+			const Eigen::Matrix3d C = match.covariances[mj].cast<double>() +
+									  T_mq.linear() * query.covariances[qi].cast<double>() * T_mq.linear().transpose();
+			chi2.push_back(d.dot(C.ldlt().solve(d)));
 		}
-		if (in.size() >= best.size()) best = std::move(in);
+		std::vector<double> sorted = chi2;
+		std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+		const double scale = std::max(1.0, sorted[sorted.size() / 2] / 2.37);
+		std::vector<size_t> consistent;
+		for (size_t n = 0; n < in.size(); n++)
+			if (chi2[n] < 16.27 * scale) consistent.push_back(in[n]);
+		return consistent;
+	};
+	refineWeighted(best);
+	for (int round = 0; round < 3; round++)
+	{
+		std::vector<size_t> in = consistentInliers();
+		if (in == best) break;
+		best = std::move(in);
+		if (best.size() < 4) break;
+		refineWeighted(best);
 	}
 	const Eigen::Isometry3d& T_camera_match = T_cm;
 	// T_match_query: the query's vehicle in the match's vehicle frame.
@@ -276,6 +325,38 @@ VerificationResult verifyByProjection(
 	res.information = toMrptInformation(A);
 	std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
 	applyVerificationGates(res, o, true);
+	if (res.accepted && o.translation_profile_m > 0 && uncertain)
+	{
+		const Eigen::Isometry3d T_vehicle_match_camera = match.camera ? Eigen::Isometry3d(match.camera->T_vehicle_camera)
+																	  : T_vehicle_camera;
+		const Eigen::Vector3d origin = T_vehicle_match_camera.translation();
+		std::vector<RayObservation> rays;
+		for (size_t k : best)
+		{
+			const auto& [qi, mj] = pairs[k];
+			RayObservation r;
+			r.origin = origin;
+			const Eigen::Vector3d to_point = match.positions[mj].cast<double>() - origin;
+			r.depth = to_point.norm();
+			r.ray = to_point / r.depth;
+			r.depth_sigma = std::sqrt(std::max(1e-8, r.ray.dot(match.covariances[mj].cast<double>() * r.ray)));
+			r.pixel = query.pixels[qi].cast<double>();
+			rays.push_back(r);
+		}
+		const TranslationProfile profile =
+			profileTranslation(cam, T_camera_match, rays, cam.pixel_sigma_px, o.translation_profile_m);
+		if (profile.least_increase < o.translation_profile_chi2)
+		{
+			res.accepted = false;
+			char why[200];
+			std::snprintf(why, sizeof why,
+						  "translation undetermined (a %.1f m shift along %c%c fits within chi2 %.1f < %.1f)",
+						  o.translation_profile_m, profile.sign > 0 ? '+' : '-', "xyz"[profile.axis],
+						  profile.least_increase, o.translation_profile_chi2);
+			res.reason = why;
+			return res;
+		}
+	}
 	if (res.accepted)
 	{
 		char why[160];

@@ -11,9 +11,13 @@ namespace placerec
 /** 2D-3D verification of a stereo loop: the match's triangulated points
  * (its vehicle frame) against where the query's camera saw the same
  * features (LocatedFeatures::pixels). RANSAC over minimal pose sets (P3P)
- * scored by reprojection error (reprojection_threshold_px), Levenberg-
- * Marquardt refinement of the reprojection error on the inliers, then the
- * common gates (enough inliers, plausible pose, determined transform).
+ * scored by reprojection error (reprojection_threshold_px, widened by each
+ * match's pixel covariance at the pose), Levenberg-Marquardt refinement of
+ * the reprojection error on the inliers, inliers whose two triangulations
+ * agree, then the common gates (enough inliers, plausible pose, determined
+ * transform) and the translation profile (VerificationOptions::
+ * translation_profile_m: a metre's shift the depths' errors would absorb
+ * rejects the loop).
  *
  * Why beside the 3D-3D verification: a feature 40 m away is triangulated
  * to metres along its ray by a 24 cm stereo rig, but seen to a pixel in

@@ -79,6 +79,17 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * 1.8 m; the other way was 5 mm off). 0 m: one way only. */
 	double two_way_tolerance_m = 0.5;
 	double two_way_tolerance_deg = 2.0;
+	/** A stereo loop accepted by projection is rejected unless moving the
+	 * query camera this far along any axis, with the rotation and every
+	 * inlier's depth (within its stereo prior) re-fitted, raises the
+	 * reprojection cost by at least `translation_profile_chi2`
+	 * (profileTranslation in src/verify/TranslationProfile.h): the
+	 * linearised information cannot see that far points' depth errors absorb
+	 * a sideways shift and a yaw together. The default is the place
+	 * accuracy a loop is judged by (1 m); chi-square 10.83: 99.9% with one
+	 * degree of freedom. 0 m: off. */
+	double translation_profile_m = 1.0;
+	double translation_profile_chi2 = 10.83;
 	/** Seed of RANSAC's sampling (results are reproducible). */
 	int seed = 1;
 	/** Where both frames have a lidar scan, an accepted loop's transform is
@@ -164,6 +175,8 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("reprojection_threshold_px", reprojection_threshold_px, 0.1, 100.0, "pixels");
 		v.real("two_way_tolerance_m", two_way_tolerance_m, 0.0, 100.0, "metres, 0: off");
 		v.real("two_way_tolerance_deg", two_way_tolerance_deg, 0.0, 180.0, "degrees");
+		v.real("translation_profile_m", translation_profile_m, 0.0, 100.0, "metres, 0: off");
+		v.real("translation_profile_chi2", translation_profile_chi2, 0.0, 1e6, "chi-square, one dof");
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
 		v.flag("scan_refinement", scan_refinement, "refine accepted loops by ICP of the scans");
 		v.real("scan_voxel_m", scan_voxel_m, 0.05, 5.0, "metres");
