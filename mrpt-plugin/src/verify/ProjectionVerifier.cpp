@@ -2,6 +2,7 @@
 #include <placerec/core/SplitMix64.h>
 #include <placerec/verify/ProjectionVerifier.h>
 
+#include "PinholeProjection.h"
 #include "TranslationProfile.h"
 #include "VerificationGates.h"
 
@@ -13,20 +14,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <tuple>
 
 namespace placerec
 {
 namespace
 {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v)
-{
-	Eigen::Matrix3d S;
-	S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-	return S;
-}
-
 /** Where the query camera sees a match point, for T_match_query = T. */
 struct Projection
 {
@@ -42,18 +35,10 @@ Projection project(
 	p.in_camera = T_camera_match * point_match;
 	p.in_front = p.in_camera.z() > 0.1;
 	if (p.in_front)
-		p.pixel << cam.fx * p.in_camera.x() / p.in_camera.z() + cam.cx, cam.fy * p.in_camera.y() / p.in_camera.z() + cam.cy;
+		p.pixel = pixelOf(cam, p.in_camera);
 	return p;
 }
 
-/** d(pixel) / d(camera point). */
-Eigen::Matrix<double, 2, 3> projectionJacobian(const PinholeCamera& cam, const Eigen::Vector3d& c)
-{
-	Eigen::Matrix<double, 2, 3> J;
-	const double z2 = c.z() * c.z();
-	J << cam.fx / c.z(), 0, -cam.fx * c.x() / z2, 0, cam.fy / c.z(), -cam.fy * c.y() / z2;
-	return J;
-}
 }  // namespace
 
 VerificationResult verifyByProjection(
@@ -219,35 +204,34 @@ VerificationResult verifyByProjection(
 	// metres aside, moves its projection by pixels and must not pull the
 	// pose as a near point does.
 	Eigen::Isometry3d T_cm = toEigen(rvec, tvec);
-	auto pixelCovariance = [&](const Eigen::Matrix<double, 2, 3>& Jp, size_t mj) { return pixelCovarianceAt(T_cm, Jp, mj); };
 	auto refineWeighted = [&](const std::vector<size_t>& set) {
-	for (int iteration = 0; iteration < 10; iteration++)
-	{
-		Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-		Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-		for (size_t k : set)
+		for (int iteration = 0; iteration < 10; iteration++)
 		{
-			const auto& [qi, mj] = pairs[k];
-			const Eigen::Vector3d X = match.positions[mj].cast<double>();
-			const Projection p = project(cam, T_cm, X);
-			if (!p.in_front) continue;
-			const Eigen::Matrix<double, 2, 3> Jp = projectionJacobian(cam, p.in_camera);
-			// Perturbing the camera pose on the left: c' = c + dt + dw x c.
-			const Eigen::Matrix<double, 2, 6> J = Jp * movedPointJacobian(p.in_camera);
-			const Eigen::Matrix2d W = pixelCovariance(Jp, mj).inverse();
-			const Eigen::Vector2d r = p.pixel - query.pixels[qi].cast<double>();
-			H += J.transpose() * W * J;
-			g += J.transpose() * W * r;
+			Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+			Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+			for (size_t k : set)
+			{
+				const auto& [qi, mj] = pairs[k];
+				const Eigen::Vector3d X = match.positions[mj].cast<double>();
+				const Projection p = project(cam, T_cm, X);
+				if (!p.in_front) continue;
+				const Eigen::Matrix<double, 2, 3> Jp = projectionJacobian(cam, p.in_camera);
+				// Perturbing the camera pose on the left: c' = c + dt + dw x c.
+				const Eigen::Matrix<double, 2, 6> J = Jp * movedPointJacobian(p.in_camera);
+				const Eigen::Matrix2d W = pixelCovarianceAt(T_cm, Jp, mj).inverse();
+				const Eigen::Vector2d r = p.pixel - query.pixels[qi].cast<double>();
+				H += J.transpose() * W * J;
+				g += J.transpose() * W * r;
+			}
+			const Eigen::Matrix<double, 6, 1> step = -H.ldlt().solve(g);
+			if (!step.allFinite()) break;
+			Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+			const Eigen::Vector3d w = step.tail<3>();
+			if (w.norm() > 1e-12) delta.linear() = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix();
+			delta.translation() = step.head<3>();
+			T_cm = delta * T_cm;
+			if (step.head<3>().norm() < 1e-5 && w.norm() < 1e-7) break;
 		}
-		const Eigen::Matrix<double, 6, 1> step = -H.ldlt().solve(g);
-		if (!step.allFinite()) break;
-		Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
-		const Eigen::Vector3d w = step.tail<3>();
-		if (w.norm() > 1e-12) delta.linear() = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix();
-		delta.translation() = step.head<3>();
-		T_cm = delta * T_cm;
-		if (step.head<3>().norm() < 1e-5 && w.norm() < 1e-7) break;
-	}
 	};
 	// Inliers at the weighted pose: supporting it (above); and, both frames
 	// being stereo, where the query triangulated the feature too, within
@@ -318,7 +302,7 @@ VerificationResult verifyByProjection(
 		Jc.leftCols<3>() = -R_cm;
 		Jc.rightCols<3>() = R_cm * skew(X);
 		const Eigen::Matrix<double, 2, 6> J = Jp * Jc;
-		A += J.transpose() * pixelCovariance(Jp, mj).inverse() * J;
+		A += J.transpose() * pixelCovarianceAt(T_cm, Jp, mj).inverse() * J;
 		sum2 += (p.pixel - query.pixels[qi].cast<double>()).squaredNorm();
 	}
 	res.reprojection_rms_px = best.empty() ? 0 : std::sqrt(sum2 / double(best.size()));

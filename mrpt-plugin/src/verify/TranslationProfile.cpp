@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "TranslationProfile.h"
 
+#include "PinholeProjection.h"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -21,13 +23,6 @@ struct RayFit
 	double cost = 0;
 };
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v)
-{
-	Eigen::Matrix3d S;
-	S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-	return S;
-}
-
 /** Depths are kept in front of the match camera: a depth prior alone
  * would let a point pass behind it. */
 constexpr double kMinDepth = 0.5;
@@ -41,8 +36,7 @@ double costOf(const PinholeCamera& cam, const RayFit& f, const std::vector<RayOb
 	{
 		const Eigen::Vector3d c = f.R * (obs[k].origin + f.depths[k] * obs[k].ray - f.centre);
 		if (c.z() < 0.1) return std::numeric_limits<double>::infinity();
-		const Eigen::Vector2d e(cam.fx * c.x() / c.z() + cam.cx - obs[k].pixel.x(),
-								cam.fy * c.y() / c.z() + cam.cy - obs[k].pixel.y());
+		const Eigen::Vector2d e = pixelOf(cam, c) - obs[k].pixel;
 		const double d = (f.depths[k] - obs[k].depth) / obs[k].depth_sigma;
 		cost += w * e.squaredNorm() + d * d;
 	}
@@ -69,11 +63,8 @@ RayFit minimise(const PinholeCamera& cam, RayFit f, const std::vector<RayObserva
 		for (size_t k = 0; k < obs.size(); k++)
 		{
 			const Eigen::Vector3d c = f.R * (obs[k].origin + f.depths[k] * obs[k].ray - f.centre);
-			Eigen::Matrix<double, 2, 3> Jp;
-			const double z2 = c.z() * c.z();
-			Jp << cam.fx / c.z(), 0, -cam.fx * c.x() / z2, 0, cam.fy / c.z(), -cam.fy * c.y() / z2;
-			const Eigen::Vector2d e(cam.fx * c.x() / c.z() + cam.cx - obs[k].pixel.x(),
-									cam.fy * c.y() / c.z() + cam.cy - obs[k].pixel.y());
+			const Eigen::Matrix<double, 2, 3> Jp = projectionJacobian(cam, c);
+			const Eigen::Vector2d e = pixelOf(cam, c) - obs[k].pixel;
 			Eigen::Matrix<double, 2, 3 + M> A;
 			A.template leftCols<3>() = -Jp * skew(c);	// rotation: c' = exp(dw) c
 			A.template rightCols<M>() = -Jp * f.R * P;	// centre: C' = C + P ds
