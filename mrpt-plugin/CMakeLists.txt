@@ -48,6 +48,7 @@ set(PLACEREC_SOURCES
   src/pipeline/LoopDetector.cpp
   src/pipeline/ModelFiles.cpp
   src/pipeline/TrajectoryError.cpp
+  src/verify/FreeSpace.cpp
   src/verify/GeometricVerifier.cpp
   src/verify/ProjectionVerifier.cpp
   src/verify/ScanRefinement.cpp

@@ -41,6 +41,7 @@ add_executable(placerec_unittests
   unit/Options_unittest.cpp
   unit/PoseGraph_unittest.cpp
   unit/RawlogReader_unittest.cpp
+  unit/FreeSpace_unittest.cpp
   unit/ScanRegistration_unittest.cpp
   unit/SiftStereo_unittest.cpp
   unit/Simulator_unittest.cpp

@@ -110,7 +110,7 @@ int MatchApp::run(std::ostream& out)
 		if (r.accepted && m_verification.scan_refinement && query.lidar && match.lidar)
 			refineWithScanRegistration(
 				r, registrationCloud(*query.lidar, m_verification.scan_voxel_m, m_verification.scan_local_map),
-				registrationCloud(*match.lidar, m_verification.scan_voxel_m, m_verification.scan_local_map), m_verification);
+				registrationScan(*match.lidar, m_verification.scan_voxel_m, m_verification.scan_local_map), m_verification);
 		m_results.push_back({stream, q.size(), m.size(), r});
 		report(out, m_results.back());
 	};

@@ -162,16 +162,18 @@ INSTANTIATE_TEST_SUITE_P(
 		// local maps and the scans registered as local maps (OR recall,
 		// lidar same-direction and reverse accepted, of the revisits):
 		// urban 0.867 0.909 0.639, 0.752 0.825 0.543, 0.829 0.848 0.600,
-		// 0.800 0.860 0.636, 0.848 0.914 0.706; rural 0.629 0.949 0.432,
-		// 0.616 0.841 0.355, 0.627 0.873 0.415, 0.714 0.901 0.490, 0.758
-		// 0.843 0.642 (OR as of the translation profile, 2026-12-20). Each floor is 0.03 under its figure (the model is
-		// deterministic; retraining on slightly different descriptors once
-		// moved single worlds by up to 0.08 with the ten together unchanged).
+		// 0.800 0.860 0.636, 0.848 0.914 0.706 (OR as of the translation
+		// profile, 2026-12-20); rural, as of the free-space check
+		// (2026-12-21), 0.629 0.949 0.432, 0.692 0.875 0.464, 0.681 0.911
+		// 0.472, 0.730 0.901 0.500, 0.764 0.843 0.653. Each floor is 0.03
+		// under its figure (the model is deterministic; retraining on
+		// slightly different descriptors once moved single worlds by up to
+		// 0.08 with the ten together unchanged).
 		HeldOutWorld{"urban", 101, 1360, 0.84, 0.87, 0.60}, HeldOutWorld{"urban", 102, 1360, 0.72, 0.79, 0.51},
 		HeldOutWorld{"urban", 103, 1360, 0.79, 0.81, 0.57}, HeldOutWorld{"urban", 104, 1360, 0.77, 0.83, 0.60},
 		HeldOutWorld{"urban", 105, 1360, 0.81, 0.88, 0.67}, HeldOutWorld{"rural", 201, 2400, 0.59, 0.91, 0.40},
-		HeldOutWorld{"rural", 202, 2400, 0.59, 0.81, 0.32}, HeldOutWorld{"rural", 203, 2400, 0.59, 0.84, 0.38},
-		HeldOutWorld{"rural", 204, 2400, 0.68, 0.87, 0.45}, HeldOutWorld{"rural", 205, 2400, 0.72, 0.81, 0.61}),
+		HeldOutWorld{"rural", 202, 2400, 0.66, 0.84, 0.43}, HeldOutWorld{"rural", 203, 2400, 0.65, 0.88, 0.44},
+		HeldOutWorld{"rural", 204, 2400, 0.70, 0.87, 0.47}, HeldOutWorld{"rural", 205, 2400, 0.73, 0.81, 0.62}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

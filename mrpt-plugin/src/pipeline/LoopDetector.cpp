@@ -224,7 +224,7 @@ void LoopDetector::chooseHypothesis(StreamLoop& loop, bool decides_with_scans, c
 			continue;
 		}
 		VerificationResult v = loop.hypotheses[k].verification;
-		const ScanRefinementResult r = refineWithScanRegistration(v, *query, *it->second, m_verification);
+		const ScanRefinementResult r = refineWithScanRegistration(v, query->points, *it->second, m_verification);
 		if (r.check == ScanCheck::Refined || !decides_with_scans)
 		{
 			if (r.check == ScanCheck::Refined)
@@ -302,7 +302,7 @@ FrameResult LoopDetector::process(const SensorFrame& frame, const std::optional<
 	const auto& vo = m_verification;
 	auto buildCloud = [&]() -> std::shared_ptr<const Cloud> {
 		if (!vo.scan_refinement || !frame.lidar) return nullptr;
-		return std::make_shared<const Cloud>(registrationCloud(*frame.lidar, vo.scan_voxel_m, vo.scan_local_map));
+		return std::make_shared<const Cloud>(registrationScan(*frame.lidar, vo.scan_voxel_m, vo.scan_local_map));
 	};
 	const bool parallel = m_options.parallel_streams && m_streams.size() > 1;
 	const std::shared_future<std::shared_ptr<const Cloud>> cloud_future =

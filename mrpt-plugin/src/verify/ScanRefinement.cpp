@@ -13,7 +13,21 @@
 
 namespace placerec
 {
+namespace
+{
+/** A structure point is where the match saw through when every return
+ * around its direction is this much farther (metres, plus a share of its
+ * range): ICP leaves aligned scans centimetres apart, but leaves and far
+ * facades are sampled at different depths by two scans. */
+constexpr double kSeenThroughMarginM = 1.0, kSeenThroughMarginPerM = 0.05;
+}  // namespace
+
 std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m, bool local_map)
+{
+	return registrationScan(scan, voxel_m, local_map).points;
+}
+
+RegistrationScan registrationScan(const LidarCloud& scan, double voxel_m, bool local_map)
 {
 	const mrpt::poses::CPose3D sensor(scan.sensor_pose_on_vehicle);
 	std::vector<Eigen::Vector3f> vehicle;
@@ -28,7 +42,11 @@ std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double vo
 	};
 	add(scan.points_sensor);
 	if (local_map) add(scan.neighbour_points_sensor);
-	return voxelThin(vehicle, voxel_m);
+	RegistrationScan out;
+	out.points = voxelThin(vehicle, voxel_m);
+	const auto& t = scan.sensor_pose_on_vehicle;
+	out.sensor_origin = Eigen::Vector3f(float(t.x), float(t.y), float(t.z));
+	return out;
 }
 
 const char* scanCheckName(ScanCheck c)
@@ -113,6 +131,16 @@ ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const VerificationOptions& o)
 {
+	RegistrationScan scan;
+	scan.points = match;
+	return refineWithScanRegistration(v, query, scan, o);
+}
+
+ScanRefinementResult refineWithScanRegistration(
+	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const RegistrationScan& match_scan,
+	const VerificationOptions& o)
+{
+	const std::vector<Eigen::Vector3f>& match = match_scan.points;
 	ScanRefinementResult out;
 	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
 	ScanRegistrationParams params;
@@ -128,6 +156,15 @@ ScanRefinementResult refineWithScanRegistration(
 	out.overlap = reg.overlap;
 	out.structure_overlap = reg.structure_overlap;
 	std::tie(out.weakest_constraint, out.weakest_direction) = weakestTranslationConstraint(reg.hessian, reg.pairs);
+	// Where the match's rays went through: only once the structure
+	// overlaps (most refinements at sensor rate are of wrong candidates).
+	auto seenThrough = [&] {
+		const RayEnds match_rays(match, match_scan.sensor_origin);
+		out.seen_through = freeSpaceConflicts(
+			match_rays, query, reg.T_match_query, params.structure_height_m, kSeenThroughMarginM,
+			kSeenThroughMarginPerM);
+		return out.seen_through.fraction();
+	};
 	char why[200];
 	if (!reg.converged || reg.overlap < o.scan_min_overlap)
 	{
@@ -139,6 +176,13 @@ ScanRefinementResult refineWithScanRegistration(
 		out.check = ScanCheck::NoOverlap;
 		std::snprintf(why, sizeof why, "scenes differ (structure overlap %.2f after ICP, road included %.2f)",
 					  reg.structure_overlap, reg.overlap);
+	}
+	else if (seenThrough() > o.scan_max_seen_through)
+	{
+		out.check = ScanCheck::NoOverlap;
+		std::snprintf(why, sizeof why,
+					  "scenes differ (%.1f%% of the structure where the match saw through, structure overlap %.2f)",
+					  100 * out.seen_through.fraction(), reg.structure_overlap);
 	}
 	else if (out.weakest_constraint < o.scan_min_constraint)
 	{
@@ -179,12 +223,14 @@ ScanRefinementResult refineWithScanRegistration(
 		v.information = toMrptInformation(reg.hessian / (sigma * sigma));
 		if (out.slide_rival.found)
 			std::snprintf(why, sizeof why,
-						  "accepted (scan-refined, overlap %.2f, structure %.2f, constraint %.3f, slid %.1f m: %.2f)",
-						  reg.overlap, reg.structure_overlap, out.weakest_constraint, out.slide_rival.distance_m,
-						  out.slide_rival.structure_overlap);
+						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f, slid "
+						  "%.1f m: %.2f)",
+						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint,
+						  out.slide_rival.distance_m, out.slide_rival.structure_overlap);
 		else
-			std::snprintf(why, sizeof why, "accepted (scan-refined, overlap %.2f, structure %.2f, constraint %.3f)",
-						  reg.overlap, reg.structure_overlap, out.weakest_constraint);
+			std::snprintf(why, sizeof why,
+						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f)",
+						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint);
 		v.reason = why;
 		return out;
 	}

@@ -148,7 +148,7 @@ class LoopDetector
 
    private:
 	struct StreamState;
-	using Cloud = std::vector<Eigen::Vector3f>;
+	using Cloud = RegistrationScan;
 	StreamFrameResult processStream(StreamState& s, const SensorFrame& frame) const;
 	/** Chooses a tentative loop's hypothesis: the accepted ones by inliers,
 	 * the first whose scans agree where the stream decides with its scans

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/core/LidarCloud.h>
+#include <placerec/verify/FreeSpace.h>
 #include <placerec/verify/GeometricVerifier.h>
 #include <placerec/verify/ScanCheck.h>
 #include <placerec/verify/ScanRegistration.h>
@@ -14,6 +15,15 @@ namespace placerec
  * one point per voxel of `voxel_m`; with `local_map`, its neighbour sweeps'
  * points (LidarCloud::neighbour_points_sensor) too. */
 std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m, bool local_map = false);
+
+/** registrationCloud with the place it was seen from: the sensor's origin
+ * in the vehicle frame, for the free-space check (RayEnds). */
+struct RegistrationScan
+{
+	std::vector<Eigen::Vector3f> points;
+	Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();
+};
+RegistrationScan registrationScan(const LidarCloud& scan, double voxel_m, bool local_map = false);
 
 /** The best registration of ICP restarted from the found pose slid along
  * the road (bestSlideRival), when one converged elsewhere. */
@@ -38,6 +48,9 @@ struct ScanRefinementResult
 	Eigen::Vector3d weakest_direction = Eigen::Vector3d::Zero();
 	/** ScanRegistrationResult::structure_overlap. */
 	double structure_overlap = 0;
+	/** The query's structure points where the match's rays went through,
+	 * after ICP (freeSpaceConflicts). */
+	FreeSpaceConflicts seen_through;
 	SlideRival slide_rival;
 };
 
@@ -73,6 +86,10 @@ std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
  * along the road: a slide rival's structure overlaps within
  * scan_rival_margin of the found pose's, or more (ScanCheck::Degenerate
  * too: the scans cannot say where along the road the loop is). */
+ScanRefinementResult refineWithScanRegistration(
+	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const RegistrationScan& match,
+	const VerificationOptions& options);
+/** The same, `match` seen from its vehicle frame's origin. */
 ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
 	const VerificationOptions& options);

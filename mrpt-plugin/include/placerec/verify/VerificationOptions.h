@@ -112,8 +112,17 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * every other, and a symmetric junction or a repeated street matched
 	 * the wrong way round still overlaps 0.5 - 0.8 road included (measured
 	 * on simulated drives: false loops' structure 0.31 - 0.50, true loops'
-	 * 0.81 - 0.98). */
-	double scan_min_structure_overlap = 0.65;
+	 * 0.81 - 0.98; but true rural places driven the other way, among trees,
+	 * 0.45 - 0.64), ... */
+	double scan_min_structure_overlap = 0.40;
+	/** ... or when more than this fraction of the query's structure points
+	 * lies where the match's rays went through (freeSpaceConflicts): a
+	 * lidar sees the space before its returns empty, so the same place
+	 * aligned leaves the other scan's trees and walls where its rays end,
+	 * and a repeated street puts them in the open. Tuning worlds (urban
+	 * 301, 302, rural 401 - 404): true places 0.000 - 0.006 (0.000 - 0.001
+	 * at structure overlaps 0.45 - 0.64), false ones 0.057 - 0.31. */
+	double scan_max_seen_through = 0.02;
 	/** The lidar's sample spacing (degrees): a structure point overlaps
 	 * when a match point lies within 0.4 m or 1.5 spacings at its range,
 	 * as two scans sample a far tree or wall at different spots (0: 0.4 m
@@ -183,6 +192,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.flag("scan_local_map", scan_local_map, "register the sweeps' local maps, not the sweeps alone");
 		v.real("scan_min_overlap", scan_min_overlap, 0.0, 1.0, "fraction of the query scan");
 		v.real("scan_min_structure_overlap", scan_min_structure_overlap, 0.0, 1.0, "fraction of the structure points");
+		v.real("scan_max_seen_through", scan_max_seen_through, 0.0, 1.0, "fraction of the structure points");
 		v.real("scan_sample_spacing_deg", scan_sample_spacing_deg, 0.0, 10.0, "degrees, 0: a fixed distance");
 		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
