@@ -140,50 +140,59 @@ TEST(FabMap, BothVariantsGiveTheSamePosterior)
 	}
 }
 
+// With the sampled mean and with the map-size-aware model (SampledTail): a
+// map of 40 places is far smaller than the model's samples, where the tail
+// estimate is floored at the sampled mean.
 TEST(FabMap, RevisitsAreConfidentAtTheRightPlaceAndNewPlacesAreNew)
 {
-	SyntheticScenes scenes(kV, 40, 3);
-	const auto model = trainedModel(scenes);
-	FabMap fm(model, FabMapOptions{}, FabMapVariant::InvertedIndex2);
-	std::vector<WordIds> route;
-	for (int p = 0; p < 40; p++) route.push_back(scenes.makePlace());
+	for (const NewPlaceModel npm : {NewPlaceModel::SampledMean, NewPlaceModel::SampledTail})
+	{
+		SCOPED_TRACE(npm == NewPlaceModel::SampledMean ? "sampled mean" : "sampled tail");
+		FabMapOptions options;
+		options.new_place_model = npm;
+		SyntheticScenes scenes(kV, 40, 3);
+		const auto model = trainedModel(scenes);
+		FabMap fm(model, options, FabMapVariant::InvertedIndex2);
+		std::vector<WordIds> route;
+		for (int p = 0; p < 40; p++) route.push_back(scenes.makePlace());
 
-	// First traversal: every frame is a new place. Chance overlaps of rare
-	// words make single frames vary; the bulk must be clearly new.
-	std::vector<double> p_new;
-	for (const auto& place : route)
-	{
-		const FabMapStep s = fm.process(scenes.observe(place));
-		EXPECT_EQ(s.update, PlaceUpdate::AddedNewPlace);
-		EXPECT_FALSE(s.query.tentativeLoop(0.99)) << "no false loop in a first traversal";
-		p_new.push_back(s.query.new_place_probability);
+		// First traversal: every frame is a new place. Chance overlaps of rare
+		// words make single frames vary; the bulk must be clearly new.
+		std::vector<double> p_new;
+		for (const auto& place : route)
+		{
+			const FabMapStep s = fm.process(scenes.observe(place));
+			EXPECT_EQ(s.update, PlaceUpdate::AddedNewPlace);
+			EXPECT_FALSE(s.query.tentativeLoop(0.99)) << "no false loop in a first traversal";
+			p_new.push_back(s.query.new_place_probability);
+		}
+		std::sort(p_new.begin(), p_new.end());
+		EXPECT_GT(p_new[p_new.size() / 2], 0.9) << "median new-place probability";
+		EXPECT_GT(p_new[p_new.size() / 10], 0.5) << "10th percentile";
+		// Second traversal of the first 30 places: loops at the right place.
+		for (uint32_t p = 0; p < 30; p++)
+		{
+			const FabMapQuery q = fm.query(scenes.observe(route[p]));
+			const auto loop = q.tentativeLoop(0.99);
+			ASSERT_TRUE(loop) << "place " << p << ": best " << q.candidates.front().probability;
+			EXPECT_EQ(loop->place, p);
+			EXPECT_LT(q.new_place_probability, 0.01);
+		}
+		// Places never seen are clearly new. FAB-MAP alone can still be fooled
+		// by chance overlaps of rare words (the paper's reason for pose
+		// verification): allow one tentative loop in twenty.
+		std::vector<double> fresh;
+		int false_loops = 0;
+		for (int k = 0; k < 20; k++)
+		{
+			const FabMapQuery q = fm.query(scenes.observe(scenes.makePlace()));
+			false_loops += q.tentativeLoop(0.99).has_value();
+			fresh.push_back(q.new_place_probability);
+		}
+		std::sort(fresh.begin(), fresh.end());
+		EXPECT_LE(false_loops, 1);
+		EXPECT_GT(fresh[fresh.size() / 2], 0.9) << "median new-place probability of unseen places";
 	}
-	std::sort(p_new.begin(), p_new.end());
-	EXPECT_GT(p_new[p_new.size() / 2], 0.9) << "median new-place probability";
-	EXPECT_GT(p_new[p_new.size() / 10], 0.5) << "10th percentile";
-	// Second traversal of the first 30 places: loops at the right place.
-	for (uint32_t p = 0; p < 30; p++)
-	{
-		const FabMapQuery q = fm.query(scenes.observe(route[p]));
-		const auto loop = q.tentativeLoop(0.99);
-		ASSERT_TRUE(loop) << "place " << p << ": best " << q.candidates.front().probability;
-		EXPECT_EQ(loop->place, p);
-		EXPECT_LT(q.new_place_probability, 0.01);
-	}
-	// Places never seen are clearly new. FAB-MAP alone can still be fooled
-	// by chance overlaps of rare words (the paper's reason for pose
-	// verification): allow one tentative loop in twenty.
-	std::vector<double> fresh;
-	int false_loops = 0;
-	for (int k = 0; k < 20; k++)
-	{
-		const FabMapQuery q = fm.query(scenes.observe(scenes.makePlace()));
-		false_loops += q.tentativeLoop(0.99).has_value();
-		fresh.push_back(q.new_place_probability);
-	}
-	std::sort(fresh.begin(), fresh.end());
-	EXPECT_LE(false_loops, 1);
-	EXPECT_GT(fresh[fresh.size() / 2], 0.9) << "median new-place probability of unseen places";
 }
 
 // The sampled mean of p(Z | L) over S training places is ruled by its few

@@ -95,3 +95,16 @@ TEST(NewPlaceLikelihood, TooFewSamplesForATailGiveTheSampledMean)
 	EXPECT_DOUBLE_EQ(sampledTailLogLikelihood(samples, 100000, 2.0), sampledMeanLogLikelihood(samples));
 	EXPECT_EQ(sampledTailLogLikelihood({}, 10, 2.0), -std::numeric_limits<double>::infinity());
 }
+
+// A map of fewer places than the samples reaches less far into the tail
+// than they do, and the fit would extrapolate under them: it is estimated as
+// a map of as many places as the samples, and a larger map grows from there.
+TEST(NewPlaceLikelihood, AMapSmallerThanTheSamplesIsEstimatedAsOneOfTheirSize)
+{
+	std::mt19937_64 rng(8);
+	const std::vector<double> samples = exponentialDraws(1000, 3.0, rng);
+	const double at_samples = sampledTailLogLikelihood(samples, 1000, 2.0);
+	for (uint32_t places : {0u, 1u, 40u, 999u})
+		EXPECT_DOUBLE_EQ(sampledTailLogLikelihood(samples, places, 2.0), at_samples) << places << " places";
+	EXPECT_LT(at_samples, sampledTailLogLikelihood(samples, 10000, 2.0));
+}

@@ -92,6 +92,11 @@ ExponentialTail fitExponentialTail(const std::vector<double>& ll)
 
 double sampledTailLogLikelihood(const std::vector<double>& ll, uint32_t places, double margin)
 {
+	// A map of fewer places than the samples is taken for one of as many
+	// places as the samples: below a tenth of them the fitted tail would
+	// hold under one of its places, and the estimate would fall under what
+	// the samples themselves show (small maps called revisits too readily).
+	places = std::max(places, uint32_t(ll.size()));
 	const ExponentialTail tail = fitExponentialTail(ll);
 	if (tail.scale <= 0) return sampledMeanLogLikelihood(ll);
 	// The map's draws that fall in the tail: share * N; its largest exceeds

@@ -44,8 +44,11 @@ constexpr int kMinTailSamples = 5;
  * tails whose mean excess falls with the threshold (log-concave, as measured
  * on the FAB-MAP benchmark's data: 4.2 nats above the 90th percentile, 2.3
  * above the 99.99th) lie below the fitted exponential, so the estimate errs
- * high, towards calling a scene new, as the map grows. Fewer than
- * kMinTailSamples samples above the threshold: the sampled mean. */
+ * high, towards calling a scene new, as the map grows. A map of fewer
+ * places than the samples is estimated as one of as many places as the
+ * samples (the samples' typical mean, from the fitted tail rather than their
+ * largest few terms); fewer than kMinTailSamples samples above the
+ * threshold: the sampled mean. */
 double sampledTailLogLikelihood(const std::vector<double>& ll, uint32_t places, double margin);
 
 }  // namespace placerec
