@@ -156,19 +156,22 @@ TEST(FreeSpace, TheRefinementRefusesARepeatedStreetAndAcceptsTheSameOneDrivenBac
 	Eigen::Isometry3d start = placed(4.6f, -1.2f, true);
 	start.linear() = start.linear() * Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
+	// The query scan of `street` refined from the same start.
+	auto refined = [&](const Street& street, VerificationResult& v) {
+		v.accepted = true;
+		v.T_match_query = toTPose(start);
+		return refineWithScanRegistration(v, sweep(street, 5, -1.5f, true), match, o);
+	};
+
 	VerificationResult back;
-	back.accepted = true;
-	back.T_match_query = toTPose(start);
-	const ScanRefinementResult ok = refineWithScanRegistration(back, sweep(here, 5, -1.5f, true), match, o);
+	const ScanRefinementResult ok = refined(here, back);
 	EXPECT_EQ(ok.check, ScanCheck::Refined) << back.reason;
 	EXPECT_TRUE(back.accepted);
 	EXPECT_LT(ok.seen_through.fraction(), 0.005) << back.reason;
 	EXPECT_NEAR(back.T_match_query.x, 5.0, 0.05);
 
 	VerificationResult repeated;
-	repeated.accepted = true;
-	repeated.T_match_query = toTPose(start);
-	const ScanRefinementResult no = refineWithScanRegistration(repeated, sweep(elsewhere, 5, -1.5f, true), match, o);
+	const ScanRefinementResult no = refined(elsewhere, repeated);
 	EXPECT_EQ(no.check, ScanCheck::NoOverlap) << repeated.reason;
 	EXPECT_FALSE(repeated.accepted);
 	// The facades overlap (0.88): structure overlap alone, even at the

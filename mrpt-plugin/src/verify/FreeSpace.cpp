@@ -20,30 +20,31 @@ RayEnds::RayEnds(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector
 	m_nearest.assign(size_t(m_rows) * size_t(m_cols), std::numeric_limits<float>::infinity());
 	for (const auto& p : points)
 	{
-		const Eigen::Vector3f d = p - m_origin;
-		const float range = d.norm();
-		if (range < 1e-3f) continue;
 		int row, col;
-		if (cellOf(std::atan2(d.y(), d.x()), std::asin(d.z() / range), row, col) < 0) continue;
+		float range;
+		if (!cellOf(p, row, col, range)) continue;
 		float& cell = m_nearest[size_t(row) * size_t(m_cols) + size_t(col)];
 		cell = std::min(cell, range);
 	}
 }
 
-int RayEnds::cellOf(double azimuth, double elevation, int& row, int& col) const
+bool RayEnds::cellOf(const Eigen::Vector3f& p, int& row, int& col, float& range) const
 {
-	if (std::abs(elevation) >= kMaxElevationRad) return -1;
+	const Eigen::Vector3f d = p - m_origin;
+	range = d.norm();
+	if (range < 1e-3f) return false;
+	const double elevation = std::asin(d.z() / range);
+	if (std::abs(elevation) >= kMaxElevationRad) return false;
 	row = std::clamp(int((elevation + kMaxElevationRad) / m_cell_rad), 0, m_rows - 1);
-	col = int((azimuth + M_PI) / m_cell_rad) % m_cols;
-	return 0;
+	col = int((std::atan2(d.y(), d.x()) + M_PI) / m_cell_rad) % m_cols;
+	return true;
 }
 
 float RayEnds::nearestReturnAround(const Eigen::Vector3f& p) const
 {
-	const Eigen::Vector3f d = p - m_origin;
-	const float range = d.norm();
 	int row, col;
-	if (range < 1e-3f || cellOf(std::atan2(d.y(), d.x()), std::asin(d.z() / range), row, col) < 0) return -1;
+	float range;
+	if (!cellOf(p, row, col, range)) return -1;
 	float nearest = std::numeric_limits<float>::infinity();
 	for (int dr = -1; dr <= 1; dr++)
 	{

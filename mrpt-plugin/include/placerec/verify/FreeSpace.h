@@ -11,8 +11,8 @@ namespace placerec
 /** Where a scan's rays ended: for each cell of azimuth and elevation seen
  * from the sensor, the nearest return in it. A lidar's ray passes through
  * empty space up to its return, so space nearer than the return along that
- * direction was seen to be empty: what FreeSpaceCheck asks of another scan's
- * points. Points seen from elsewhere (a local map's neighbour sweeps) only
+ * direction was seen to be empty: what freeSpaceConflicts asks of another
+ * scan's points. Points seen from elsewhere (a local map's neighbour sweeps) only
  * make a cell's nearest return nearer, so they never claim space empty that
  * the sensor did not see empty. */
 class RayEnds
@@ -29,7 +29,10 @@ class RayEnds
 	const Eigen::Vector3f& origin() const { return m_origin; }
 
    private:
-	int cellOf(double azimuth, double elevation, int& row, int& col) const;
+	/** The cell (row, column) in the direction of `p` from the sensor, and
+	 * its range; false where `p` is at the sensor or outside the elevations
+	 * kept. */
+	bool cellOf(const Eigen::Vector3f& p, int& row, int& col, float& range) const;
 	Eigen::Vector3f m_origin;
 	double m_cell_rad;
 	int m_rows, m_cols;
