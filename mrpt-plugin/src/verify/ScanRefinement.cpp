@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <tuple>
 
 namespace placerec
@@ -85,7 +86,7 @@ std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
 
 SlideRival bestSlideRival(
 	const PreparedScan& match, const std::vector<Eigen::Vector3f>& query, const ScanRegistrationResult& found,
-	const VerificationOptions& o)
+	const VerificationOptions& o, const RayEnds* match_rays)
 {
 	SlideRival best;
 	if (o.scan_rival_search_m <= 0 || found.pairs == 0) return best;
@@ -120,6 +121,11 @@ SlideRival bestSlideRival(
 			if (apart <= o.rival_distance_m) continue;
 			const ScanOverlap at = match.overlapAt(query, r.T_match_query);
 			if (at.overlap < o.scan_min_overlap) continue;
+			if (match_rays &&
+				freeSpaceConflicts(*match_rays, query, r.T_match_query, ScanRegistrationParams{}.structure_height_m,
+								   kSeenThroughMarginM, kSeenThroughMarginPerM)
+						.fraction() > o.scan_max_seen_through)
+				continue;
 			if (!best.found || at.structure_overlap > best.structure_overlap)
 				best = {true, at.structure_overlap, apart};
 			if (best.structure_overlap >= line) return best;
@@ -158,10 +164,11 @@ ScanRefinementResult refineWithScanRegistration(
 	std::tie(out.weakest_constraint, out.weakest_direction) = weakestTranslationConstraint(reg.hessian, reg.pairs);
 	// Where the match's rays went through: only once the structure
 	// overlaps (most refinements at sensor rate are of wrong candidates).
+	std::optional<RayEnds> match_rays;
 	auto seenThrough = [&] {
-		const RayEnds match_rays(match, match_scan.sensor_origin);
+		match_rays.emplace(match, match_scan.sensor_origin);
 		out.seen_through = freeSpaceConflicts(
-			match_rays, query, reg.T_match_query, params.structure_height_m, kSeenThroughMarginM,
+			*match_rays, query, reg.T_match_query, params.structure_height_m, kSeenThroughMarginM,
 			kSeenThroughMarginPerM);
 		return out.seen_through.fraction();
 	};
@@ -206,7 +213,7 @@ ScanRefinementResult refineWithScanRegistration(
 		std::snprintf(why, sizeof why, "translation too large after scan refinement (%.2f m)",
 					  reg.T_match_query.translation().norm());
 	}
-	else if ((out.slide_rival = bestSlideRival(prepared, query, reg, o)).found &&
+	else if ((out.slide_rival = bestSlideRival(prepared, query, reg, o, match_rays ? &*match_rays : nullptr)).found &&
 			 out.slide_rival.structure_overlap >= reg.structure_overlap - o.scan_rival_margin)
 	{
 		out.check = ScanCheck::Degenerate;

@@ -62,14 +62,17 @@ struct ScanRefinementResult
  * every 16th point; the converged pose farther than rival_distance_m from
  * the found one whose structure, scored on every point, overlaps most
  * (rivals far below the rejection line are not scored on every point, and
- * the search stops at the first that reaches it).
+ * the search stops at the first that reaches it). With `match_rays`, a
+ * pose that puts more than scan_max_seen_through of the query's structure
+ * where the match saw through is no rival: it fails the check the found
+ * pose passed.
  * The point-to-plane information only sees how the overlap changes within
  * centimetres of the found pose; a road whose hedges, trees or facades
  * repeat along it overlaps as well metres further on, and ICP from the
  * features' estimate may have stopped at the wrong one. */
 SlideRival bestSlideRival(
 	const PreparedScan& match, const std::vector<Eigen::Vector3f>& query, const ScanRegistrationResult& found,
-	const VerificationOptions& options);
+	const VerificationOptions& options, const RayEnds* match_rays = nullptr);
 
 /** The weakest translation constraint of a point-to-plane registration
  * from its J^T J (translation, rotation vector order) over `pairs`. */
