@@ -26,6 +26,8 @@ struct Street
 	/** A facade across the street's end at x = end_x (none when 0): what
 	 * tells registration where along the street it is. */
 	float end_x = 0.0f;
+	/** Poles on the far kerb (y = -pole_y). */
+	std::vector<float> far_pole_x = {};
 
 	std::optional<Eigen::Vector3f> cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d) const
 	{
@@ -42,16 +44,17 @@ struct Street
 			const float t = (end_x - o.x()) / d.x();
 			if (t > 0 && o.z() + t * d.z() < 9.0f) best = std::min(best, t);
 		}
-		for (float px : pole_x)
-		{
+		auto poles = [&](float px, float py) {
 			// |o + t d - c| = r in the horizontal plane.
-			const Eigen::Vector2f oc(o.x() - px, o.y() - pole_y), dh(d.x(), d.y());
+			const Eigen::Vector2f oc(o.x() - px, o.y() - py), dh(d.x(), d.y());
 			const float a = dh.squaredNorm(), b = 2 * oc.dot(dh), c = oc.squaredNorm() - pole_radius * pole_radius;
 			const float disc = b * b - 4 * a * c;
-			if (a < 1e-9f || disc < 0) continue;
+			if (a < 1e-9f || disc < 0) return;
 			const float t = (-b - std::sqrt(disc)) / (2 * a);
 			if (t > 0 && o.z() + t * d.z() < 5.0f) best = std::min(best, t);
-		}
+		};
+		for (float px : pole_x) poles(px, pole_y);
+		for (float px : far_pole_x) poles(px, -pole_y);
 		if (best >= 80.0f) return std::nullopt;
 		return o + best * d;
 	}
@@ -179,4 +182,46 @@ TEST(FreeSpace, TheRefinementRefusesARepeatedStreetAndAcceptsTheSameOneDrivenBac
 	EXPECT_GT(no.structure_overlap, 0.65) << repeated.reason;
 	EXPECT_GT(no.seen_through.fraction(), o.scan_max_seen_through) << repeated.reason;
 	EXPECT_NE(repeated.reason.find("saw through"), std::string::npos) << repeated.reason;
+}
+
+// A street whose trees stand every 6 m: the pose slid one tree along
+// overlaps as well, and the registration alone cannot tell them apart. A
+// few poles on the far kerb can: slid 6 m, the query's poles stand where
+// the match's rays reached the facade behind, so that pose is no rival and
+// the same street driven back is accepted at the true pose.
+TEST(FreeSpace, ASlidPoseThatSeesThroughTheMatchIsNoRival)
+{
+	std::vector<float> trees;
+	for (float x = -30; x <= 30; x += 6) trees.push_back(x);
+	const Street street{trees, 6.0f, 0.3f, 0.0f, {0.5f, 1.3f, 2.1f, 2.9f}};
+	const auto match = sweep(street, 0, 0, false);
+	const auto query = sweep(street, 5, -1.5f, true);
+	const VerificationOptions o;
+	ScanRegistrationParams params;
+	params.structure_spacing_rad = o.scan_sample_spacing_deg * M_PI / 180;
+	const PreparedScan prepared(match, params);
+	const ScanRegistrationResult found = prepared.align(query, placed(5, -1.5f, true));
+	ASSERT_TRUE(found.converged);
+
+	const SlideRival blind = bestSlideRival(prepared, query, found, o);
+	ASSERT_TRUE(blind.found);
+	EXPECT_NEAR(blind.distance_m, 6.0, 0.3);
+	EXPECT_GE(blind.structure_overlap, found.structure_overlap - o.scan_rival_margin)
+		<< "without the free-space check the street is ambiguous along the road";
+
+	const RayEnds rays(match, kSensor);
+	const SlideRival seeing = bestSlideRival(prepared, query, found, o, &rays);
+	if (seeing.found) EXPECT_LT(seeing.structure_overlap, found.structure_overlap - o.scan_rival_margin);
+
+	RegistrationScan scan;
+	scan.points = match;
+	scan.sensor_origin = kSensor;
+	VerificationResult v;
+	v.accepted = true;
+	v.T_match_query = toTPose(Eigen::Translation3d(0.4, 0.2, 0) * placed(5, -1.5f, true));
+	const ScanRefinementResult r = refineWithScanRegistration(v, query, scan, o);
+	EXPECT_EQ(r.check, ScanCheck::Refined) << v.reason;
+	EXPECT_TRUE(v.accepted) << v.reason;
+	EXPECT_NEAR(v.T_match_query.x, 5.0, 0.05);
+	EXPECT_NEAR(v.T_match_query.y, -1.5, 0.05);
 }
