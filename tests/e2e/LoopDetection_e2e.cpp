@@ -157,23 +157,22 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-20 with every frame verifying FAB-MAP's 5 best
+		// Measured 2026-12-21 with every frame verifying FAB-MAP's 10 best
 		// candidates (FAB-MAP threshold and hypothesis floor 0), the lidar
-		// local maps and the scans registered as local maps (OR recall,
-		// lidar same-direction and reverse accepted, of the revisits):
-		// urban 0.867 0.909 0.639, 0.752 0.825 0.543, 0.829 0.848 0.600,
-		// 0.800 0.860 0.636, 0.848 0.914 0.706 (OR as of the translation
-		// profile, 2026-12-20); rural, as of the free-space check
-		// (2026-12-21), 0.629 0.949 0.432, 0.692 0.875 0.464, 0.681 0.911
-		// 0.472, 0.730 0.901 0.500, 0.764 0.843 0.653. Each floor is 0.03
-		// under its figure (the model is deterministic; retraining on
-		// slightly different descriptors once moved single worlds by up to
-		// 0.08 with the ten together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.84, 0.87, 0.60}, HeldOutWorld{"urban", 102, 1360, 0.72, 0.79, 0.51},
-		HeldOutWorld{"urban", 103, 1360, 0.79, 0.81, 0.57}, HeldOutWorld{"urban", 104, 1360, 0.77, 0.83, 0.60},
-		HeldOutWorld{"urban", 105, 1360, 0.81, 0.88, 0.67}, HeldOutWorld{"rural", 201, 2400, 0.59, 0.91, 0.40},
-		HeldOutWorld{"rural", 202, 2400, 0.66, 0.84, 0.43}, HeldOutWorld{"rural", 203, 2400, 0.65, 0.88, 0.44},
-		HeldOutWorld{"rural", 204, 2400, 0.70, 0.87, 0.47}, HeldOutWorld{"rural", 205, 2400, 0.73, 0.81, 0.62}),
+		// local maps, the scans registered as local maps, the free-space
+		// check and slide rivals that must pass it (OR recall, lidar
+		// same-direction and reverse accepted, of the revisits): urban
+		// 0.894 0.961 0.722, 0.844 0.857 0.761, 0.865 0.943 0.692, 0.895
+		// 0.920 0.800, 0.920 0.957 0.868; rural 0.682 0.966 0.514, 0.788
+		// 0.943 0.591, 0.778 0.975 0.632, 0.783 0.956 0.592, 0.855 0.914
+		// 0.779. Each floor is 0.03 under its figure (the model is
+		// deterministic; retraining on slightly different descriptors once
+		// moved single worlds by up to 0.08 with the ten together unchanged).
+		HeldOutWorld{"urban", 101, 1360, 0.86, 0.93, 0.69}, HeldOutWorld{"urban", 102, 1360, 0.81, 0.82, 0.73},
+		HeldOutWorld{"urban", 103, 1360, 0.83, 0.91, 0.66}, HeldOutWorld{"urban", 104, 1360, 0.86, 0.89, 0.77},
+		HeldOutWorld{"urban", 105, 1360, 0.89, 0.92, 0.83}, HeldOutWorld{"rural", 201, 2400, 0.65, 0.93, 0.48},
+		HeldOutWorld{"rural", 202, 2400, 0.75, 0.91, 0.56}, HeldOutWorld{"rural", 203, 2400, 0.74, 0.94, 0.60},
+		HeldOutWorld{"rural", 204, 2400, 0.75, 0.92, 0.56}, HeldOutWorld{"rural", 205, 2400, 0.82, 0.88, 0.74}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

@@ -31,7 +31,7 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	bool parallel_streams = true;
 	/** Multi-hypothesis verification (LoopHypothesisRule): each stream
 	 * verifies up to this many of FAB-MAP's best candidates ... */
-	int max_hypotheses = 5;
+	int max_hypotheses = 10;
 	/** ... whose posterior reaches this; the query is a tentative loop when
 	 * they reach [fabmap] loop_probability_threshold together, and the
 	 * verified hypothesis with the most inliers is the loop. 0 (with the
