@@ -360,7 +360,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	if (!record_streams.empty())
 	{
 		const FabMapStage stage(
-			record_streams, m_fabmap_options, m_loop_options.hypothesisRule(m_fabmap_options.loop_probability_threshold),
+			record_streams, m_loop_options.reportingHypotheses(m_fabmap_options),
+			m_loop_options.hypothesisRule(m_fabmap_options.loop_probability_threshold),
 			m_options.grouping.max_time_difference_s);
 		record_fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
 	}

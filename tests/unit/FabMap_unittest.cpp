@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #include <gtest/gtest.h>
 #include <placerec/fabmap/FabMap.h>
+#include <placerec/pipeline/LoopDetectionOptions.h>
 
 #include "SyntheticAppearance.h"
 
@@ -300,6 +301,28 @@ TEST(FabMap, RecentPlacesAreNotCandidates)
 	}
 	for (const auto& c : fm.query(scenes.observe(route[8])).candidates) EXPECT_LT(c.place, 7u);
 	EXPECT_TRUE(fm.query(scenes.observe(route[5])).tentativeLoop(0.99));
+}
+
+// The loop detector draws its hypotheses from the candidates FAB-MAP
+// reports: asking for more hypotheses than top_candidates must not leave the
+// extra ones unverified without a word.
+TEST(FabMap, TheDetectorsFabMapReportsEveryHypothesisItVerifies)
+{
+	SyntheticScenes scenes(kV, 40, 5);
+	const auto model = trainedModel(scenes);
+	LoopDetectionOptions loops;
+	loops.max_hypotheses = 15;
+	FabMapOptions o;
+	o.top_candidates = 10;
+	const FabMapOptions reporting = loops.reportingHypotheses(o);
+	EXPECT_EQ(reporting.top_candidates, 15);
+	FabMap fm(model, reporting, FabMapVariant::InvertedIndex2);
+	for (int p = 0; p < 30; p++) fm.addPlace(scenes.observe(scenes.makePlace()));
+	const FabMapQuery q = fm.query(scenes.observe(scenes.makePlace()));
+	EXPECT_EQ(q.candidates.size(), 15u);
+	EXPECT_EQ(loops.hypothesisRule(0.0).hypotheses(q).size(), 15u);
+	o.top_candidates = 20;
+	EXPECT_EQ(loops.reportingHypotheses(o).top_candidates, 20) << "more candidates reported than verified stay";
 }
 
 namespace

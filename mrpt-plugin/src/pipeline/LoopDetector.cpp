@@ -132,7 +132,8 @@ LoopDetector::LoopDetector(
 				std::to_string(voc.size()) + " words)");
 		for (const auto& s : m_streams)
 			if (s->model.stream() == m.stream()) throw std::invalid_argument("stream '" + m.stream() + "' given twice");
-		m_streams.push_back(std::make_unique<StreamState>(std::move(m), fabmap, verification));
+		m_streams.push_back(
+			std::make_unique<StreamState>(std::move(m), m_options.reportingHypotheses(fabmap), verification));
 	}
 }
 

@@ -76,7 +76,8 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	 * than 0.5 (urban 301 130 -> 151, 302 112 -> 121, rural 401 36 -> 55,
 	 * 402 55 -> 65), none false. */
 	double loop_probability_threshold = kDefaultLoopProbabilityThreshold;
-	/** How many candidates each query reports. */
+	/** How many candidates each query reports (the loop detector raises it
+	 * to its max_hypotheses: LoopDetectionOptions::reportingHypotheses). */
 	int top_candidates = 10;
 	/** Keyframes: a frame whose words overlap the last place's by more than
 	 * this Jaccard similarity, or that is closer than the distance to it, is

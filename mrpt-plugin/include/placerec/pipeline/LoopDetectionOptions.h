@@ -2,8 +2,10 @@
 #pragma once
 
 #include <placerec/config/OptionsBase.h>
+#include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/fabmap/LoopHypothesisRule.h>
 
+#include <algorithm>
 #include <string>
 
 namespace placerec
@@ -48,6 +50,15 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	/** ... or whose rotation differs from the odometry's by more than this.
 	 * 180: off. */
 	double odometry_gate_deg = 180.0;
+
+	/** `fabmap` reporting at least max_hypotheses candidates a query: the
+	 * hypotheses are drawn from FAB-MAP's reported candidates, so a
+	 * top_candidates under max_hypotheses would cap them silently. */
+	FabMapOptions reportingHypotheses(FabMapOptions fabmap) const
+	{
+		fabmap.top_candidates = std::max(fabmap.top_candidates, max_hypotheses);
+		return fabmap;
+	}
 
 	/** The rule that picks a stream's hypotheses (FabMap.h). */
 	LoopHypothesisRule hypothesisRule(double loop_probability_threshold) const
