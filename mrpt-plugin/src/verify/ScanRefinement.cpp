@@ -21,6 +21,16 @@ namespace
  * range): ICP leaves aligned scans centimetres apart, but leaves and far
  * facades are sampled at different depths by two scans. */
 constexpr double kSeenThroughMarginM = 1.0, kSeenThroughMarginPerM = 0.05;
+
+/** The query's structure points, moved by `T_match_query`, where the match
+ * saw through: one test for the found pose and for its slide rivals. */
+FreeSpaceConflicts seenThroughAt(
+	const RayEnds& match_rays, const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T_match_query,
+	double structure_height_m)
+{
+	return freeSpaceConflicts(
+		match_rays, query, T_match_query, structure_height_m, kSeenThroughMarginM, kSeenThroughMarginPerM);
+}
 }  // namespace
 
 std::vector<Eigen::Vector3f> registrationCloud(const LidarCloud& scan, double voxel_m, bool local_map)
@@ -122,8 +132,7 @@ SlideRival bestSlideRival(
 			const ScanOverlap at = match.overlapAt(query, r.T_match_query);
 			if (at.overlap < o.scan_min_overlap) continue;
 			if (match_rays &&
-				freeSpaceConflicts(*match_rays, query, r.T_match_query, ScanRegistrationParams{}.structure_height_m,
-								   kSeenThroughMarginM, kSeenThroughMarginPerM)
+				seenThroughAt(*match_rays, query, r.T_match_query, ScanRegistrationParams{}.structure_height_m)
 						.fraction() > o.scan_max_seen_through)
 				continue;
 			if (!best.found || at.structure_overlap > best.structure_overlap)
@@ -167,9 +176,7 @@ ScanRefinementResult refineWithScanRegistration(
 	std::optional<RayEnds> match_rays;
 	auto seenThrough = [&] {
 		match_rays.emplace(match, match_scan.sensor_origin);
-		out.seen_through = freeSpaceConflicts(
-			*match_rays, query, reg.T_match_query, params.structure_height_m, kSeenThroughMarginM,
-			kSeenThroughMarginPerM);
+		out.seen_through = seenThroughAt(*match_rays, query, reg.T_match_query, params.structure_height_m);
 		return out.seen_through.fraction();
 	};
 	char why[200];
