@@ -182,7 +182,10 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		if (fabmap.empty()) continue;
 		if (vocabulary.empty())
 		{
-			record_streams.push_back({name, std::make_shared<FabMapModel>(loadFabMapModel(fabmap)), {}, {}});
+			record_streams.push_back(
+				{name, std::make_shared<FabMapModel>(loadFabMapModel(fabmap)), {}, {},
+				 m_loop_options.hypothesisRule(m_fabmap_options.loop_probability_threshold, name),
+				 m_loop_options.reportingHypotheses(m_fabmap_options, name)});
 			continue;
 		}
 		models.push_back(loadStreamModel(name, vocabulary, fabmap, m_vdlsd, m_sift, m_quantisation));
@@ -359,10 +362,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	std::vector<FabMapStreamSummary> record_fabmap;
 	if (!record_streams.empty())
 	{
-		const FabMapStage stage(
-			record_streams, m_loop_options.reportingHypotheses(m_fabmap_options),
-			m_loop_options.hypothesisRule(m_fabmap_options.loop_probability_threshold),
-			m_options.grouping.max_time_difference_s);
+		const FabMapStage stage(record_streams, m_options.grouping.max_time_difference_s);
 		record_fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
 	}
 

@@ -45,12 +45,8 @@ long nearestFrame(const std::vector<double>& times, double t, double max_dt)
 
 }  // namespace
 
-FabMapStage::FabMapStage(
-	std::vector<Stream> streams, FabMapOptions options, LoopHypothesisRule hypotheses, double max_time_difference_s)
-	: m_streams(std::move(streams)),
-	  m_options(std::move(options)),
-	  m_hypotheses(hypotheses),
-	  m_max_dt_s(max_time_difference_s)
+FabMapStage::FabMapStage(std::vector<Stream> streams, double max_time_difference_s)
+	: m_streams(std::move(streams)), m_max_dt_s(max_time_difference_s)
 {
 }
 
@@ -82,7 +78,7 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 		{
 			FabMapStreamSummary sum;
 			sum.stream = stream.name;
-			FabMap fabmap(stream.model, m_options, FabMapVariant::InvertedIndex2);
+			FabMap fabmap(stream.model, stream.options, FabMapVariant::InvertedIndex2);
 			std::vector<size_t> place_frame, candidate_frames;	// the frame that created each place
 			auto& recs = records[stream.name];
 			if (stream.computed)
@@ -120,7 +116,7 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 				}
 				if (step.update == PlaceUpdate::AddedNewPlace) place_frame.push_back(size_t(frame));
 				sum.queries++;
-				const size_t hypotheses = m_hypotheses.hypotheses(step.query).size();
+				const size_t hypotheses = stream.hypotheses.hypotheses(step.query).size();
 				if (hypotheses) sum.tentative_loops++;
 				candidate_frames.clear();
 				for (const auto& c : step.query.candidates) candidate_frames.push_back(place_frame.at(c.place));

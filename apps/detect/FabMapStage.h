@@ -51,10 +51,14 @@ class FabMapStage
 		/** Set: the stream's appearance comes from these, of this vocabulary. */
 		std::optional<std::vector<FrameAppearance>> computed;
 		std::string computed_vocabulary_id;
+		/** Which candidates are a tentative loop's hypotheses. */
+		LoopHypothesisRule hypotheses;
+		/** Reporting at least the hypotheses' cap
+		 * (LoopDetectionOptions::reportingHypotheses). */
+		FabMapOptions options;
 	};
 
-	FabMapStage(
-		std::vector<Stream> streams, FabMapOptions options, LoopHypothesisRule hypotheses, double max_time_difference_s);
+	FabMapStage(std::vector<Stream> streams, double max_time_difference_s);
 
 	/** Reads the rawlog's appearance records and writes `csv_path`
 	 * atomically. `frame_times`: the frames' timestamps, in order. */
@@ -64,8 +68,6 @@ class FabMapStage
 
    private:
 	std::vector<Stream> m_streams;
-	FabMapOptions m_options;
-	LoopHypothesisRule m_hypotheses;
 	double m_max_dt_s;
 };
 

@@ -305,24 +305,43 @@ TEST(FabMap, RecentPlacesAreNotCandidates)
 
 // The loop detector draws its hypotheses from the candidates FAB-MAP
 // reports: asking for more hypotheses than top_candidates must not leave the
-// extra ones unverified without a word.
+// extra ones unverified without a word, in either stream, whatever its cap.
 TEST(FabMap, TheDetectorsFabMapReportsEveryHypothesisItVerifies)
 {
 	SyntheticScenes scenes(kV, 40, 5);
 	const auto model = trainedModel(scenes);
 	LoopDetectionOptions loops;
 	loops.max_hypotheses = 15;
+	loops.video_max_hypotheses = 12;
 	FabMapOptions o;
 	o.top_candidates = 10;
-	const FabMapOptions reporting = loops.reportingHypotheses(o);
-	EXPECT_EQ(reporting.top_candidates, 15);
-	FabMap fm(model, reporting, FabMapVariant::InvertedIndex2);
-	for (int p = 0; p < 30; p++) fm.addPlace(scenes.observe(scenes.makePlace()));
-	const FabMapQuery q = fm.query(scenes.observe(scenes.makePlace()));
-	EXPECT_EQ(q.candidates.size(), 15u);
-	EXPECT_EQ(loops.hypothesisRule(0.0).hypotheses(q).size(), 15u);
+	for (const auto& [stream, cap] : {std::pair{"lidar", 15}, std::pair{"video", 12}})
+	{
+		const FabMapOptions reporting = loops.reportingHypotheses(o, stream);
+		EXPECT_EQ(reporting.top_candidates, cap) << stream;
+		FabMap fm(model, reporting, FabMapVariant::InvertedIndex2);
+		for (int p = 0; p < 30; p++) fm.addPlace(scenes.observe(scenes.makePlace()));
+		const FabMapQuery q = fm.query(scenes.observe(scenes.makePlace()));
+		EXPECT_EQ(q.candidates.size(), size_t(cap)) << stream;
+		EXPECT_EQ(loops.hypothesisRule(0.0, stream).hypotheses(q).size(), size_t(cap)) << stream;
+	}
 	o.top_candidates = 20;
-	EXPECT_EQ(loops.reportingHypotheses(o).top_candidates, 20) << "more candidates reported than verified stay";
+	EXPECT_EQ(loops.reportingHypotheses(o, "lidar").top_candidates, 20) << "more candidates reported than verified stay";
+}
+
+// A stream without a cap of its own verifies max_hypotheses.
+TEST(FabMap, AStreamsOwnHypothesisCapOverridesTheCommonOne)
+{
+	LoopDetectionOptions loops;
+	loops.max_hypotheses = 15;
+	loops.video_max_hypotheses = 0;
+	EXPECT_EQ(loops.maxHypotheses("video"), 15);
+	EXPECT_EQ(loops.maxHypotheses("lidar"), 15);
+	loops.video_max_hypotheses = 5;
+	EXPECT_EQ(loops.maxHypotheses("video"), 5);
+	EXPECT_EQ(loops.maxHypotheses("lidar"), 15);
+	EXPECT_EQ(loops.hypothesisRule(0.5, "video").max_hypotheses, 5u);
+	EXPECT_EQ(loops.hypothesisRule(0.5, "video").threshold, 0.5);
 }
 
 namespace

@@ -132,8 +132,8 @@ LoopDetector::LoopDetector(
 				std::to_string(voc.size()) + " words)");
 		for (const auto& s : m_streams)
 			if (s->model.stream() == m.stream()) throw std::invalid_argument("stream '" + m.stream() + "' given twice");
-		m_streams.push_back(
-			std::make_unique<StreamState>(std::move(m), m_options.reportingHypotheses(fabmap), verification));
+		const FabMapOptions reporting = m_options.reportingHypotheses(fabmap, m.stream());
+		m_streams.push_back(std::make_unique<StreamState>(std::move(m), reporting, verification));
 	}
 }
 
@@ -172,7 +172,7 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 	r.fabmap_ms = msSince(t0);
 
 	const auto hypotheses =
-		m_options.hypothesisRule(s.fabmap.options().loop_probability_threshold).hypotheses(r.step.query);
+		m_options.hypothesisRule(s.fabmap.options().loop_probability_threshold, r.stream).hypotheses(r.step.query);
 	if (hypotheses.empty()) return r;
 	t0 = std::chrono::steady_clock::now();
 	StreamLoop loop;

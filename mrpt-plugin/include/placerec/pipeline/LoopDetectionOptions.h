@@ -34,6 +34,13 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	/** Multi-hypothesis verification (LoopHypothesisRule): each stream
 	 * verifies up to this many of FAB-MAP's best candidates ... */
 	int max_hypotheses = 10;
+	/** ... the video stream up to this many instead (0: max_hypotheses).
+	 * Its own cap because the streams differ in where a revisit's true
+	 * place ranks and in what a hypothesis costs: FAB-MAP's best video
+	 * candidate is usually the place, while a reverse lidar revisit's true
+	 * place is often far down the list, and a 2D-3D video verification
+	 * costs several lidar ones. */
+	int video_max_hypotheses = 0;
 	/** ... whose posterior reaches this; the query is a tentative loop when
 	 * they reach [fabmap] loop_probability_threshold together, and the
 	 * verified hypothesis with the most inliers is the loop. 0 (with the
@@ -51,19 +58,25 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	 * 180: off. */
 	double odometry_gate_deg = 180.0;
 
-	/** `fabmap` reporting at least max_hypotheses candidates a query: the
-	 * hypotheses are drawn from FAB-MAP's reported candidates, so a
-	 * top_candidates under max_hypotheses would cap them silently. */
-	FabMapOptions reportingHypotheses(FabMapOptions fabmap) const
+	/** The most hypotheses `stream` ("video" or "lidar") verifies a frame. */
+	int maxHypotheses(const std::string& stream) const
 	{
-		fabmap.top_candidates = std::max(fabmap.top_candidates, max_hypotheses);
+		return stream == "video" && video_max_hypotheses > 0 ? video_max_hypotheses : max_hypotheses;
+	}
+
+	/** `fabmap` reporting at least `stream`'s hypotheses a query: they are
+	 * drawn from FAB-MAP's reported candidates, so a top_candidates under
+	 * the cap would cap them silently. */
+	FabMapOptions reportingHypotheses(FabMapOptions fabmap, const std::string& stream) const
+	{
+		fabmap.top_candidates = std::max(fabmap.top_candidates, maxHypotheses(stream));
 		return fabmap;
 	}
 
-	/** The rule that picks a stream's hypotheses (FabMap.h). */
-	LoopHypothesisRule hypothesisRule(double loop_probability_threshold) const
+	/** The rule that picks `stream`'s hypotheses (FabMap.h). */
+	LoopHypothesisRule hypothesisRule(double loop_probability_threshold, const std::string& stream) const
 	{
-		return {loop_probability_threshold, hypothesis_floor, size_t(max_hypotheses)};
+		return {loop_probability_threshold, hypothesis_floor, size_t(maxHypotheses(stream))};
 	}
 
 	template <class V>
@@ -74,6 +87,7 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 		v.flag("fused_scan_check", fused_scan_check, "fusion leaves out video loops the scans contradict");
 		v.flag("parallel_streams", parallel_streams, "one thread per stream");
 		v.integer("max_hypotheses", max_hypotheses, 1, 100, "candidates verified per stream and frame");
+		v.integer("video_max_hypotheses", video_max_hypotheses, 0, 100, "the video stream's (0: max_hypotheses)");
 		v.real("hypothesis_floor", hypothesis_floor, 0.0, 1.0, "FAB-MAP posterior");
 		v.real("odometry_gate_m", odometry_gate_m, 0.0, 1e6, "metres");
 		v.real("odometry_gate_per_m", odometry_gate_per_m, 0.0, 10.0, "of the distance driven");
