@@ -157,22 +157,23 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-21 with every frame verifying FAB-MAP's 10 best
-		// candidates (FAB-MAP threshold and hypothesis floor 0), the lidar
-		// local maps, the scans registered as local maps, the free-space
-		// check and slide rivals that must pass it (OR recall, lidar
-		// same-direction and reverse accepted, of the revisits): urban
-		// 0.894 0.961 0.722, 0.844 0.857 0.761, 0.865 0.943 0.692, 0.895
-		// 0.920 0.800, 0.920 0.957 0.868; rural 0.682 0.966 0.514, 0.788
-		// 0.943 0.591, 0.778 0.975 0.632, 0.783 0.956 0.592, 0.855 0.914
-		// 0.779. Each floor is 0.03 under its figure (the model is
-		// deterministic; retraining on slightly different descriptors once
-		// moved single worlds by up to 0.08 with the ten together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.86, 0.93, 0.69}, HeldOutWorld{"urban", 102, 1360, 0.81, 0.82, 0.73},
-		HeldOutWorld{"urban", 103, 1360, 0.83, 0.91, 0.66}, HeldOutWorld{"urban", 104, 1360, 0.86, 0.89, 0.77},
-		HeldOutWorld{"urban", 105, 1360, 0.89, 0.92, 0.83}, HeldOutWorld{"rural", 201, 2400, 0.65, 0.93, 0.48},
-		HeldOutWorld{"rural", 202, 2400, 0.75, 0.91, 0.56}, HeldOutWorld{"rural", 203, 2400, 0.74, 0.94, 0.60},
-		HeldOutWorld{"rural", 204, 2400, 0.75, 0.92, 0.56}, HeldOutWorld{"rural", 205, 2400, 0.82, 0.88, 0.74}),
+		// Measured 2026-12-21 with every frame verifying FAB-MAP's 15 best
+		// lidar candidates and 5 best video ones (FAB-MAP threshold and
+		// hypothesis floor 0), the lidar local maps, the scans registered as
+		// local maps, the free-space check and slide rivals that must pass
+		// it (OR recall, lidar same-direction and reverse accepted, of the
+		// revisits): urban 0.929 0.974 0.833, 0.862 0.905 0.783, 0.882
+		// 0.971 0.723, 0.914 0.980 0.836, 0.942 0.971 0.897; rural 0.724
+		// 0.983 0.577, 0.823 0.955 0.655, 0.805 0.987 0.670, 0.820 0.989
+		// 0.653, 0.873 0.914 0.811. Each floor is 0.03 under its figure (the
+		// model is deterministic; retraining on slightly different
+		// descriptors once moved single worlds by up to 0.08 with the ten
+		// together unchanged).
+		HeldOutWorld{"urban", 101, 1360, 0.89, 0.94, 0.80}, HeldOutWorld{"urban", 102, 1360, 0.83, 0.87, 0.75},
+		HeldOutWorld{"urban", 103, 1360, 0.85, 0.94, 0.69}, HeldOutWorld{"urban", 104, 1360, 0.88, 0.95, 0.80},
+		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.86}, HeldOutWorld{"rural", 201, 2400, 0.69, 0.95, 0.54},
+		HeldOutWorld{"rural", 202, 2400, 0.79, 0.92, 0.62}, HeldOutWorld{"rural", 203, 2400, 0.77, 0.95, 0.63},
+		HeldOutWorld{"rural", 204, 2400, 0.79, 0.95, 0.62}, HeldOutWorld{"rural", 205, 2400, 0.84, 0.88, 0.78}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

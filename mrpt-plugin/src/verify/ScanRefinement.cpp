@@ -132,7 +132,7 @@ SlideRival bestSlideRival(
 			const ScanOverlap at = match.overlapAt(query, r.T_match_query);
 			if (at.overlap < o.scan_min_overlap) continue;
 			if (match_rays &&
-				seenThroughAt(*match_rays, query, r.T_match_query, ScanRegistrationParams{}.structure_height_m)
+				seenThroughAt(*match_rays, query, r.T_match_query, match.params().structure_height_m)
 						.fraction() > o.scan_max_seen_through)
 				continue;
 			if (!best.found || at.structure_overlap > best.structure_overlap)

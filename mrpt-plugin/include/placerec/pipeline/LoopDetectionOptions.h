@@ -33,14 +33,14 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	bool parallel_streams = true;
 	/** Multi-hypothesis verification (LoopHypothesisRule): each stream
 	 * verifies up to this many of FAB-MAP's best candidates ... */
-	int max_hypotheses = 10;
+	int max_hypotheses = 15;
 	/** ... the video stream up to this many instead (0: max_hypotheses).
 	 * Its own cap because the streams differ in where a revisit's true
 	 * place ranks and in what a hypothesis costs: FAB-MAP's best video
 	 * candidate is usually the place, while a reverse lidar revisit's true
 	 * place is often far down the list, and a 2D-3D video verification
 	 * costs several lidar ones. */
-	int video_max_hypotheses = 0;
+	int video_max_hypotheses = 5;
 	/** ... whose posterior reaches this; the query is a tentative loop when
 	 * they reach [fabmap] loop_probability_threshold together, and the
 	 * verified hypothesis with the most inliers is the loop. 0 (with the

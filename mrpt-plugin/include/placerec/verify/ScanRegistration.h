@@ -80,6 +80,8 @@ class PreparedScan
 		int coarse_stride = 0) const;
 	/** How `query` moved by `T` overlaps this scan (no ICP). */
 	ScanOverlap overlapAt(const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T) const;
+	/** The parameters it registers with. */
+	const ScanRegistrationParams& params() const { return m_params; }
 
    private:
 	struct Index;
