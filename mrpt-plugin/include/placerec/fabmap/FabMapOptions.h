@@ -14,7 +14,8 @@ enum class NewPlaceModel
 	 * mean of S samples is ruled by its few largest terms and typically lies
 	 * well below the expectation; a map of N > S places samples that tail
 	 * better than the samples do, and the new-place probability of unseen
-	 * scenes falls as the map grows. */
+	 * scenes falls as the map grows. FAB-MAP's own model; the default until
+	 * 2026-12-21. */
 	SampledMean,
 	/** The expectation under a Gaussian fit of the samples' log-likelihoods,
 	 * exp(mean + variance / 2) (log p(Z | L) is a sum of many per-word
@@ -32,8 +33,13 @@ enum class NewPlaceModel
 	/** The mean a map of the current size would have: the samples' body
 	 * plus an exponential tail fitted above their 90th percentile, integrated
 	 * up to the level the map's places reach (`new_place_tail_margin`); see
-	 * sampledTailLogLikelihood(). Below about S / 10 places it is under the
-	 * sampled mean, above S it grows with the map. */
+	 * sampledTailLogLikelihood(). A map of fewer places than the S samples
+	 * is taken for one of S places; above S the estimate grows with the map,
+	 * so unseen scenes stay new at any map size (the FAB-MAP benchmark: 0.95
+	 * / 0.98 / 0.99 at 1,000 / 10,000 / 100,000 places) while revisits keep
+	 * their best candidate and confidence. The default: it only rescales
+	 * the places' posteriors against the new place, so their ranks, and the
+	 * hypotheses verified at threshold 0, are the sampled mean's. */
 	SampledTail,
 	/** One average place whose words have their prior probabilities. */
 	MeanField
@@ -55,7 +61,7 @@ struct FabMapOptions : public OptionsBase<FabMapOptions>
 	/** Prior probability that a frame shows a place not in the map. */
 	double new_place_prior = 0.9;
 	/** p(Z | new place); see NewPlaceModel. */
-	NewPlaceModel new_place_model = NewPlaceModel::SampledMean;
+	NewPlaceModel new_place_model = NewPlaceModel::SampledTail;
 	/** SampledTail: the tail is integrated up to the level that the map's
 	 * places exceed with probability 1 - exp(-e^-margin) (2: 13%). */
 	double new_place_tail_margin = 2.0;
