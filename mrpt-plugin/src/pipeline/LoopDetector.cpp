@@ -93,7 +93,10 @@ std::optional<FusedLoop> fuseStreamLoops(
 struct LoopDetector::StreamState
 {
 	StreamModel model;
+	/** Reporting at least the stream's hypotheses a query. */
 	FabMap fabmap;
+	/** Which of FAB-MAP's candidates the stream verifies. */
+	LoopHypothesisRule hypotheses;
 	/** The frame that created each place, and its located features. */
 	std::vector<size_t> place_frame;
 	std::vector<std::shared_ptr<const LocatedFeatures>> place_features;
@@ -106,9 +109,11 @@ struct LoopDetector::StreamState
 	 * scans is part of its own decision. */
 	bool decides_with_scans = false;
 
-	StreamState(StreamModel m, const FabMapOptions& o, const VerificationOptions& v)
+	StreamState(
+		StreamModel m, const FabMapOptions& o, const VerificationOptions& v, const LoopDetectionOptions& loops)
 		: model(std::move(m)),
-		  fabmap(model.fabmap, o, FabMapVariant::InvertedIndex2),
+		  fabmap(model.fabmap, loops.reportingHypotheses(o, model.stream()), FabMapVariant::InvertedIndex2),
+		  hypotheses(loops.hypothesisRule(o.loop_probability_threshold, model.stream())),
 		  verifier(v.forStream(model.stream())),
 		  decides_with_scans(model.stream() == "lidar")
 	{
@@ -132,8 +137,7 @@ LoopDetector::LoopDetector(
 				std::to_string(voc.size()) + " words)");
 		for (const auto& s : m_streams)
 			if (s->model.stream() == m.stream()) throw std::invalid_argument("stream '" + m.stream() + "' given twice");
-		const FabMapOptions reporting = m_options.reportingHypotheses(fabmap, m.stream());
-		m_streams.push_back(std::make_unique<StreamState>(std::move(m), reporting, verification));
+		m_streams.push_back(std::make_unique<StreamState>(std::move(m), fabmap, verification, m_options));
 	}
 }
 
@@ -171,8 +175,7 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 	for (const auto& c : r.step.query.candidates) r.candidate_frames.push_back(s.place_frame.at(c.place));
 	r.fabmap_ms = msSince(t0);
 
-	const auto hypotheses =
-		m_options.hypothesisRule(s.fabmap.options().loop_probability_threshold, r.stream).hypotheses(r.step.query);
+	const auto hypotheses = s.hypotheses.hypotheses(r.step.query);
 	if (hypotheses.empty()) return r;
 	t0 = std::chrono::steady_clock::now();
 	StreamLoop loop;
