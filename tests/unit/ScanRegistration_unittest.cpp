@@ -324,6 +324,51 @@ TEST(ScanRefinement, ARoadWhoseTreesRepeatIsAmbiguousAlongIt)
 	if (ok.slide_rival.found) EXPECT_LT(ok.slide_rival.structure_overlap, ok.structure_overlap - o.scan_rival_margin);
 }
 
+// Features that put the query at the match's very spot while the scans,
+// aligned, put it metres away matched the sensor's sampling pattern (rings
+// on a uniform hedge), not the place: the scans' checks decide. Features
+// off by as much but not at zero still make the scans disagree, and so does
+// a turn beyond the rotation limit, sensor-bound or not.
+TEST(ScanRefinement, SensorBoundFeaturesAreOverruledByTheScansAndOthersAreNot)
+{
+	// The street corner: its side wall pins the road's axis down.
+	const auto match = street(1);
+	const Eigen::Isometry3d truth = pose(2.4, 0.1, 0, 0.01, 0, 0);
+	const auto query = seenFrom(street(2), truth);
+	auto refined = [&](const Eigen::Isometry3d& features, const VerificationOptions& o, VerificationResult& v) {
+		v = VerificationResult();
+		v.accepted = true;
+		v.T_match_query = toTPose(features);
+		return refineWithScanRegistration(v, query, match, o);
+	};
+	// Corrections up to 1.5 m agree (within ICP's reach of the truth).
+	VerificationOptions o;
+	o.scan_max_correction_m = 1.5;
+	VerificationResult v;
+	const ScanRefinementResult bound = refined(pose(0.2, 0, 0, 0, 0, 0), o, v);
+	ASSERT_EQ(bound.check, ScanCheck::Refined) << v.reason;
+	EXPECT_TRUE(v.accepted);
+	EXPECT_TRUE(bound.features_overruled);
+	EXPECT_NE(v.reason.find("sensor-bound"), std::string::npos) << v.reason;
+	EXPECT_LT((toIsometry(v.T_match_query).translation() - truth.translation()).norm(), 0.05);
+
+	VerificationOptions off = o;
+	off.scan_sensor_bound_m = 0;
+	EXPECT_EQ(refined(pose(0.2, 0, 0, 0, 0, 0), off, v).check, ScanCheck::Disagrees) << v.reason;
+	EXPECT_FALSE(v.accepted);
+
+	// 0.8 m out (not at zero) and 1.6 m from the truth: the features say
+	// where, and the scans disagree.
+	const ScanRefinementResult placed = refined(pose(0.8, 0.1, 0, 0.01, 0, 0), o, v);
+	EXPECT_EQ(placed.check, ScanCheck::Disagrees) << v.reason;
+	EXPECT_FALSE(placed.features_overruled);
+	EXPECT_FALSE(v.accepted);
+
+	// At zero but turned 8 degrees from the truth: the rotation limit holds.
+	EXPECT_EQ(refined(pose(0.2, 0, 0, 0.01 + 8 * M_PI / 180, 0, 0), o, v).check, ScanCheck::Disagrees) << v.reason;
+	EXPECT_FALSE(v.accepted);
+}
+
 TEST(ScanRefinement, RegistrationCloudTakesTheLocalMapOnlyWhenAsked)
 {
 	LidarCloud scan;

@@ -168,6 +168,10 @@ ScanRefinementResult refineWithScanRegistration(
 	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;
 	const double moved_m = correction.translation().norm();
 	const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;
+	// Features at zero offset that the scans move metres away matched the
+	// sensor's sampling pattern, not the place (scan_sensor_bound_m).
+	const bool sensor_bound = initial.translation().norm() <= o.scan_sensor_bound_m;
+	out.features_overruled = sensor_bound && moved_m > o.scan_max_correction_m;
 	out.overlap = reg.overlap;
 	out.structure_overlap = reg.structure_overlap;
 	std::tie(out.weakest_constraint, out.weakest_direction) = weakestTranslationConstraint(reg.hessian, reg.pairs);
@@ -205,7 +209,7 @@ ScanRefinementResult refineWithScanRegistration(
 			why, sizeof why, "scan registration degenerate (constraint %.4f along %.2f %.2f %.2f)",
 			out.weakest_constraint, out.weakest_direction.x(), out.weakest_direction.y(), out.weakest_direction.z());
 	}
-	else if (moved_m > o.scan_max_correction_m || turned_deg > o.scan_max_correction_deg)
+	else if (turned_deg > o.scan_max_correction_deg || (moved_m > o.scan_max_correction_m && !sensor_bound))
 	{
 		out.check = ScanCheck::Disagrees;
 		std::snprintf(
@@ -238,14 +242,21 @@ ScanRefinementResult refineWithScanRegistration(
 		if (out.slide_rival.found)
 			std::snprintf(why, sizeof why,
 						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f, slid "
-						  "%.1f m: %.2f)",
+						  "%.1f m: %.2f",
 						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint,
 						  out.slide_rival.distance_m, out.slide_rival.structure_overlap);
 		else
 			std::snprintf(why, sizeof why,
-						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f)",
+						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f",
 						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint);
 		v.reason = why;
+		if (out.features_overruled)
+		{
+			std::snprintf(why, sizeof why, ", features at %.2f m sensor-bound: ICP moved %.2f m",
+						  initial.translation().norm(), moved_m);
+			v.reason += why;
+		}
+		v.reason += ")";
 		return out;
 	}
 	v.accepted = false;

@@ -52,6 +52,10 @@ struct ScanRefinementResult
 	 * after ICP (freeSpaceConflicts). */
 	FreeSpaceConflicts seen_through;
 	SlideRival slide_rival;
+	/** The features' translation was sensor-bound (within
+	 * VerificationOptions::scan_sensor_bound_m of zero) and ICP moved it
+	 * further than scan_max_correction_m: the scans' checks decided. */
+	bool features_overruled = false;
 };
 
 /** The best rival of `found`'s pose along the road: ICP of `query`
@@ -84,7 +88,8 @@ std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
  * `v`'s transform and information become ICP's and its reason says
  * "scan-refined"; otherwise `v` is rejected, its reason saying whether the
  * scans, or the structure above the road, did not overlap, ICP moved the transform beyond the correction
- * limits, or the registration is degenerate (weakest constraint under
+ * limits (the translation's only where the features' own is not
+ * sensor-bound: VerificationOptions::scan_sensor_bound_m), or the registration is degenerate (weakest constraint under
  * scan_min_constraint: ICP may have slid along the road), or ambiguous
  * along the road: a slide rival's structure overlaps within
  * scan_rival_margin of the found pose's, or more (ScanCheck::Degenerate

@@ -128,8 +128,19 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * as two scans sample a far tree or wall at different spots (0: 0.4 m
 	 * at every range). An HDL-64E's rings are 0.4 degrees apart. */
 	double scan_sample_spacing_deg = 0.5;
+	/** ... or when ICP moves the features' transform further than this
+	 * (the scans disagree with the features) ... */
 	double scan_max_correction_m = 2.0;
 	double scan_max_correction_deg = 5.0;
+	/** ... where the translation limit holds unless the features' translation is within this of zero (0:
+	 * never): matches of the sensor's own sampling pattern. On a uniform
+	 * hedge or verge the rings fall at the same sensor-relative spots of
+	 * any stretch, and VD-LSD keypoints there match at zero offset (rural
+	 * 214's rejected revisits one frame spacing apart: features 0.15 -
+	 * 0.40 m, truth and ICP 2.6 - 3.1 m); such features say nothing of the
+	 * position, so the scans' own checks decide. The rotation limit still
+	 * holds. */
+	double scan_sensor_bound_m = 0.5;
 	/** ... or when the registration is degenerate: its weakest translation
 	 * direction's constraint (ScanRefinementResult::weakest_constraint, the
 	 * mean squared normal component along it) is under this. */
@@ -196,6 +207,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("scan_sample_spacing_deg", scan_sample_spacing_deg, 0.0, 10.0, "degrees, 0: a fixed distance");
 		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
+		v.real("scan_sensor_bound_m", scan_sensor_bound_m, 0.0, 100.0, "metres, 0: off");
 		v.real("scan_min_constraint", scan_min_constraint, 0.0, 1.0, "mean squared normal component");
 		v.real("scan_rival_search_m", scan_rival_search_m, 0.0, 100.0, "metres each way, 0: off");
 		v.real("scan_rival_margin", scan_rival_margin, -1.0, 1.0, "structure overlap");
