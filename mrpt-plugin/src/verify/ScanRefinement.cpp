@@ -170,7 +170,8 @@ ScanRefinementResult refineWithScanRegistration(
 	const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;
 	// Features at zero offset that the scans move metres away matched the
 	// sensor's sampling pattern, not the place (scan_sensor_bound_m).
-	const bool sensor_bound = initial.translation().norm() <= o.scan_sensor_bound_m;
+	const double features_m = initial.translation().norm();
+	const bool sensor_bound = features_m <= o.scan_sensor_bound_m;
 	out.features_overruled = sensor_bound && moved_m > o.scan_max_correction_m;
 	out.overlap = reg.overlap;
 	out.structure_overlap = reg.structure_overlap;
@@ -252,8 +253,7 @@ ScanRefinementResult refineWithScanRegistration(
 		v.reason = why;
 		if (out.features_overruled)
 		{
-			std::snprintf(why, sizeof why, ", features at %.2f m sensor-bound: ICP moved %.2f m",
-						  initial.translation().norm(), moved_m);
+			std::snprintf(why, sizeof why, ", features at %.2f m sensor-bound: ICP moved %.2f m", features_m, moved_m);
 			v.reason += why;
 		}
 		v.reason += ")";

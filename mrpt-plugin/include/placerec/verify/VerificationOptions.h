@@ -132,8 +132,9 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * (the scans disagree with the features) ... */
 	double scan_max_correction_m = 2.0;
 	double scan_max_correction_deg = 5.0;
-	/** ... where the translation limit holds unless the features' translation is within this of zero (0:
-	 * never): matches of the sensor's own sampling pattern. On a uniform
+	/** ... where the translation limit holds unless the features'
+	 * translation is within this of zero (0: never): matches of the
+	 * sensor's own sampling pattern. On a uniform
 	 * hedge or verge the rings fall at the same sensor-relative spots of
 	 * any stretch, and VD-LSD keypoints there match at zero offset (rural
 	 * 214's rejected revisits one frame spacing apart: features 0.15 -
