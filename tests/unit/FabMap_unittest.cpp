@@ -3,6 +3,9 @@
 #include <placerec/fabmap/FabMap.h>
 #include <placerec/pipeline/LoopDetectionOptions.h>
 
+#include <algorithm>
+#include <iterator>
+
 #include "SyntheticAppearance.h"
 
 using namespace placerec;
@@ -50,6 +53,18 @@ std::vector<WordIds> observationsOfNewPlaces(SyntheticScenes& scenes, int n)
 	for (int p = 0; p < n; p++) frames.push_back(scenes.observe(scenes.makePlace()));
 	return frames;
 }
+/** The inverted index's log-likelihoods of z, checked against the dense
+ * oracle's. */
+void expectTheOraclesLikelihoods(
+	const PlaceLikelihoods& dense, const PlaceLikelihoods& index, const FabMapTerms& terms, const WordIds& z)
+{
+	const auto q = terms.prepare(z);
+	std::vector<double> a, b;
+	dense.logLikelihoods(q, a);
+	index.logLikelihoods(q, b);
+	ASSERT_EQ(a.size(), b.size());
+	for (size_t j = 0; j < a.size(); j++) ASSERT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+}
 }  // namespace
 
 // FAB-MAP 2.0 must give FAB-MAP 1.0's numbers: the oracle check. Small
@@ -81,12 +96,7 @@ TEST(FabMap, InvertedIndexEqualsDenseLikelihoodsIncludingMergedPlaces)
 		for (int k = 0; k < 20; k++)
 		{
 			const WordIds z = k % 2 ? scenes.observe(places[k]) : scenes.observe(scenes.makePlace());
-			const auto q = terms->prepare(z);
-			std::vector<double> a, b;
-			dense->logLikelihoods(q, a);
-			index->logLikelihoods(q, b);
-			ASSERT_EQ(a.size(), b.size());
-			for (size_t j = 0; j < a.size(); j++) EXPECT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+			expectTheOraclesLikelihoods(*dense, *index, *terms, z);
 		}
 		if (block_places < 4096) continue;
 		// Dense memory grows by a vocabulary's worth per place, the index by
@@ -481,12 +491,7 @@ TEST(FabMap, InvertedIndexEqualsDenseWithCommonWordsAndMerges)
 			for (int k = 0; k < queries; k++)
 			{
 				const WordIds z = scenes.observe(k % 2 ? places[k % places.size()] : scenes.makePlace());
-				const auto q = terms->prepare(z);
-				std::vector<double> a, b;
-				dense->logLikelihoods(q, a);
-				index->logLikelihoods(q, b);
-				ASSERT_EQ(a.size(), b.size());
-				for (size_t j = 0; j < a.size(); j++) ASSERT_NEAR(a[j], b[j], 1e-6) << "place " << j;
+				expectTheOraclesLikelihoods(*dense, *index, *terms, z);
 			}
 		};
 		for (int round = 0; round < 4; round++)
@@ -510,5 +515,62 @@ TEST(FabMap, InvertedIndexEqualsDenseWithCommonWordsAndMerges)
 		size_t with_top = 0;
 		for (const auto& p : places) with_top += std::binary_search(p.begin(), p.end(), 0u);
 		EXPECT_GT(with_top, places.size() * 6 / 10);
+	}
+}
+
+// The open block chooses its complement words as it grows: twenty words
+// seen at each of the first 64 places become complements at the reviews
+// of 8 - 64 places and postings again at 128, when fewer than half of its
+// places have them. Merges in either state, queries between the reviews
+// and a block sealed while they are complements must all agree with the
+// dense oracle.
+TEST(FabMap, TheOpenBlocksComplementWordsFollowTheirFrequency)
+{
+	const uint32_t V = 500;
+	const WordIds common = [] {
+		WordIds w;
+		for (uint32_t q = 0; q < 20; q++) w.push_back(q * 7 + 3);
+		return w;
+	}();
+	auto withCommon = [&](const WordIds& z, bool with) {
+		WordIds out;
+		if (with)
+			std::set_union(z.begin(), z.end(), common.begin(), common.end(), std::back_inserter(out));
+		else
+			std::set_difference(z.begin(), z.end(), common.begin(), common.end(), std::back_inserter(out));
+		return out;
+	};
+	for (uint32_t block_places : {100u, 4096u})
+	{
+		SCOPED_TRACE("block of " + std::to_string(block_places) + " places");
+		SyntheticScenes scenes(V, 40, 21);
+		std::vector<WordIds> training;
+		for (int i = 0; i < 300; i++) training.push_back(withCommon(scenes.observe(scenes.makePlace()), i % 2));
+		const auto terms = std::make_shared<FabMapTerms>(learnChowLiuTree(training, V), 0.39, 0.005);
+		auto dense = makeDenseFabMap1(terms);
+		auto index = makeInvertedIndexFabMap2(terms, block_places);
+		std::vector<WordIds> places;
+		auto compare = [&] {
+			for (int k = 0; k < 4; k++)
+			{
+				const WordIds z = withCommon(scenes.observe(places[(k * 13) % places.size()]), k < 2);
+				expectTheOraclesLikelihoods(*dense, *index, *terms, z);
+			}
+		};
+		auto merge = [&](uint32_t p) {
+			const WordIds z = withCommon(scenes.observe(places[p]), p < 64);
+			dense->mergeIntoPlace(p, z);
+			index->mergeIntoPlace(p, z);
+		};
+		for (int p = 0; p < 150; p++)
+		{
+			places.push_back(scenes.makePlace());
+			const WordIds z = withCommon(scenes.observe(places.back()), p < 64);
+			ASSERT_EQ(dense->addPlace(z), index->addPlace(z));
+			if (p == 40) merge(10);	 // first merge while the common words are complements
+			if (p == 70) merge(66);
+			if (p == 130) merge(5), merge(120);	 // after the review at 128
+			if (p == 20 || p == 40 || p == 70 || p == 99 || p == 110 || p == 130 || p == 149) compare();
+		}
 	}
 }

@@ -2,6 +2,7 @@
 #include <placerec/fabmap/FabMapTerms.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace placerec
@@ -67,18 +68,30 @@ double FabMapTerms::placeValue(uint32_t q, uint32_t m, uint32_t n) const
 FabMapTerms::Query FabMapTerms::prepare(const WordIds& z) const
 {
 	checkAppearanceVector(z, vocabularySize());
+	const uint32_t V = vocabularySize();
 	Query q;
 	q.z = z;
-	q.dense.assign(vocabularySize(), 0);
+	q.dense.assign(V, 0);
+	// Active words marked in a dense array and collected by one scan, eight
+	// at a time, in word order: cheaper than sorting and deduplicating the
+	// ~600 words of a frame (a sixth of a 1,000-place query's time).
+	std::vector<uint8_t> active(V + 7, 0);
 	for (uint32_t w : z)
 	{
 		q.dense[w] = 1;
-		q.active.push_back(w);
+		active[w] = 1;
 		for (uint32_t k = m_tree.child_offsets[w]; k < m_tree.child_offsets[w + 1]; k++)
-			q.active.push_back(m_tree.child_words[k]);
+			active[m_tree.child_words[k]] = 1;
 	}
-	std::sort(q.active.begin(), q.active.end());
-	q.active.erase(std::unique(q.active.begin(), q.active.end()), q.active.end());
+	q.active.reserve(3 * z.size());
+	for (uint32_t w0 = 0; w0 < V; w0 += 8)
+	{
+		uint64_t eight;
+		std::memcpy(&eight, active.data() + w0, sizeof eight);
+		if (eight == 0) continue;
+		for (uint32_t w = w0; w < std::min(w0 + 8, V); w++)
+			if (active[w]) q.active.push_back(w);
+	}
 	return q;
 }
 

@@ -24,10 +24,14 @@
 //   Byte gaps would halve it again, but decoding them costs more
 //   instructions per posting than the memory saves (6.2 against 4.4 ms a
 //   query; one flat 32-bit list per word: 5.2 - 6.4 ms).
-// - Within a sealed block, a word seen at more than half of its places is
-//   kept as its complement (the places that did not see it): the query
-//   adds its correction to the whole block and takes it back there, so the
-//   work per word and block is min(places with, places without).
+// - Within a block, a word seen at more than half of its places is kept as
+//   its complement (the places that did not see it): the query adds its
+//   correction to the whole block and takes it back there, so the work per
+//   word and block is min(places with, places without). The open block
+//   decides which words are complements as it grows (at 8, 16, 32, 64
+//   places and every 128), so young maps, and the 1,000 new-place samples,
+//   which never fill a block, get the same saving (10,000 places: 1,808 of
+//   them and all the samples are in open blocks).
 // - Postings record a place's first observation only and never change.
 //   A place observed again (merged) keeps every word it has seen, with
 //   counts, in per-word exception lists; the query adds to it the
@@ -85,20 +89,63 @@ inline void addToPostings(double* o, const uint16_t* p, const uint16_t* end, dou
 
 bool hasPosting(const uint16_t* p, const uint16_t* end, uint32_t local) { return std::binary_search(p, end, local); }
 
+/** The local indices in [0, n) missing from the sorted `locals`. */
+std::vector<uint16_t> complementOf(const std::vector<uint16_t>& locals, uint32_t n)
+{
+	std::vector<uint16_t> out;
+	out.reserve(n - std::min<size_t>(n, locals.size()));
+	size_t k = 0;
+	for (uint32_t i = 0; i < n; i++)
+	{
+		if (k < locals.size() && locals[k] == i)
+			k++;
+		else
+			out.push_back(uint16_t(i));
+	}
+	return out;
+}
+
+/** One bit per word. */
+struct WordBits
+{
+	std::vector<uint64_t> bits;
+	void reset(uint32_t words) { bits.assign((words + 63) / 64, 0); }
+	bool test(uint32_t q) const { return (bits[q >> 6] >> (q & 63)) & 1; }
+	void flip(uint32_t q) { bits[q >> 6] ^= uint64_t(1) << (q & 63); }
+};
+
+/** Open block sizes at which its complement words are chosen again. */
+bool isComplementReviewPoint(uint32_t places_in_block)
+{
+	return places_in_block == 8 || places_in_block == 16 || places_in_block == 32 || places_in_block == 64 ||
+		places_in_block % 128 == 0;
+}
+
 /** A full block of places, immutable. */
 struct SealedBlock
 {
 	std::vector<uint32_t> start;  ///< per word: its postings are locals[start[q], start[q+1])
-	std::vector<uint64_t> complement;  ///< per word, one bit: postings are the places lacking it
+	WordBits complement;  ///< per word: postings are the places lacking it
 	std::vector<uint16_t> locals;  ///< local indices of places in the block, sorted per word
 
-	bool isComplement(uint32_t q) const { return (complement[q >> 6] >> (q & 63)) & 1; }
+	bool isComplement(uint32_t q) const { return complement.test(q); }
 	const uint16_t* begin(uint32_t q) const { return locals.data() + start[q]; }
 	const uint16_t* end(uint32_t q) const { return locals.data() + start[q + 1]; }
 };
 
 /** Words ahead whose postings a query prefetches. */
 constexpr size_t kPrefetchAhead = 4;
+
+/** What a query needs of an active word, in one cache line: its
+ * contribution to every place's all-absent sum, and its correction at a
+ * single-observation place that saw it, for each query case (z_q, z_p) as
+ * index 2 z_q + z_p. Active words are spread over the vocabulary, so each
+ * costs a cache miss; one line instead of two tables halves them. */
+struct alignas(64) WordQueryTerms
+{
+	std::array<double, 4> absent_delta;	 ///< term(q, a, b, absent) - term(q, 0, 0, absent)
+	std::array<double, 4> single;  ///< correction at a single-observation place
+};
 
 /** An active word of a query with a non-zero correction. */
 struct ActiveTerm
@@ -115,6 +162,25 @@ struct Segment
 	double add;
 };
 
+/** Every segment's postings added to the block's likelihoods `o`. One
+ * word's postings in one block are short (~240 bytes): too short for the
+ * hardware prefetcher, so those of the words a few ahead are requested
+ * while this one's are added (3.1 instead of 4.4 ms a query at 100,000
+ * places). */
+void addSegments(double* o, const std::vector<Segment>& segments)
+{
+	const size_t n = segments.size();
+	for (size_t i = 0; i < n; i++)
+	{
+		if (i + kPrefetchAhead < n)
+		{
+			const Segment& next = segments[i + kPrefetchAhead];
+			for (const uint16_t* p = next.begin; p < next.end; p += 32) __builtin_prefetch(p);
+		}
+		addToPostings(o, segments[i].begin, segments[i].end, segments[i].add);
+	}
+}
+
 class InvertedIndexFabMap2 : public PlaceLikelihoods
 {
    public:
@@ -126,19 +192,26 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		const auto& t = *m_terms;
 		const uint32_t V = t.vocabularySize();
 		m_open.resize(V);
+		m_open_complement.reset(V);
 		m_exceptions.resize(V);
-		m_t0.resize(V);
-		m_corr1.resize(V);
+		m_has_exceptions.reset(V);
+		m_t00.resize(V);
+		m_query_terms.resize(V);
 		m_d00_single.resize(V);
 		m_all_absent = 0;
 		for (uint32_t q = 0; q < V; q++)
 		{
 			const double single = t.placeValue(q, 1, 1);
-			for (int ab = 0; ab < 4; ab++) m_t0[q][ab] = t.term(q, ab >> 1, ab & 1, t.absentValue(q));
-			m_d00_single[q] = t.term(q, 0, 0, single) - m_t0[q][0];
+			std::array<double, 4> t0;
+			for (int ab = 0; ab < 4; ab++) t0[ab] = t.term(q, ab >> 1, ab & 1, t.absentValue(q));
+			m_t00[q] = t0[0];
+			m_d00_single[q] = t.term(q, 0, 0, single) - t0[0];
 			for (int ab = 0; ab < 4; ab++)
-				m_corr1[q][ab] = (t.term(q, ab >> 1, ab & 1, single) - m_t0[q][ab]) - m_d00_single[q];
-			m_all_absent += m_t0[q][0];
+			{
+				m_query_terms[q].absent_delta[ab] = t0[ab] - t0[0];
+				m_query_terms[q].single[ab] = (t.term(q, ab >> 1, ab & 1, single) - t0[ab]) - m_d00_single[q];
+			}
+			m_all_absent += t0[0];
 		}
 	}
 
@@ -151,12 +224,23 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		double s = 0;
 		for (uint32_t w : z)
 		{
-			append(m_open[w], uint16_t(local));
+			if (!m_open_complement.test(w)) append(m_open[w], uint16_t(local));
 			s += m_d00_single[w];
+		}
+		// Complement words record the place where it lacks them (both
+		// lists sorted: one merge).
+		size_t k = 0;
+		for (uint32_t w : m_open_complement_words)
+		{
+			while (k < z.size() && z[k] < w) k++;
+			if (k == z.size() || z[k] != w) append(m_open[w], uint16_t(local));
 		}
 		m_observations.push_back(1);
 		m_s.push_back(s);
-		if (local + 1 == m_block_places) sealOpenBlock();
+		if (local + 1 == m_block_places)
+			sealOpenBlock();
+		else if (isComplementReviewPoint(local + 1))
+			reviewOpenComplements(local + 1);
 		return j;
 	}
 
@@ -175,7 +259,10 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 			if (e != exc.end() && exceptionPlace(*e) == j)
 				*e = makeException(j, exceptionCount(*e) + 1, *e & kFirstFlag);
 			else
+			{
 				exc.insert(e, makeException(j, 1, false));
+				markExceptions(w);
+			}
 		}
 		// Every word the place has seen changes value with its number of
 		// observations (a binary search per word: merges are rare, and not
@@ -184,10 +271,11 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		double s = 0;
 		for (uint32_t w = 0; w < t.vocabularySize(); w++)
 		{
+			if (!m_has_exceptions.test(w)) continue;
 			const auto& exc = m_exceptions[w];
 			const auto e = findException(exc, j);
 			if (e == exc.end() || exceptionPlace(*e) != j) continue;
-			s += t.term(w, 0, 0, t.placeValue(w, exceptionCount(*e), m_observations[j])) - m_t0[w][0];
+			s += t.term(w, 0, 0, t.placeValue(w, exceptionCount(*e), m_observations[j])) - m_t00[w];
 		}
 		m_s[j] = s;
 	}
@@ -195,14 +283,26 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 	void logLikelihoods(const FabMapTerms::Query& query, std::vector<double>& out) const override
 	{
 		const auto& t = *m_terms;
-		double base = m_all_absent;
+		double base = m_all_absent, open_complements = 0;
 		std::vector<ActiveTerm> active;
+		std::vector<Segment> open_segments;
 		active.reserve(query.active.size());
+		open_segments.reserve(query.active.size());
+		// The words' terms and open-block postings are spread over tables
+		// of the vocabulary's size: all looked up in this one pass, so that
+		// their cache misses overlap.
 		for (uint32_t q : query.active)
 		{
 			const int a = query.dense[q], b = t.parentValue(q, query.dense), ab = a * 2 + b;
-			base += m_t0[q][ab] - m_t0[q][0];
-			if (ab != 0) active.push_back({q, a, b, m_corr1[q][ab]});  // else zero by construction
+			const WordQueryTerms& terms = m_query_terms[q];
+			base += terms.absent_delta[ab];
+			if (ab == 0) continue;	// no correction, by construction
+			const double single = terms.single[ab];
+			active.push_back({q, a, b, single});
+			const auto& open = m_open[q];
+			const bool complement = m_open_complement.test(q);
+			open_segments.push_back({open.data(), open.data() + open.size(), complement ? -single : single});
+			if (complement) open_complements += single;
 		}
 		out.resize(places());
 		const uint32_t B = m_block_places;
@@ -225,35 +325,20 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 			double* o = out.data() + k * B;
 			const double* s = m_s.data() + k * B;
 			for (uint32_t i = 0; i < B; i++) o[i] = whole_block + s[i];
-			// One word's postings in one block are short (~240 bytes): too
-			// short for the hardware prefetcher, so ask for those of the
-			// words a few ahead while adding this one's (3.1 instead of
-			// 4.4 ms a query at 100,000 places).
-			const size_t n = segments.size();
-			for (size_t i = 0; i < n; i++)
-			{
-				if (i + kPrefetchAhead < n)
-				{
-					const Segment& next = segments[i + kPrefetchAhead];
-					for (const uint16_t* p = next.begin; p < next.end; p += 32) __builtin_prefetch(p);
-				}
-				addToPostings(o, segments[i].begin, segments[i].end, segments[i].add);
-			}
+			addSegments(o, segments);
 		}
 		const size_t first_open = m_sealed.size() * size_t(B);
-		double* o = out.data() + first_open;
-		for (size_t j = first_open; j < places(); j++) out[j] = base + m_s[j];
+		for (size_t j = first_open; j < places(); j++) out[j] = base + open_complements + m_s[j];
+		addSegments(out.data() + first_open, open_segments);
 		for (const ActiveTerm& w : active)
 		{
-			const auto& open = m_open[w.q];
-			addToPostings(o, open.data(), open.data() + open.size(), w.single);
-		}
-		for (const ActiveTerm& w : active)
+			if (!m_has_exceptions.test(w.q)) continue;
 			for (uint32_t e : m_exceptions[w.q])
 			{
 				const uint32_t j = exceptionPlace(e);
 				out[j] += mergedCorrection(w, e, m_observations[j]) - ((e & kFirstFlag) ? w.single : 0.0);
 			}
+		}
 	}
 
 	uint32_t places() const override { return uint32_t(m_observations.size()); }
@@ -262,9 +347,11 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 	{
 		size_t bytes = 0;
 		for (const auto& b : m_sealed)
-			bytes += b.start.capacity() * sizeof(uint32_t) + b.complement.capacity() * sizeof(uint64_t) +
+			bytes += b.start.capacity() * sizeof(uint32_t) + b.complement.bits.capacity() * sizeof(uint64_t) +
 				b.locals.capacity() * sizeof(uint16_t);
 		for (const auto& g : m_open) bytes += g.capacity() * sizeof(uint16_t);
+		bytes += m_open_complement.bits.capacity() * sizeof(uint64_t) +
+			m_open_complement_words.capacity() * sizeof(uint32_t);
 		for (const auto& e : m_exceptions) bytes += e.capacity() * sizeof(uint32_t);
 		bytes += m_sealed.capacity() * sizeof(SealedBlock) + m_open.capacity() * sizeof(m_open[0]) +
 			m_exceptions.capacity() * sizeof(m_exceptions[0]);
@@ -279,13 +366,19 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 	{
 		const auto& t = *m_terms;
 		const double e1 = t.placeValue(w.q, exceptionCount(e), n);
-		return (t.term(w.q, w.a, w.b, e1) - m_t0[w.q][w.a * 2 + w.b]) - (t.term(w.q, 0, 0, e1) - m_t0[w.q][0]);
+		return t.term(w.q, w.a, w.b, e1) - t.term(w.q, 0, 0, e1) - m_query_terms[w.q].absent_delta[w.a * 2 + w.b];
+	}
+
+	void markExceptions(uint32_t w)
+	{
+		if (!m_has_exceptions.test(w)) m_has_exceptions.flip(w);
 	}
 
 	void insertException(uint32_t w, uint32_t entry)
 	{
 		auto& exc = m_exceptions[w];
 		exc.insert(findException(exc, exceptionPlace(entry)), entry);
+		markExceptions(w);
 	}
 
 	/** The words of place j's first observation, read back from the
@@ -301,58 +394,72 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 				const SealedBlock& b = m_sealed[block];
 				if (hasPosting(b.begin(w), b.end(w), local) != b.isComplement(w)) words.push_back(w);
 			}
-			else if (hasPosting(m_open[w].data(), m_open[w].data() + m_open[w].size(), local))
+			else if (hasPosting(m_open[w].data(), m_open[w].data() + m_open[w].size(), local) !=
+					 m_open_complement.test(w))
 				words.push_back(w);
 		}
 		return words;
+	}
+
+	/** Each word of the open block (n places) kept as its postings or as
+	 * their complement, whichever is shorter. */
+	void reviewOpenComplements(uint32_t n)
+	{
+		const uint32_t V = m_terms->vocabularySize();
+		m_open_complement_words.clear();
+		for (uint32_t w = 0; w < V; w++)
+		{
+			auto& locals = m_open[w];
+			const bool complement = m_open_complement.test(w);
+			const size_t with = complement ? n - locals.size() : locals.size();
+			if ((with * 2 > n) != complement)
+			{
+				locals = complementOf(locals, n);
+				m_open_complement.flip(w);
+			}
+			if (m_open_complement.test(w)) m_open_complement_words.push_back(w);
+		}
 	}
 
 	/** The open block's postings -> a sealed block; the open block empties. */
 	void sealOpenBlock()
 	{
 		const uint32_t V = m_terms->vocabularySize(), B = m_block_places;
+		reviewOpenComplements(B);
 		SealedBlock block;
 		block.start.resize(V + 1);
-		block.complement.assign((V + 63) / 64, 0);
 		size_t total = 0;
 		for (const auto& g : m_open) total += g.size();
 		block.locals.reserve(total);
 		for (uint32_t w = 0; w < V; w++)
 		{
 			block.start[w] = uint32_t(block.locals.size());
-			const auto& locals = m_open[w];
-			if (locals.size() * 2 <= B)
-				block.locals.insert(block.locals.end(), locals.begin(), locals.end());
-			else
-			{
-				block.complement[w >> 6] |= uint64_t(1) << (w & 63);
-				size_t k = 0;
-				for (uint32_t i = 0; i < B; i++)
-				{
-					if (k < locals.size() && locals[k] == i)
-						k++;
-					else
-						block.locals.push_back(uint16_t(i));
-				}
-			}
+			block.locals.insert(block.locals.end(), m_open[w].begin(), m_open[w].end());
 			m_open[w].clear();
 		}
 		block.start[V] = uint32_t(block.locals.size());
 		block.locals.shrink_to_fit();
+		block.complement = m_open_complement;
 		m_sealed.push_back(std::move(block));
+		m_open_complement.reset(V);
+		m_open_complement_words.clear();
 	}
 
 	std::shared_ptr<const FabMapTerms> m_terms;
 	uint32_t m_block_places;
 	std::vector<SealedBlock> m_sealed;
 	/** The open (last, not yet full) block: per word, the local indices of
-	 * the places that saw it. */
+	 * the places that saw it, or of those that did not (complement). */
 	std::vector<std::vector<uint16_t>> m_open;
+	WordBits m_open_complement;
+	std::vector<uint32_t> m_open_complement_words;	///< sorted
 	/** Per word, sorted by place: merged places that have seen it. */
 	std::vector<std::vector<uint32_t>> m_exceptions;
 	std::vector<uint16_t> m_observations;  ///< per place
 	std::vector<double> m_s;  ///< per place: S_j
-	std::vector<std::array<double, 4>> m_t0, m_corr1;
+	WordBits m_has_exceptions;	///< words with exceptions: most have none, and a query skips them
+	std::vector<double> m_t00;	///< per word: term(q, 0, 0, absent)
+	std::vector<WordQueryTerms> m_query_terms;
 	std::vector<double> m_d00_single;
 	double m_all_absent = 0;
 };
