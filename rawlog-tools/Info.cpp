@@ -56,7 +56,8 @@ int info(const std::vector<std::string>& args, std::ostream& out)
 {
 	const CommandLine cl(args, {}, {});
 	if (cl.positional().size() != 1) throw UsageError("expected exactly one rawlog");
-	RawlogReader reader(cl.positional()[0]);
+	// A cut recording is described up to its break, which is reported.
+	RawlogReader reader(cl.positional()[0], OnRawlogBreak::EndThere);
 
 	// Keyed by class and sensor label, in first-seen order.
 	std::map<std::pair<std::string, std::string>, SensorStats> stats;
@@ -86,6 +87,7 @@ int info(const std::vector<std::string>& args, std::ostream& out)
 
 	out << "rawlog: " << reader.path() << "\n";
 	out << "entries: " << entries << "\n";
+	if (reader.brokenAt()) out << "broken: " << reader.brokenAt()->describe() << "\n";
 	out << "images folder: "
 		<< (mrpt::system::directoryExists(reader.imagesDirectory()) ? reader.imagesDirectory() : std::string("(none)"))
 		<< "\n\n";

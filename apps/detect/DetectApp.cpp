@@ -246,6 +246,12 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 
 	DriveReader reader(m_rawlog, m_options);
 	reader.onBadObservation([&](const InputError& e) { warn(std::string(e.what()) + " (observation skipped)"); });
+	// A recording cut by a power loss or a full disk is still a drive: its
+	// results are those of the frames before the break.
+	reader.onBrokenRawlog([&](const RawlogBreak& b) {
+		warnings << "placerec-detect: warning: " << m_rawlog << ": " << b.describe()
+				 << "; the results are for the drive up to there (report.json: input_complete false)\n";
+	});
 	ProgressBar progress("placerec-detect: " + fs::path(m_rawlog).filename().string());
 	const DriveSummary drive = reader.read(
 		[&](SensorFrame& f) {
@@ -443,7 +449,12 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		  << "  \"config\": \"" << jsonEscape(abs(m_config)) << "\",\n"
 		  << "  \"model\": \"" << jsonEscape(abs(m_model)) << "\",\n"
 		  << "  \"ground_truth\": \"" << jsonEscape(abs(m_ground_truth)) << "\",\n"
-		  << "  \"frames\": " << drive.frames << ",\n"
+		  << "  \"input_complete\": " << (drive.rawlog_break ? "false" : "true") << ",\n";
+		if (drive.rawlog_break)
+			o << "  \"input_break\": {\"kind\": \"" << drive.rawlog_break->kindName()
+			  << "\", \"entry\": " << drive.rawlog_break->entry << ", \"byte\": " << drive.rawlog_break->byte
+			  << ", \"reason\": \"" << jsonEscape(drive.rawlog_break->reason) << "\"},\n";
+		o << "  \"frames\": " << drive.frames << ",\n"
 		  << "  \"frames_with_lidar_and_stereo\": " << drive.frames_with_both << ",\n"
 		  << "  \"lidar_only_frames\": " << drive.lidar_only_frames << ",\n"
 		  << "  \"stereo_only_frames\": " << drive.camera_only_frames << ",\n"
@@ -494,6 +505,10 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		<< mrpt::format("  time span         %.3f s\n", drive.last_frame_s - drive.first_frame_s)
 		<< mrpt::format("  odometry records  %zu, GPS fixes %zu, ground truth for %zu frames\n",
 						drive.odometry_records, drive.gps_fixes, with_gt);
+	if (drive.rawlog_break)
+		out << mrpt::format("  input             %s at entry %zu (byte %llu): frames up to there\n",
+							drive.rawlog_break->kindName(), drive.rawlog_break->entry,
+							static_cast<unsigned long long>(drive.rawlog_break->byte));
 	if (drive.bad_observations || drive.skipped_frames)
 		out << mrpt::format("  skipped           %zu bad observations, %zu frames\n", drive.bad_observations,
 							drive.skipped_frames);

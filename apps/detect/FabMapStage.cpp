@@ -56,7 +56,9 @@ std::vector<FabMapStreamSummary> FabMapStage::run(
 	// Appearance records per stream, in time order.
 	std::map<std::string, std::vector<Record>> records;
 	{
-		RawlogReader reader(rawlog);
+		// The drive's reader has already reported a break in this rawlog:
+		// the records before it are the drive.
+		RawlogReader reader(rawlog, OnRawlogBreak::EndThere);
 		ProgressBar progress("placerec-detect: appearance records");
 		RawlogItem item;
 		while (reader.next(item))

@@ -4,6 +4,7 @@
 #include <placerec/app/CommandLine.h>
 #include <placerec/config/OptionsBase.h>
 #include <placerec/io/InputError.h>
+#include <placerec/io/RawlogWriter.h>
 
 #include <filesystem>
 #include <sstream>
@@ -83,19 +84,20 @@ TEST(DetectApp, AFailedRunLeavesEarlierResultsIntact)
 	ASSERT_EQ(good.run(o), 0);
 	const std::string before = readFile(dir.file("run/frames.csv"));
 
-	// A truncated copy of the sample drive fails part way through.
-	const std::string sample = readFile(PLACEREC_SAMPLE_RAWLOG);
-	writeFile(dir.file("cut.rawlog"), sample.substr(0, sample.size() * 2 / 3));
+	// A copy of the sample drive whose first record is broken is no drive.
+	std::string sample = readFile(PLACEREC_SAMPLE_RAWLOG);
+	sample.replace(10, 64, std::string(64, '\x5A'));
+	writeFile(dir.file("broken.rawlog"), sample);
 	DetectApp bad;
-	ASSERT_TRUE(bad.initialize({"--rawlog", dir.file("cut.rawlog"), "--out", dir.file("run"), "--quiet"}, o));
+	ASSERT_TRUE(bad.initialize({"--rawlog", dir.file("broken.rawlog"), "--out", dir.file("run"), "--quiet"}, o));
 	try
 	{
 		bad.run(o);
-		FAIL() << "truncated rawlog accepted";
+		FAIL() << "broken rawlog accepted";
 	}
 	catch (const InputError& e)
 	{
-		EXPECT_NE(std::string(e.what()).find(dir.file("cut.rawlog")), std::string::npos) << e.what();
+		EXPECT_NE(std::string(e.what()).find(dir.file("broken.rawlog")), std::string::npos) << e.what();
 	}
 	EXPECT_EQ(readFile(dir.file("run/frames.csv")), before);
 	for (const auto& e : fs::directory_iterator(dir.file("run")))
@@ -105,4 +107,68 @@ TEST(DetectApp, AFailedRunLeavesEarlierResultsIntact)
 	ASSERT_TRUE(missing.initialize({"--rawlog", dir.file("none.rawlog"), "--out", dir.file("run"), "--quiet"}, o));
 	EXPECT_THROW(missing.run(o), InputError);
 	EXPECT_EQ(readFile(dir.file("run/frames.csv")), before);
+}
+
+// A recording cut part way (a power loss, a full disk) is the drive up to
+// the cut: the run succeeds with a warning naming the byte, every output is
+// complete for the frames read, report.json says the input was cut, and the
+// loops found before the cut are those of the whole drive.
+TEST(DetectApp, ACutRecordingGivesTheResultsOfTheDriveBeforeTheCut)
+{
+	TempDir dir;
+	auto detect = [&](const std::string& rawlog, const std::string& run) {
+		std::string out;
+		EXPECT_EQ(runCommand(binPath("placerec-detect") + " --quiet --rawlog " + rawlog + " --out " + dir.file(run), out), 0)
+			<< out;
+		return out;
+	};
+	detect(PLACEREC_SIM_SAMPLE_RAWLOG, "full");
+	const std::string sample = readFile(PLACEREC_SIM_SAMPLE_RAWLOG);
+	writeFile(dir.file("cut.rawlog"), sample.substr(0, sample.size() / 2));
+	fs::create_directory_symlink(fs::absolute(imagesDirectoryFor(PLACEREC_SIM_SAMPLE_RAWLOG)), dir.file("cut_Images"));
+	const std::string out = detect(dir.file("cut.rawlog"), "cut");
+	EXPECT_NE(out.find("warning: " + dir.file("cut.rawlog") + ": truncated rawlog: it ends inside entry"),
+			  std::string::npos)
+		<< out;
+	EXPECT_NE(out.find("input             cut at entry"), std::string::npos) << out;
+	EXPECT_EQ(out.find("===="), std::string::npos) << out;
+
+	const std::string json = readFile(dir.file("cut/report.json"));
+	EXPECT_NE(json.find("\"input_complete\": false"), std::string::npos) << json;
+	EXPECT_NE(json.find("\"input_break\": {\"kind\": \"cut\", \"entry\": "), std::string::npos) << json;
+	EXPECT_NE(readFile(dir.file("full/report.json")).find("\"input_complete\": true"), std::string::npos);
+	EXPECT_FALSE(fs::exists(dir.file("cut/loops.csv.partial")));
+
+	// The frames up to the cut are the whole drive's first ones.
+	auto rows = [](const std::string& csv) {
+		std::vector<std::string> r;
+		std::istringstream in(csv);
+		for (std::string line; std::getline(in, line);) r.push_back(line);
+		return r;
+	};
+	const auto full_frames = rows(readFile(dir.file("full/frames.csv")));
+	const auto cut_frames = rows(readFile(dir.file("cut/frames.csv")));
+	const size_t frames = cut_frames.size() - 1;
+	EXPECT_GT(frames, 40u);
+	EXPECT_LT(frames, full_frames.size() - 40);
+	EXPECT_NE(json.find("\"frames\": " + std::to_string(frames) + ","), std::string::npos) << json;
+	auto firstColumns = [](const std::string& row) {  // frame, time, points (ground truth is beside the original)
+		size_t p = 0;
+		for (int k = 0; k < 3; k++) p = row.find(',', p) + 1;
+		return row.substr(0, p);
+	};
+	for (size_t i = 1; i <= frames; i++) EXPECT_EQ(firstColumns(cut_frames[i]), firstColumns(full_frames[i]));
+
+	// Every loop row of a query frame before the last two (whose local maps
+	// miss the sweeps after the cut) is the whole drive's.
+	const auto full_loops = rows(readFile(dir.file("full/loops.csv")));
+	const std::string cut_loops = readFile(dir.file("cut/loops.csv"));
+	size_t compared = 0;
+	for (size_t i = 1; i < full_loops.size(); i++)
+	{
+		if (std::stoul(full_loops[i]) + 2 >= frames) continue;
+		compared++;
+		EXPECT_NE(cut_loops.find(full_loops[i] + "\n"), std::string::npos) << full_loops[i];
+	}
+	EXPECT_GT(compared, 20u);
 }

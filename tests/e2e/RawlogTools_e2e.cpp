@@ -248,6 +248,15 @@ TEST(RawlogInfo, ReportsSensorsCountsAndPipelineUse)
 	EXPECT_EQ(rawlogTool("info /nonexistent.rawlog", out), 1);
 	EXPECT_NE(out.find("/nonexistent.rawlog: rawlog file does not exist"), std::string::npos) << out;
 	EXPECT_EQ(rawlogTool("frobnicate", out), 2);
+
+	// A cut copy: what is before the cut, and where it broke.
+	TempDir dir;
+	const std::string gz = readFile(mrptDataset("2006-01ENE-21-SENA_Telecom Faculty_one_loop_only.rawlog"));
+	writeFile(dir.file("cut.rawlog"), gz.substr(0, gz.size() / 2));
+	ASSERT_EQ(rawlogTool("info " + dir.file("cut.rawlog"), out), 0) << out;
+	EXPECT_NE(out.find("entries: 222\n"), std::string::npos) << out;
+	EXPECT_NE(out.find("broken: truncated rawlog: it ends inside entry 222 (byte 246198 "), std::string::npos) << out;
+	EXPECT_NE(out.find("odometry (increments)"), std::string::npos) << out;
 }
 
 TEST(StockMrptTools, RawlogEditReadsTheProjectsClassesThroughThePlugin)

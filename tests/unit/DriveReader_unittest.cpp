@@ -58,3 +58,37 @@ TEST(DriveReader, LabelFilterSelectsTheLidar)
 	all.read([&](SensorFrame& f) { points.push_back(f.lidar->size()); });
 	EXPECT_EQ(points, (std::vector<size_t>{11305}));
 }
+
+// A cut rawlog: without a handler the break is an error naming the file;
+// with one, the drive is what came before it, with its odometry, and the
+// summary and the handler say where it broke.
+TEST(DriveReader, ACutRawlogIsTheDriveBeforeTheCutWhenAskedFor)
+{
+	TempDir dir;
+	const std::string gz = readFile(mrptDataset("2006-01ENE-21-SENA_Telecom Faculty_one_loop_only.rawlog"));
+	const std::string cut = dir.file("cut.rawlog");
+	writeFile(cut, gz.substr(0, gz.size() / 2));
+
+	DriveReader strict(cut, {});
+	try
+	{
+		strict.read([](SensorFrame&) {});
+		FAIL() << "a cut rawlog read as whole";
+	}
+	catch (const InputError& e)
+	{
+		EXPECT_NE(std::string(e.what()).find(cut + ": truncated rawlog"), std::string::npos) << e.what();
+	}
+
+	DriveReader lenient(cut, {});
+	std::vector<RawlogBreak> told;
+	lenient.onBrokenRawlog([&](const RawlogBreak& b) { told.push_back(b); });
+	const DriveSummary s = lenient.read([](SensorFrame&) {});
+	ASSERT_TRUE(s.rawlog_break.has_value());
+	ASSERT_EQ(told.size(), 1u);
+	EXPECT_EQ(told[0].entry, s.rawlog_break->entry);
+	EXPECT_EQ(s.rawlog_break->kind, RawlogBreakKind::Cut);
+	EXPECT_GT(s.odometry_records, 100u);
+	EXPECT_LT(s.odometry_records, 224u);
+	EXPECT_EQ(lenient.odometry().size(), s.odometry_records) << "the odometry before the cut is kept";
+}

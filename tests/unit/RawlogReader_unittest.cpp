@@ -109,6 +109,59 @@ TEST(RawlogReader, TruncatedRawlogIsAnErrorAfterTheCompleteEntries)
 	EXPECT_NE(msg.find(cut), std::string::npos) << msg;
 	EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
 	EXPECT_NE(msg.find("entry"), std::string::npos) << msg;
+	EXPECT_EQ(msg.find("===="), std::string::npos) << "no MRPT banner: " << msg;
+	EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+}
+
+// A recording cut part way, plain or gz-compressed, ends at its last whole
+// record and says where it broke; a record that cannot be decoded with data
+// after it is reported as corrupt.
+TEST(RawlogReader, ABrokenRawlogEndsBeforeTheBreakAndReportsIt)
+{
+	TempDir dir;
+	const std::string plain = dir.file("full.rawlog");
+	decompress(mrptDataset(kSensoryFrameRawlog), plain);
+	const std::string bytes = readFile(plain), gz = readFile(mrptDataset(kSensoryFrameRawlog));
+	const size_t whole = readAll(plain).back().entry_index + 1;
+	struct Case
+	{
+		std::string name, content;
+		RawlogBreakKind kind;
+	};
+	const std::vector<Case> cases = {
+		{"cut.rawlog", bytes.substr(0, bytes.size() / 2), RawlogBreakKind::Cut},
+		{"cut_gz.rawlog", gz.substr(0, gz.size() / 2), RawlogBreakKind::Cut},
+		{"corrupt.rawlog", bytes.substr(0, bytes.size() / 2) + std::string(4096, '\0') + bytes.substr(bytes.size() / 2),
+		 RawlogBreakKind::Corrupt},
+	};
+	for (const auto& c : cases)
+	{
+		SCOPED_TRACE(c.name);
+		writeFile(dir.file(c.name), c.content);
+		RawlogReader r(dir.file(c.name), OnRawlogBreak::EndThere);
+		RawlogItem it;
+		size_t last_entry = 0, items = 0;
+		while (r.next(it)) last_entry = it.entry_index, items++;
+		EXPECT_FALSE(r.next(it)) << "stays at its end";
+		ASSERT_TRUE(r.brokenAt().has_value());
+		const RawlogBreak& b = *r.brokenAt();
+		EXPECT_EQ(b.kind, c.kind) << b.describe();
+		EXPECT_GT(items, 100u);
+		EXPECT_LT(b.entry, whole);
+		EXPECT_GE(b.entry, last_entry + 1) << "every record before the break delivered";
+		EXPECT_LE(b.entry, last_entry + 2) << "(records without sensor data are not items)";
+		EXPECT_GT(b.byte, 0u);
+		EXPECT_LT(b.byte, bytes.size());
+		EXPECT_FALSE(b.reason.empty());
+		EXPECT_EQ(b.reason.find("===="), std::string::npos) << b.reason;
+		EXPECT_NE(b.describe().find(std::to_string(b.byte)), std::string::npos) << b.describe();
+	}
+	RawlogReader complete(plain, OnRawlogBreak::EndThere);
+	RawlogItem it;
+	while (complete.next(it)) {}
+	EXPECT_FALSE(complete.brokenAt().has_value()) << "a whole rawlog has no break";
+	EXPECT_EQ(exceptionReason("==== MRPT exception ====\nMessage:  it broke \nLocation: x.h:1\n"), "it broke");
+	EXPECT_EQ(exceptionReason("plain message\nsecond line"), "plain message");
 }
 
 TEST(RawlogReader, FilesThatAreNotRawlogsAreErrors)

@@ -40,7 +40,7 @@ DriveSummary DriveReader::read(
 	const std::function<void(double)>& on_progress)
 {
 	m_odometry_records_read = 0;
-	RawlogReader reader(m_path);
+	RawlogReader reader(m_path, m_on_break ? OnRawlogBreak::EndThere : OnRawlogBreak::Throw);
 	FrameGrouper grouper(m_options.grouping.max_time_difference_s);
 	OdometryBuilder odometry;
 	m_odometry_live = &odometry.trajectory();
@@ -181,6 +181,11 @@ DriveSummary DriveReader::read(
 	}
 	emit(grouper.flush());
 	neighbours.flush(odometry.trajectory(), take);
+	if (reader.brokenAt())
+	{
+		summary.rawlog_break = reader.brokenAt();
+		m_on_break(*summary.rawlog_break);
+	}
 	summary.frames_taken_without_odometry = selector.takenWithoutOdometry();
 	if (on_progress) on_progress(1.0);
 	m_odometry = odometry.trajectory();

@@ -10,6 +10,7 @@
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/RawlogWriter.h>
 
+#include <algorithm>
 #include <deque>
 
 namespace placerec
@@ -50,11 +51,46 @@ struct RawlogReader::Impl
 	std::deque<RawlogItem> queued;
 	size_t entry_index = 0;
 	bool at_end = false;
+	OnRawlogBreak on_break = OnRawlogBreak::Throw;
+	std::optional<RawlogBreak> broken_at;
 };
 
-RawlogReader::RawlogReader(const std::string& path)
+std::string RawlogBreak::describe() const
+{
+	const std::string where = "entry " + std::to_string(entry) + " (byte " + std::to_string(byte) +
+		" of the uncompressed stream, after " + std::to_string(entry) + " whole records)";
+	return (kind == RawlogBreakKind::Cut ? "truncated rawlog: it ends inside " : "corrupt rawlog at ") + where +
+		(reason.empty() ? "" : ": " + reason);
+}
+
+std::string exceptionReason(const std::string& what)
+{
+	// MRPT: "==== MRPT exception ====\nMessage:  <reason>\nLocation: ...".
+	const std::string tag = "Message:";
+	const size_t m = what.find(tag);
+	std::string line;
+	if (m != std::string::npos)
+		line = what.substr(m + tag.size(), what.find('\n', m) - (m + tag.size()));
+	else
+	{
+		size_t start = 0;
+		while (start < what.size())
+		{
+			const size_t end = std::min(what.find('\n', start), what.size());
+			line = what.substr(start, end - start);
+			if (!line.empty() && line.rfind("====", 0) != 0) break;
+			line.clear();
+			start = end + 1;
+		}
+	}
+	const size_t first = line.find_first_not_of(" \t"), last = line.find_last_not_of(" \t\r");
+	return first == std::string::npos ? std::string() : line.substr(first, last - first + 1);
+}
+
+RawlogReader::RawlogReader(const std::string& path, OnRawlogBreak on_break)
 	: m_impl(std::make_unique<Impl>()), m_path(path)
 {
+	m_impl->on_break = on_break;
 	if (!mrpt::system::fileExists(path))
 		throw InputError(path, "rawlog file does not exist");
 	if (mrpt::system::directoryExists(path))
@@ -95,15 +131,21 @@ bool RawlogReader::next(RawlogItem& item)
 					throw InputError(m_path, "rawlog holds no objects");
 				return false;
 			}
-			const std::string what = e.what();
-			throw InputError(
-				m_path,
-				std::string(d.entry_index == 0
-								? "not an MRPT rawlog, or corrupt at its start"
-								: "truncated or corrupt rawlog") +
-					" (entry " + std::to_string(d.entry_index) + ", byte " +
-					std::to_string(before) + " of the uncompressed stream): " +
-					what.substr(0, what.find('\n')));
+			const std::string reason = exceptionReason(e.what());
+			if (d.entry_index == 0)
+				throw InputError(m_path, "not an MRPT rawlog, or corrupt at its start: " + reason);
+			// Cut or corrupt: a file cut inside the record has nothing
+			// after it.
+			char probe;
+			RawlogBreak broken;
+			broken.kind = d.file.Read(&probe, 1) == 0 ? RawlogBreakKind::Cut : RawlogBreakKind::Corrupt;
+			broken.entry = d.entry_index;
+			broken.byte = before;
+			broken.reason = reason;
+			if (d.on_break == OnRawlogBreak::Throw) throw InputError(m_path, broken.describe());
+			d.at_end = true;
+			d.broken_at = broken;
+			return false;
 		}
 		const size_t idx = d.entry_index++;
 		if (auto sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(obj))
@@ -127,6 +169,8 @@ bool RawlogReader::next(RawlogItem& item)
 	d.queued.pop_front();
 	return true;
 }
+
+const std::optional<RawlogBreak>& RawlogReader::brokenAt() const { return m_impl->broken_at; }
 
 double RawlogReader::progress() const
 {

@@ -9,6 +9,7 @@
 #include <placerec/core/StereoPair.h>
 #include <placerec/core/Trajectory.h>
 #include <placerec/io/InputError.h>
+#include <placerec/io/RawlogBreak.h>
 
 #include <functional>
 #include <optional>
@@ -59,6 +60,9 @@ struct DriveSummary
 	 * taken (the counts above are of frames taken), and frames taken
 	 * because no odometry told their spacing. */
 	size_t frames_not_taken = 0, frames_taken_without_odometry = 0;
+	/** With a broken-rawlog handler: where the rawlog broke off (the drive
+	 * is the part before it). */
+	std::optional<RawlogBreak> rawlog_break;
 };
 
 /** Reads a drive from a rawlog (RawlogReader): lidar and stereo
@@ -89,6 +93,12 @@ class DriveReader
 	 * indices stay consecutive). Unset: the InputError is thrown. */
 	void onBadObservation(std::function<void(const InputError&)> handler) { m_on_bad = std::move(handler); }
 
+	/** Set: a rawlog that breaks part way (cut, or a corrupt record) ends
+	 * the drive there: every frame read before the break is handed over as
+	 * at a normal end, the summary records the break, and `handler` is told
+	 * of it. Unset: the InputError is thrown (after the frames read). */
+	void onBrokenRawlog(std::function<void(const RawlogBreak&)> handler) { m_on_break = std::move(handler); }
+
    private:
 	std::string m_path;
 	DriveReaderOptions m_options;
@@ -96,6 +106,7 @@ class DriveReader
 	size_t m_odometry_records_read = 0;
 	const Trajectory* m_odometry_live = nullptr;
 	std::function<void(const InputError&)> m_on_bad;
+	std::function<void(const RawlogBreak&)> m_on_break;
 };
 
 }  // namespace placerec

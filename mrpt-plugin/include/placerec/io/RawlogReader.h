@@ -3,9 +3,11 @@
 
 #include <mrpt/obs/CAction.h>
 #include <mrpt/obs/CObservation.h>
+#include <placerec/io/RawlogBreak.h>
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace placerec
@@ -29,17 +31,23 @@ struct RawlogItem
  * (MRPT's `<name>_Images` beside it), which the constructor makes the
  * process-wide CImage base path.
  *
- * Errors are InputError naming the file: missing, not a rawlog, or
- * truncated/corrupt (with the entry index and byte offset where it broke).
- * The file is only ever opened for reading. */
+ * Errors are InputError naming the file: missing, not a rawlog, or, with
+ * OnRawlogBreak::Throw, truncated/corrupt (with the entry index and byte
+ * offset where it broke). With OnRawlogBreak::EndThere a rawlog that breaks
+ * part way ends before the broken record, and brokenAt() says where and
+ * how. The file is only ever opened for reading. */
 class RawlogReader
 {
    public:
-	explicit RawlogReader(const std::string& path);
+	explicit RawlogReader(const std::string& path, OnRawlogBreak on_break = OnRawlogBreak::Throw);
 	~RawlogReader();
 
-	/** Fills `item` with the next observation or action; false at the end. */
+	/** Fills `item` with the next observation or action; false at the end
+	 * (of the file, or before a break with OnRawlogBreak::EndThere). */
 	bool next(RawlogItem& item);
+
+	/** Set once the reader has stopped at a break (EndThere only). */
+	const std::optional<RawlogBreak>& brokenAt() const;
 
 	/** Fraction of the (compressed) file consumed so far, in [0, 1]. */
 	double progress() const;
