@@ -3,6 +3,7 @@
 set(PLACEREC_SOURCES
   src/app/CommandLine.cpp
   src/app/ProgressBar.cpp
+  src/app/StopSignals.cpp
   src/app/ShareDirectory.cpp
   src/bow/NearestCentre.cpp
   src/bow/StreamWords.cpp

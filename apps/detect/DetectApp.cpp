@@ -12,6 +12,7 @@
 #include <placerec/app/CommandLine.h>
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
+#include <placerec/app/StopSignals.h>
 #include <placerec/config/AppConfig.h>
 #include <placerec/io/AtomicFile.h>
 #include <placerec/io/InputError.h>
@@ -252,6 +253,11 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		warnings << "placerec-detect: warning: " << m_rawlog << ": " << b.describe()
 				 << "; the results are for the drive up to there (report.json: input_complete false)\n";
 	});
+	// Ctrl-C or SIGTERM ends the drive at the next record: the results are
+	// written for the frames read, marked as stopped (a second signal kills).
+	// Installed until the run returns, so outputs being written complete.
+	const StopSignals stop_signals;
+	reader.stopWhen(&StopSignals::requested);
 	ProgressBar progress("placerec-detect: " + fs::path(m_rawlog).filename().string());
 	const DriveSummary drive = reader.read(
 		[&](SensorFrame& f) {
@@ -334,6 +340,10 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		});
 	if (!m_quiet) progress.finish(mrpt::format("%zu frames, %zu loops", rows.size(), m_summary.fused.accepted));
 	m_summary.drive = drive;
+	if (drive.stopped)
+		warnings << "placerec-detect: warning: stopped by signal " << StopSignals::signal()
+				 << ": the results are for the " << drive.frames
+				 << " frames read (report.json: input_complete false, stopped true)\n";
 	if (warned > kWarningsShown)
 		warnings << "placerec-detect: " << warned - kWarningsShown << " more warnings (counted in report.json)\n";
 	if (detector)
@@ -449,7 +459,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		  << "  \"config\": \"" << jsonEscape(abs(m_config)) << "\",\n"
 		  << "  \"model\": \"" << jsonEscape(abs(m_model)) << "\",\n"
 		  << "  \"ground_truth\": \"" << jsonEscape(abs(m_ground_truth)) << "\",\n"
-		  << "  \"input_complete\": " << (drive.rawlog_break ? "false" : "true") << ",\n";
+		  << "  \"input_complete\": " << (drive.rawlog_break || drive.stopped ? "false" : "true") << ",\n"
+		  << "  \"stopped\": " << (drive.stopped ? "true" : "false") << ",\n";
 		if (drive.rawlog_break)
 			o << "  \"input_break\": {\"kind\": \"" << drive.rawlog_break->kindName()
 			  << "\", \"entry\": " << drive.rawlog_break->entry << ", \"byte\": " << drive.rawlog_break->byte
@@ -509,6 +520,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		out << mrpt::format("  input             %s at entry %zu (byte %llu): frames up to there\n",
 							drive.rawlog_break->kindName(), drive.rawlog_break->entry,
 							static_cast<unsigned long long>(drive.rawlog_break->byte));
+	if (drive.stopped)
+		out << mrpt::format("  input             stopped by signal %d: frames up to there\n", StopSignals::signal());
 	if (drive.bad_observations || drive.skipped_frames)
 		out << mrpt::format("  skipped           %zu bad observations, %zu frames\n", drive.bad_observations,
 							drive.skipped_frames);
@@ -546,7 +559,9 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		<< "  wrote " << m_out_dir << "/{frames.csv,"
 		<< (detector ? "loops.csv,candidates.csv,trajectory.png," : record_fabmap.empty() ? "" : "candidates.csv,")
 		<< (has_graph ? "graph_*.graph,trajectory_*.txt," : "") << "report.json}\n";
-	return 0;
+	// A signal while the outputs were written let them finish; it still
+	// tells the caller the run was stopped.
+	return StopSignals::requested() ? stoppedExitStatus(StopSignals::signal()) : 0;
 }
 
 }  // namespace placerec

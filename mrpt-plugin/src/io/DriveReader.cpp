@@ -140,6 +140,11 @@ DriveSummary DriveReader::read(
 	{
 		while (reader.next(item))
 		{
+			if (m_stop && m_stop())
+			{
+				summary.stopped = true;
+				break;
+			}
 			if (item.action)
 			{
 				if (odometry.add(*item.action)) m_odometry_records_read = ++summary.odometry_records;

@@ -63,6 +63,9 @@ struct DriveSummary
 	/** With a broken-rawlog handler: where the rawlog broke off (the drive
 	 * is the part before it). */
 	std::optional<RawlogBreak> rawlog_break;
+	/** With a stop condition: it held, and the drive ended before the
+	 * rawlog did. */
+	bool stopped = false;
 };
 
 /** Reads a drive from a rawlog (RawlogReader): lidar and stereo
@@ -99,6 +102,11 @@ class DriveReader
 	 * of it. Unset: the InputError is thrown (after the frames read). */
 	void onBrokenRawlog(std::function<void(const RawlogBreak&)> handler) { m_on_break = std::move(handler); }
 
+	/** Asked before each rawlog record: true ends the drive there (a user's
+	 * Ctrl-C), with every frame before it handed over as at a normal end,
+	 * and DriveSummary::stopped set. */
+	void stopWhen(std::function<bool()> requested) { m_stop = std::move(requested); }
+
    private:
 	std::string m_path;
 	DriveReaderOptions m_options;
@@ -107,6 +115,7 @@ class DriveReader
 	const Trajectory* m_odometry_live = nullptr;
 	std::function<void(const InputError&)> m_on_bad;
 	std::function<void(const RawlogBreak&)> m_on_break;
+	std::function<bool()> m_stop;
 };
 
 }  // namespace placerec
