@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <ostream>
 
 namespace placerec
@@ -128,6 +129,15 @@ int TrainApp::runModel(std::ostream& out)
 	return 0;
 }
 
+namespace
+{
+/** A cut training drive still trains: on the records before the break. */
+void warnTrainingOnThePartBefore(const std::string& path, const RawlogBreak& b)
+{
+	std::cerr << "placerec-train: warning: " << path << ": " << b.describe() << "; training on the part before it\n";
+}
+}  // namespace
+
 void TrainApp::forEachTrainingFrame(size_t every, const std::function<void(const SensorFrame&)>& f) const
 {
 	// `every` counts the frames that carry the stream's sensor.
@@ -136,8 +146,9 @@ void TrainApp::forEachTrainingFrame(size_t every, const std::function<void(const
 	for (const auto& path : m_rawlogs)
 	{
 		ProgressBar progress("placerec-train: frames of " + path);
-		DriveReader(path, m_reading)
-			.read(
+		DriveReader reader(path, m_reading);
+		reader.onBrokenRawlog([&](const RawlogBreak& b) { warnTrainingOnThePartBefore(path, b); });
+		reader.read(
 				[&](SensorFrame& frame) {
 					if ((lidar ? bool(frame.lidar) : bool(frame.stereo)) && seen++ % every == 0) f(frame);
 				},
@@ -208,7 +219,7 @@ int TrainApp::runFabMap(std::ostream& out)
 	size_t seen = 0;
 	for (const auto& path : m_rawlogs)
 	{
-		RawlogReader reader(path);
+		RawlogReader reader(path, OnRawlogBreak::EndThere);
 		ProgressBar progress("placerec-train: reading " + path);
 		RawlogItem item;
 		while (reader.next(item))
@@ -239,6 +250,7 @@ int TrainApp::runFabMap(std::ostream& out)
 			if (!m_quiet) progress.update(reader.progress(), std::to_string(training.size()) + " frames");
 		}
 		if (!m_quiet) progress.finish(std::to_string(training.size()) + " frames");
+		if (reader.brokenAt()) warnTrainingOnThePartBefore(path, *reader.brokenAt());
 	}
 	if (training.empty())
 		throw InputError(m_rawlogs.front(), "no '" + m_stream + "' appearance records (CObservationAppearance) to train on");

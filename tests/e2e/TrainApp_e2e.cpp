@@ -87,6 +87,34 @@ TEST(TrainApp, LearnsAModelFromAppearanceRawlogs)
 	EXPECT_EQ(loop->place, 4u);
 }
 
+// A training rawlog cut part way trains on the records before the cut, and
+// says so.
+TEST(TrainApp, ACutTrainingRawlogTrainsOnThePartBeforeTheCut)
+{
+	TempDir dir;
+	SyntheticScenes scenes(kV, 40, 23);
+	std::vector<WordIds> a, b;
+	for (int i = 0; i < 300; i++) (i % 2 ? a : b).push_back(scenes.observe(scenes.makePlace()));
+	writeAppearances(dir.file("a.rawlog"), a, "video");
+	writeAppearances(dir.file("b.rawlog"), b, "video");
+	const std::string whole = readFile(dir.file("b.rawlog"));
+	writeFile(dir.file("b_cut.rawlog"), whole.substr(0, whole.size() / 2));
+	writeFile(dir.file("train.ini"), "[fabmap_training]\nsubsample_every = 1\nnew_place_samples = 100\n");
+	std::string out;
+	ASSERT_EQ(train("fabmap --rawlog " + dir.file("a.rawlog") + " --rawlog " + dir.file("b_cut.rawlog") +
+						" --stream video --config " + dir.file("train.ini") + " --out " + dir.file("video.fabmap"),
+					out),
+			  0)
+		<< out;
+	EXPECT_NE(out.find("warning: " + dir.file("b_cut.rawlog") + ": truncated rawlog: it ends inside entry"),
+			  std::string::npos)
+		<< out;
+	EXPECT_NE(out.find("training on the part before it"), std::string::npos) << out;
+	const auto model = loadFabMapModel(dir.file("video.fabmap"));
+	EXPECT_GT(model.tree.training_frames, 150u + 40u) << "a's frames and the first of b's";
+	EXPECT_LT(model.tree.training_frames, 300u);
+}
+
 TEST(TrainApp, BadTrainingInputIsAClearError)
 {
 	TempDir dir;
