@@ -41,6 +41,7 @@ set(PLACEREC_SOURCES
   src/io/MotionAdaptor.cpp
   src/io/NeighbourSweeps.cpp
   src/io/PclCloudFiles.cpp
+  src/io/RawlogBreak.cpp
   src/io/RawlogReader.cpp
   src/io/RawlogWriter.cpp
   src/io/StereoAdaptor.cpp

@@ -149,12 +149,12 @@ void TrainApp::forEachTrainingFrame(size_t every, const std::function<void(const
 		DriveReader reader(path, m_reading);
 		reader.onBrokenRawlog([&](const RawlogBreak& b) { warnTrainingOnThePartBefore(path, b); });
 		reader.read(
-				[&](SensorFrame& frame) {
-					if ((lidar ? bool(frame.lidar) : bool(frame.stereo)) && seen++ % every == 0) f(frame);
-				},
-				[&](double fraction) {
-					if (!m_quiet) progress.update(fraction);
-				});
+			[&](SensorFrame& frame) {
+				if ((lidar ? bool(frame.lidar) : bool(frame.stereo)) && seen++ % every == 0) f(frame);
+			},
+			[&](double fraction) {
+				if (!m_quiet) progress.update(fraction);
+			});
 		if (!m_quiet) progress.finish();
 	}
 }

@@ -112,6 +112,7 @@ struct WordBits
 	void reset(uint32_t words) { bits.assign((words + 63) / 64, 0); }
 	bool test(uint32_t q) const { return (bits[q >> 6] >> (q & 63)) & 1; }
 	void flip(uint32_t q) { bits[q >> 6] ^= uint64_t(1) << (q & 63); }
+	void set(uint32_t q) { bits[q >> 6] |= uint64_t(1) << (q & 63); }
 };
 
 /** Open block sizes at which its complement words are chosen again. */
@@ -261,7 +262,7 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 			else
 			{
 				exc.insert(e, makeException(j, 1, false));
-				markExceptions(w);
+				m_has_exceptions.set(w);
 			}
 		}
 		// Every word the place has seen changes value with its number of
@@ -369,16 +370,11 @@ class InvertedIndexFabMap2 : public PlaceLikelihoods
 		return t.term(w.q, w.a, w.b, e1) - t.term(w.q, 0, 0, e1) - m_query_terms[w.q].absent_delta[w.a * 2 + w.b];
 	}
 
-	void markExceptions(uint32_t w)
-	{
-		if (!m_has_exceptions.test(w)) m_has_exceptions.flip(w);
-	}
-
 	void insertException(uint32_t w, uint32_t entry)
 	{
 		auto& exc = m_exceptions[w];
 		exc.insert(findException(exc, exceptionPlace(entry)), entry);
-		markExceptions(w);
+		m_has_exceptions.set(w);
 	}
 
 	/** The words of place j's first observation, read back from the
