@@ -12,6 +12,7 @@ set(PLACEREC_SOURCES
   src/core/BeamTable.cpp
   src/core/FrameGrouper.cpp
   src/core/LidarCloud.cpp
+  src/core/PoseInformation.cpp
   src/core/Trajectory.cpp
   src/config/AppConfig.cpp
   src/config/IniSyntax.cpp

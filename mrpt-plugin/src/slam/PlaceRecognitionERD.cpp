@@ -5,11 +5,13 @@
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/core/PoseInformation.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/StereoAdaptor.h>
 #include <placerec/pipeline/ModelFiles.h>
 #include <placerec/slam/PlaceRecognitionERD.h>
+#include <placerec/slam/PoseGraphOptions.h>
 
 #include <iostream>
 
@@ -21,6 +23,8 @@ struct PlaceRecognitionERD::Parts
 {
 	std::string model_path, config_path;
 	DriveReaderOptions reading;
+	/** The odometry noise that anchors a frame to its node. */
+	PoseGraphOptions graph;
 	std::unique_ptr<LoopDetector> detector;
 	Trajectory odometry;
 	/** The time each node was registered (its pose is the odometry then). */
@@ -48,7 +52,9 @@ void PlaceRecognitionERD::loadParams(const std::string& config_file)
 	if (const auto v = ini.read_string("PlaceRecognitionERD", "placerec_config", "", false); !v.empty())
 		m->config_path = v;
 	LoopDetectorSettings settings;
-	settings.load(*openAppConfig(m->config_path));
+	const auto config = openAppConfig(m->config_path);
+	settings.load(*config);
+	m->graph.load(*config);
 	m->reading = settings.reading;
 	m->detector = settings.makeDetector(m->model_path);
 }
@@ -130,9 +136,22 @@ void PlaceRecognitionERD::processFrame(double t)
 	const auto& [node_m, T_nm_m] = m->frame_anchor.at(r.fused->match_frame);
 	const auto& [node_q, T_nq_q] = m->frame_anchor.at(r.fused->query_frame);
 	if (node_m == node_q) return;
-	const CPose3D T = T_nm_m + CPose3D(r.fused->T_match_query) + (CPose3D() - T_nq_q);
-	this->m_graph->insertEdge(node_m, node_q, mrpt::poses::CPose3DPDFGaussianInf(T, r.fused->information));
-	this->registerNewEdge(node_m, node_q, mrpt::poses::CPose3DPDFGaussianInf(T, r.fused->information));
+	// The loop joins two frames; the edge joins their nodes, through the
+	// odometry from each node to its frame and that odometry's drift.
+	const PoseGraphOptions& o = m->graph;
+	auto anchorCovariance = [&](const CPose3D& T_node_frame) -> Matrix6 {
+		if (T_node_frame.norm() < 1e-9 && T_node_frame.getRotationMatrix().asEigen().isIdentity(1e-12))
+			return Matrix6::Zero();  // the frame is its node's
+		return odometryCovariance(
+			T_node_frame.norm(), o.odometry_sigma_m, o.odometry_sigma_per_m, o.odometry_sigma_deg,
+			o.odometry_sigma_deg_per_m);
+	};
+	const InformedEdge edge = reanchoredLoop(
+		r.fused->T_match_query, r.fused->information, T_nm_m.asTPose(), anchorCovariance(T_nm_m), T_nq_q.asTPose(),
+		anchorCovariance(T_nq_q));
+	const mrpt::poses::CPose3DPDFGaussianInf constraint(CPose3D(edge.T_from_to), edge.information);
+	this->m_graph->insertEdge(node_m, node_q, constraint);
+	this->registerNewEdge(node_m, node_q, constraint);
 	this->m_just_inserted_lc = true;
 	m_loops++;
 }

@@ -2,6 +2,7 @@
 #include <mrpt/graphs/CNetworkOfPoses.h>
 #include <mrpt/graphslam/levmarq.h>
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/core/PoseInformation.h>
 #include <placerec/io/AtomicFile.h>
 #include <placerec/slam/PoseGraph.h>
 
@@ -37,15 +38,13 @@ size_t PoseGraph::edges() const { return m->graph.edgeCount(); }
 void PoseGraph::addOdometryEdge(size_t from, size_t to, const mrpt::math::TPose3D& T)
 {
 	const double dist = std::sqrt(T.x * T.x + T.y * T.y + T.z * T.z);
-	const double st = m_options.odometry_sigma_m + m_options.odometry_sigma_per_m * dist;
-	const double sr = (m_options.odometry_sigma_deg + m_options.odometry_sigma_deg_per_m * dist) * M_PI / 180;
+	// Drift in the edge's end frame (MRPT's convention), the same along
+	// every axis.
 	mrpt::math::CMatrixDouble66 info;
-	info.setZero();
-	for (int i = 0; i < 3; i++)
-	{
-		info(i, i) = 1 / (st * st);
-		info(i + 3, i + 3) = 1 / (sr * sr);
-	}
+	info = odometryCovariance(
+			   dist, m_options.odometry_sigma_m, m_options.odometry_sigma_per_m, m_options.odometry_sigma_deg,
+			   m_options.odometry_sigma_deg_per_m)
+			   .inverse();
 	m->graph.insertEdge(
 		mrpt::graphs::TNodeID(from), mrpt::graphs::TNodeID(to),
 		mrpt::poses::CPose3DPDFGaussianInf(mrpt::poses::CPose3D(T), info));
@@ -74,7 +73,18 @@ void PoseGraph::addLoopEdge(
 	m_loop_edges++;
 }
 
-double PoseGraph::squaredError() const { return m->graph.chi2(); }
+double PoseGraph::squaredError() const
+{
+	// The optimiser's objective, not CNetworkOfPoses::chi2(): that one
+	// compares (x, y, z, yaw, pitch, roll) in the world frame, a different
+	// error from the one the information weighs.
+	double sum = 0;
+	for (const auto& [ids, edge] : m->graph.edges)
+		sum += mrptEdgeSquaredError(
+			m->graph.nodes.at(ids.first).asTPose(), m->graph.nodes.at(ids.second).asTPose(), edge.mean.asTPose(),
+			edge.cov_inv);
+	return sum;
+}
 
 PoseGraphOptimisation PoseGraph::optimise()
 {

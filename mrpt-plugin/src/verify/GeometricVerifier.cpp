@@ -1,5 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/core/PoseInformation.h>
 #include <placerec/core/SplitMix64.h>
 #include <placerec/verify/GeometricVerifier.h>
 #include <placerec/verify/ProjectionVerifier.h>
@@ -102,9 +103,9 @@ Eigen::Matrix<double, 3, 6> movedPointJacobian(const Eigen::Vector3d& p)
 namespace
 {
 /** The information of the pose from point-to-point residuals: J^T J /
- * sigma^2 (movedPointJacobian), reordered to MRPT's (x, y, z, yaw, pitch,
- * roll). */
-mrpt::math::CMatrixDouble66 informationOf(const std::vector<Eigen::Vector3d>& moved, double variance)
+ * sigma^2 (movedPointJacobian), in MRPT's convention for T. */
+mrpt::math::CMatrixDouble66 informationOf(
+	const std::vector<Eigen::Vector3d>& moved, double variance, const Eigen::Isometry3d& T)
 {
 	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
 	for (const auto& p : moved)
@@ -112,7 +113,7 @@ mrpt::math::CMatrixDouble66 informationOf(const std::vector<Eigen::Vector3d>& mo
 		const Eigen::Matrix<double, 3, 6> J = movedPointJacobian(p);
 		A += J.transpose() * J;
 	}
-	return toMrptInformation(A / variance);
+	return mrptLoopInformation(A / variance, T);
 }
 
 /** The information of the pose from points with covariances: sum of
@@ -156,15 +157,6 @@ mrpt::math::TPose3D toTPose(const Eigen::Isometry3d& T)
 	for (int r = 0; r < 4; r++)
 		for (int c = 0; c < 4; c++) M(r, c) = T.matrix()(r, c);
 	return mrpt::poses::CPose3D(M).asTPose();
-}
-
-mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>& A)
-{
-	const int order[6] = {0, 1, 2, 5, 4, 3};  // yaw ~ rot z, pitch ~ rot y, roll ~ rot x
-	mrpt::math::CMatrixDouble66 I;
-	for (int r = 0; r < 6; r++)
-		for (int c = 0; c < 6; c++) I(r, c) = A(order[r], order[c]);
-	return I;
 }
 
 size_t bestRivalSupport(
@@ -392,13 +384,13 @@ VerificationResult GeometricVerifier::verifyPoints(
 		for (size_t k : best)
 			S.push_back(T.linear() * cq[k] * T.linear().transpose() + cm[k] + floor_variance * Eigen::Matrix3d::Identity());
 		const Eigen::Matrix<double, 6, 6> A = weightedInformation(moved, S);
-		res.information = toMrptInformation(A);
+		res.information = mrptLoopInformation(A, T);
 		std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
 	}
 	else
 		// Per-axis variance of the residuals, floored at 1 cm so that a
 		// perfect fit does not claim infinite certainty.
-		res.information = informationOf(moved, std::max(mean2 / 3.0, 1e-4));
+		res.information = informationOf(moved, std::max(mean2 / 3.0, 1e-4), T);
 
 	applyVerificationGates(res, m_opts, uncertain);
 	return res;

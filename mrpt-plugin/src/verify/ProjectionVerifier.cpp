@@ -1,4 +1,5 @@
 /* Multi-sensor place recognition (placerec). */
+#include <placerec/core/PoseInformation.h>
 #include <placerec/core/SplitMix64.h>
 #include <placerec/verify/ProjectionVerifier.h>
 
@@ -306,7 +307,7 @@ VerificationResult verifyByProjection(
 		sum2 += (p.pixel - query.pixels[qi].cast<double>()).squaredNorm();
 	}
 	res.reprojection_rms_px = best.empty() ? 0 : std::sqrt(sum2 / double(best.size()));
-	res.information = toMrptInformation(A);
+	res.information = mrptLoopInformation(A, T_match_query);
 	std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
 	applyVerificationGates(res, o, true);
 	if (res.accepted && o.translation_profile_m > 0 && uncertain)

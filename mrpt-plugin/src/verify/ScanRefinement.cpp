@@ -1,5 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/core/PoseInformation.h>
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/verify/ScanRefinement.h>
 #include <placerec/verify/ScanRegistration.h>
@@ -239,7 +240,7 @@ ScanRefinementResult refineWithScanRegistration(
 		v.T_match_query = toTPose(reg.T_match_query);
 		// Floored at 2 cm, as the features' residuals are at 1 cm.
 		const double sigma = std::max(reg.rms_m, 0.02);
-		v.information = toMrptInformation(reg.hessian / (sigma * sigma));
+		v.information = mrptLoopInformation(reg.hessian / (sigma * sigma), reg.T_match_query);
 		if (out.slide_rival.found)
 			std::snprintf(why, sizeof why,
 						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f, slid "

@@ -88,7 +88,7 @@ struct FusedLoop
 	/** "video", "lidar" or "video+lidar" (AND: both agreed). */
 	std::string streams;
 	mrpt::math::TPose3D T_match_query;
-	/** MRPT's order (x, y, z, yaw, pitch, roll). */
+	/** In MRPT's optimiser's convention (core/PoseInformation.h). */
 	mrpt::math::CMatrixDouble66 information;
 	size_t inliers = 0;
 	/** What the scans said of the estimate handed on. */

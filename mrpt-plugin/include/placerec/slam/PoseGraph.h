@@ -23,8 +23,8 @@ struct PoseGraphOptimisation
  * node per frame (node id = frame index, node pose T_world_vehicle), an
  * odometry edge between consecutive frames and an edge per accepted loop.
  * An edge i -> j holds T_i_j, pose j in frame i, with its 6x6 information
- * in MRPT's order (x, y, z, yaw, pitch, roll): a loop's edge runs from the
- * match frame to the query frame and holds T_match_query. The first node is
+ * in MRPT's optimiser's convention (core/PoseInformation.h): a loop's edge
+ * runs from the match frame to the query frame and holds T_match_query. The first node is
  * the graph's root, held fixed by the optimiser. */
 class PoseGraph
 {
@@ -50,8 +50,8 @@ class PoseGraph
 	size_t edges() const;
 	size_t loopEdges() const { return m_loop_edges; }
 
-	/** The squared error of every edge at the current node poses (the sum
-	 * of e^T I e). */
+	/** The optimiser's objective at the current node poses: the sum over
+	 * the edges of e^T I e, e MRPT's edge error (mrptEdgeError). */
 	double squaredError() const;
 	/** Optimises the node poses with mrpt::graphslam::optimize_graph_spa_levmarq. */
 	PoseGraphOptimisation optimise();

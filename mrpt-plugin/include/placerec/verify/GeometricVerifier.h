@@ -33,8 +33,8 @@ struct VerificationResult
 	/** RMS distance of the inliers after the least-squares fit, metres
 	 * (3D-3D), or their RMS reprojection error, pixels (2D-3D). */
 	double residual_m = 0, reprojection_rms_px = 0;
-	/** Of T_match_query, in MRPT's order (x, y, z, yaw, pitch, roll): the
-	 * Gauss-Newton information of the inliers' point-to-point residuals,
+	/** Of T_match_query, in MRPT's optimiser's convention
+	 * (core/PoseInformation.h): the Gauss-Newton information of the inliers' point-to-point residuals,
 	 * scaled by their measured variance; for points with covariances
 	 * (stereo), the sum of J^T S^-1 J over the inliers, S their residual's
 	 * covariance. */
@@ -65,11 +65,6 @@ Eigen::Isometry3d fitRigidTransform(
 /** Conversions between MRPT's poses and Eigen's rigid transforms. */
 Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& pose);
 mrpt::math::TPose3D toTPose(const Eigen::Isometry3d& T);
-
-/** A 6x6 information of a pose in (translation, rotation vector) order,
- * reordered to MRPT's (x, y, z, yaw, pitch, roll) (small angles: yaw is the
- * rotation about z, pitch about y, roll about x). */
-mrpt::math::CMatrixDouble66 toMrptInformation(const Eigen::Matrix<double, 6, 6>& translation_rotation);
 
 /** Verifies a tentative loop (the paper's section III-B): ratio-test
  * matches, RANSAC over three-match rigid hypotheses scored by their

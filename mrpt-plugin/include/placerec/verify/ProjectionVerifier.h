@@ -27,8 +27,8 @@ namespace placerec
  * The information is J^T J of the reprojection residuals over the inliers,
  * each scaled by the pixel variance (keypoint error plus the match point's
  * covariance projected into the image), for a left perturbation of
- * T_match_query in (translation, rotation vector) order, reordered to
- * MRPT's. Deterministic for [verification] seed. Needs query.camera. */
+ * T_match_query in (translation, rotation vector) order, carried to
+ * MRPT's convention (core/PoseInformation.h). Deterministic for [verification] seed. Needs query.camera. */
 VerificationResult verifyByProjection(
 	const LocatedFeatures& query, const LocatedFeatures& match, const std::vector<std::pair<size_t, size_t>>& pairs,
 	const VerificationOptions& options);

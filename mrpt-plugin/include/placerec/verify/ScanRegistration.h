@@ -54,9 +54,10 @@ struct ScanRegistrationResult
 	double structure_overlap = 0;
 	size_t pairs = 0;
 	int iterations = 0;
-	/** J^T J of the last iteration's point-to-plane residuals, in
-	 * (translation, rotation vector) order: divided by the residual
-	 * variance it is the information of T_match_query. */
+	/** J^T J of the last iteration's point-to-plane residuals, for a
+	 * perturbation exp(d) * T_match_query in the match frame, (translation,
+	 * rotation vector) order: divided by the residual variance it is the
+	 * information mrptLoopInformation() carries to MRPT's convention. */
 	Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
