@@ -495,6 +495,9 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		  << "  \"pose_graph\": {\"chain\": \"" << graph.chain_source << "\", \"nodes\": " << graph.graph.nodes()
 		  << ", \"edges\": " << graph.graph.edges() << ", \"loop_edges\": " << graph.loop_edges
 		  << ", \"bridged_edges\": " << graph.bridged_edges
+		  << ", \"robust_loops\": \""
+		  << (m_graph_options.robust_loops == RobustLoops::DynamicCovarianceScaling ? "dcs" : "none") << "\""
+		  << mrpt::format(", \"rounds\": %zu, \"loops_rejected\": %zu", optimisation.rounds, optimisation.loops_rejected)
 		  << mrpt::format(", \"iterations\": %zu, \"squared_error_before\": %.6g, \"squared_error_after\": %.6g, "
 						  "\"milliseconds\": %.1f}",
 						  optimisation.iterations, optimisation.initial_squared_error,
@@ -547,8 +550,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	}
 	if (has_graph)
 	{
-		out << mrpt::format("  pose graph        %zu nodes (%s), %zu loop edges; optimised in %zu iterations\n",
-							graph.graph.nodes(), graph.chain_source.c_str(), graph.loop_edges, optimisation.iterations);
+		out << mrpt::format("  pose graph        %zu nodes (%s), %zu loop edges (%zu rejected by the robust loop closure); optimised in %zu iterations\n",
+							graph.graph.nodes(), graph.chain_source.c_str(), graph.loop_edges, optimisation.loops_rejected, optimisation.iterations);
 		if (m_summary.error_odometry)
 			out << mrpt::format("  trajectory error  %.3f m before loop closure, %.3f m after (RMS, %zu poses)\n",
 								m_summary.error_odometry->rmse_m, m_summary.error_optimised->rmse_m,

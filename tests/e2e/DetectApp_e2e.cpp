@@ -40,7 +40,12 @@ TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 	const std::string csv = readFile(dir.file("run/frames.csv"));
 	EXPECT_EQ(lines(csv), 160u);
 	EXPECT_NE(csv.find("\n0,1782043200.000000,"), std::string::npos) << csv.substr(0, 300);
-	EXPECT_NE(readFile(dir.file("run/report.json")).find("sample/urban/drive.rawlog"), std::string::npos);
+	const std::string report = readFile(dir.file("run/report.json"));
+	EXPECT_NE(report.find("sample/urban/drive.rawlog"), std::string::npos);
+	// Robust loop closure is on by default, and the sample's loops, all
+	// true, keep their weight.
+	EXPECT_NE(report.find("\"robust_loops\": \"dcs\", \"rounds\": "), std::string::npos) << report;
+	EXPECT_NE(report.find("\"loops_rejected\": 0,"), std::string::npos) << report;
 }
 
 TEST(DetectApp, RunsOnTheKittiSampleAndWritesTheRunFolder)

@@ -7,7 +7,9 @@
 #include <placerec/slam/PoseGraph.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,8 +17,27 @@ namespace placerec
 {
 struct PoseGraph::Impl
 {
-	mrpt::graphs::CNetworkOfPoses3DInf graph;
+	using Graph = mrpt::graphs::CNetworkOfPoses3DInf;
+	Graph graph;
 	std::map<size_t, double> timestamps;
+	/** A loop edge: where it sits in the graph while it is there
+	 * (multimap iterators stay valid as other edges come and go), its
+	 * ends, transform and information as added, its weight. */
+	struct Loop
+	{
+		std::optional<Graph::edges_map_t::iterator> edge;
+		mrpt::graphs::TNodeID match, query;
+		mrpt::poses::CPose3D T;
+		mrpt::math::CMatrixDouble66 information;
+		double weight = 1;
+	};
+	std::vector<Loop> loops;
+
+	double squaredErrorOf(const Loop& l) const
+	{
+		return mrptEdgeSquaredError(
+			graph.nodes.at(l.match).asTPose(), graph.nodes.at(l.query).asTPose(), l.T.asTPose(), l.information);
+	}
 };
 
 PoseGraph::PoseGraph(PoseGraphOptions options) : m(std::make_unique<Impl>()), m_options(std::move(options)) {}
@@ -67,9 +88,9 @@ void PoseGraph::addLoopEdge(
 	const Eigen::Matrix<double, 6, 6> n = eig.eigenvectors() * capped.asDiagonal() * eig.eigenvectors().transpose();
 	mrpt::math::CMatrixDouble66 info;
 	info = s.cwiseInverse().asDiagonal() * n * s.cwiseInverse().asDiagonal();
-	m->graph.insertEdge(
-		mrpt::graphs::TNodeID(match), mrpt::graphs::TNodeID(query),
-		mrpt::poses::CPose3DPDFGaussianInf(mrpt::poses::CPose3D(T), info));
+	const mrpt::graphs::TNodeID from(match), to(query);
+	const auto edge = m->graph.edges.insert({{from, to}, mrpt::poses::CPose3DPDFGaussianInf(mrpt::poses::CPose3D(T), info)});
+	m->loops.push_back({edge, from, to, mrpt::poses::CPose3D(T), info, 1.0});
 	m_loop_edges++;
 }
 
@@ -86,19 +107,99 @@ double PoseGraph::squaredError() const
 	return sum;
 }
 
+void PoseGraph::applyLoopWeights()
+{
+	// A loop below the rejection line leaves the graph. Scaling it down is
+	// not enough: MRPT's Levenberg-Marquardt accepts a step by the
+	// unweighted sum of the edges' squared errors, so a far wrong loop,
+	// however light, vetoes every step that does not bring its two places
+	// together.
+	for (auto& l : m->loops)
+	{
+		const bool rejected = l.weight < m_options.loop_rejected_below;
+		if (rejected && l.edge)
+		{
+			m->graph.edges.erase(*l.edge);
+			l.edge.reset();
+		}
+		else if (!rejected)
+		{
+			if (!l.edge)
+				l.edge = m->graph.edges.insert(
+					{{l.match, l.query}, mrpt::poses::CPose3DPDFGaussianInf(l.T, l.information)});
+			(*l.edge)->second.cov_inv = l.information.asEigen() * l.weight;
+		}
+	}
+}
+
 PoseGraphOptimisation PoseGraph::optimise()
 {
 	PoseGraphOptimisation out;
+	for (auto& l : m->loops) l.weight = 1;
+	applyLoopWeights();
 	out.initial_squared_error = squaredError();
 	if (m->graph.nodes.size() < 2) return out;
 	const auto t0 = std::chrono::steady_clock::now();
-	mrpt::graphslam::TResultInfoSpaLevMarq info;
 	mrpt::containers::yaml params = mrpt::containers::yaml::Map();
 	params["max_iterations"] = size_t(m_options.max_iterations);
-	mrpt::graphslam::optimize_graph_spa_levmarq(m->graph, info, nullptr, params);
+	// MRPT stops when the step is below e2 times the norm of all poses
+	// stacked: on a drive of hundreds of poses hundreds of metres out, a
+	// step of centimetres. Ours stop on the step itself.
+	params["e2"] = 1e-8;
+	auto levenbergMarquardt = [&] {
+		mrpt::graphslam::TResultInfoSpaLevMarq info;
+		mrpt::graphslam::optimize_graph_spa_levmarq(m->graph, info, nullptr, params);
+		out.iterations += info.num_iters;
+		out.rounds++;
+	};
+	const bool robust = m_options.robust_loops == RobustLoops::DynamicCovarianceScaling && !m->loops.empty();
+	if (!robust)
+		levenbergMarquardt();
+	else
+	{
+		// Iteratively re-weighted, with phi graduated from the loops' median
+		// chi-square at the initial estimate (the odometry) down to the
+		// configured phi, fourfold a round. At the odometry a true loop is
+		// off by the drift (metres) and a false one by the distance between
+		// two unrelated places (tens of metres), so with phi at the median
+		// (most loops are true) the false ones start faded and the estimate
+		// moves towards the true ones before phi is tightened. Started at
+		// the configured phi, every loop would fade together; started with
+		// plain least squares, a single strong false loop folds the map
+		// before any loop is judged.
+		std::vector<double> chi2;
+		for (const auto& l : m->loops) chi2.push_back(m->squaredErrorOf(l));
+		std::nth_element(chi2.begin(), chi2.begin() + long(chi2.size() / 2), chi2.end());
+		double phi = std::max(m_options.dcs_phi, chi2[chi2.size() / 2]);
+		for (int round = 0; round < m_options.robust_rounds; round++)
+		{
+			double change = 0;
+			for (auto& l : m->loops)
+			{
+				const double s = std::min(1.0, 2 * phi / (phi + m->squaredErrorOf(l)));
+				change = std::max(change, std::abs(s * s - l.weight));
+				l.weight = s * s;
+			}
+			const bool at_phi = phi <= m_options.dcs_phi;
+			if (round > 0 && at_phi && change < 1e-3) break;
+			applyLoopWeights();
+			levenbergMarquardt();
+			phi = std::max(m_options.dcs_phi, phi / 4);
+		}
+	}
 	out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-	out.iterations = info.num_iters;
+	for (const auto& l : m->loops) out.loops_rejected += l.weight < m_options.loop_rejected_below ? 1 : 0;
+	// The objective as optimised: loops at their weights, rejected ones
+	// out of the graph (and out of the saved optimised graph).
 	out.final_squared_error = squaredError();
+	return out;
+}
+
+std::vector<LoopWeight> PoseGraph::loopWeights() const
+{
+	std::vector<LoopWeight> out;
+	for (const auto& l : m->loops)
+		out.push_back({size_t(l.match), size_t(l.query), l.weight, l.weight < m_options.loop_rejected_below});
 	return out;
 }
 

@@ -8,15 +8,32 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace placerec
 {
 /** What an optimisation did. */
 struct PoseGraphOptimisation
 {
+	/** Levenberg-Marquardt iterations, over every robust round. */
 	size_t iterations = 0;
+	/** Optimisations run: 1 without robust loops, else until the loops'
+	 * weights settle (PoseGraphOptions::robust_rounds at most). */
+	size_t rounds = 0;
+	/** The optimiser's objective with every loop at full weight. */
 	double initial_squared_error = 0, final_squared_error = 0;
+	/** Loops whose weight ended below PoseGraphOptions::loop_rejected_below. */
+	size_t loops_rejected = 0;
 	double milliseconds = 0;
+};
+
+/** A loop edge's weight after optimisation: the scale of its information
+ * the robust loop closure settled on (1: kept whole). */
+struct LoopWeight
+{
+	size_t match = 0, query = 0;
+	double weight = 1;
+	bool rejected = false;
 };
 
 /** A drive's 3-D pose graph: an mrpt::graphs::CNetworkOfPoses3DInf with a
@@ -53,8 +70,12 @@ class PoseGraph
 	/** The optimiser's objective at the current node poses: the sum over
 	 * the edges of e^T I e, e MRPT's edge error (mrptEdgeError). */
 	double squaredError() const;
-	/** Optimises the node poses with mrpt::graphslam::optimize_graph_spa_levmarq. */
+	/** Optimises the node poses with mrpt::graphslam::optimize_graph_spa_levmarq,
+	 * loops weighted as PoseGraphOptions::robust_loops says. */
 	PoseGraphOptimisation optimise();
+	/** Every loop edge's weight, in the order they were added (all 1
+	 * before optimise()). */
+	std::vector<LoopWeight> loopWeights() const;
 
 	/** The node poses in time order, as a trajectory. */
 	Trajectory trajectory() const;
@@ -67,6 +88,10 @@ class PoseGraph
 	std::unique_ptr<Impl> m;
 	PoseGraphOptions m_options;
 	size_t m_loop_edges = 0;
+
+	/** Scales every loop's information by its weight (from its information
+	 * as added). */
+	void applyLoopWeights();
 };
 
 }  // namespace placerec

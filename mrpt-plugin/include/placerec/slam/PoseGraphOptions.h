@@ -5,6 +5,21 @@
 
 namespace placerec
 {
+/** How the optimiser treats loops that the rest of the graph contradicts. */
+enum class RobustLoops
+{
+	/** Plain least squares: every loop keeps its information. */
+	None,
+	/** Dynamic covariance scaling (Agarwal et al., ICRA 2013): each loop's
+	 * information is scaled by s^2, s = min(1, 2 phi / (phi + chi2)) at
+	 * the current estimate, re-optimised until the scales settle, phi
+	 * graduated from the loops' median chi-square at the odometry down to
+	 * dcs_phi; a loop whose weight falls below loop_rejected_below leaves
+	 * the graph for that round. A loop the odometry and the other loops
+	 * contradict fades; consistent ones keep their full weight. */
+	DynamicCovarianceScaling
+};
+
 /** The pose graph of a drive: how much its odometry edges are trusted and
  * how MRPT's sparse Levenberg-Marquardt optimises it. */
 struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
@@ -24,6 +39,15 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 	double loop_min_sigma_m = 0.05;
 	double loop_min_sigma_deg = 0.2;
 	int max_iterations = 100;
+	/** Robust loop closure: the method, DCS's phi (the chi-square at which
+	 * a loop's scale starts to fall below 1; 16.8 is the 99% point of a
+	 * chi-square of 6 degrees of freedom, so a loop as consistent as its
+	 * information says keeps its full weight), the most re-weighting
+	 * rounds, and the weight (s^2) below which a loop is rejected. */
+	RobustLoops robust_loops = RobustLoops::DynamicCovarianceScaling;
+	double dcs_phi = 16.8;
+	int robust_rounds = 20;
+	double loop_rejected_below = 0.1;
 
 	template <class V>
 	void visitFields(V& v)
@@ -35,6 +59,12 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 		v.real("loop_min_sigma_m", loop_min_sigma_m, 1e-6, 100.0, "metres");
 		v.real("loop_min_sigma_deg", loop_min_sigma_deg, 1e-6, 90.0, "degrees");
 		v.integer("max_iterations", max_iterations, 1, 100000, "Levenberg-Marquardt iterations");
+		v.enumeration("robust_loops", robust_loops,
+					  {{"none", RobustLoops::None}, {"dcs", RobustLoops::DynamicCovarianceScaling}},
+					  "robust loop closure");
+		v.real("dcs_phi", dcs_phi, 1e-6, 1e6, "chi-square");
+		v.integer("robust_rounds", robust_rounds, 1, 1000, "re-weighting rounds at most");
+		v.real("loop_rejected_below", loop_rejected_below, 0.0, 1.0, "loop weight (information scale)");
 	}
 };
 
