@@ -42,6 +42,7 @@ add_executable(placerec_unittests
   unit/PoseGraph_unittest.cpp
   unit/PoseInformation_unittest.cpp
   unit/RobustLoopClosure_unittest.cpp
+  unit/TrajectoryError_unittest.cpp
   unit/RawlogReader_unittest.cpp
   unit/FreeSpace_unittest.cpp
   unit/ScanRegistration_unittest.cpp

@@ -404,6 +404,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		{
 			m_summary.error_odometry = absoluteTrajectoryError(before, ground_truth);
 			m_summary.error_optimised = absoluteTrajectoryError(optimised, ground_truth);
+			m_summary.relative_odometry = relativePoseError(before, ground_truth);
+			m_summary.relative_optimised = relativePoseError(optimised, ground_truth);
 		}
 	}
 	else
@@ -507,6 +509,14 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			if (e)
 				o << ",\n  \"" << name << "\": "
 				  << mrpt::format("{\"poses\": %zu, \"rmse_m\": %.4f, \"max_m\": %.4f}", e->poses, e->rmse_m, e->max_m);
+		for (const auto& [name, e] : {std::pair{"relative_pose_error_odometry", m_summary.relative_odometry},
+									  std::pair{"relative_pose_error_optimized", m_summary.relative_optimised}})
+			if (e)
+				o << ",\n  \"" << name << "\": "
+				  << mrpt::format(
+						 "{\"segments\": %zu, \"segment_m\": %.0f, \"translation_percent\": %.4f, "
+						 "\"rotation_deg_per_100m\": %.4f}",
+						 e->segments, e->segment_m, e->translation_percent, e->rotation_deg_per_100m);
 		o << mrpt::format(",\n  \"seconds\": %.3f,\n  \"frames_per_second\": %.3f,\n", m_summary.seconds,
 						  m_summary.seconds > 0 ? double(drive.frames) / m_summary.seconds : 0.0)
 		  << mrpt::format("  \"first_frame_s\": %.6f,\n  \"last_frame_s\": %.6f\n", drive.first_frame_s, drive.last_frame_s)
@@ -556,6 +566,12 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			out << mrpt::format("  trajectory error  %.3f m before loop closure, %.3f m after (RMS, %zu poses)\n",
 								m_summary.error_odometry->rmse_m, m_summary.error_optimised->rmse_m,
 								m_summary.error_optimised->poses);
+		if (m_summary.relative_optimised && m_summary.relative_optimised->segments > 0)
+			out << mrpt::format("  relative error    %.2f%% / %.3f deg per 100 m before loop closure, %.2f%% / %.3f after (%zu segments)\n",
+								m_summary.relative_odometry->translation_percent,
+								m_summary.relative_odometry->rotation_deg_per_100m,
+								m_summary.relative_optimised->translation_percent,
+								m_summary.relative_optimised->rotation_deg_per_100m, m_summary.relative_optimised->segments);
 	}
 	out << mrpt::format("  %.1f s, %.2f frames/s\n", m_summary.seconds,
 						m_summary.seconds > 0 ? double(drive.frames) / m_summary.seconds : 0.0)

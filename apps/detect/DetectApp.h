@@ -46,6 +46,7 @@ struct DetectSummary
 	std::string fusion, chain_source;
 	size_t graph_nodes = 0, graph_edges = 0, loop_edges = 0;
 	std::optional<TrajectoryError> error_odometry, error_optimised;
+	std::optional<RelativePoseError> relative_odometry, relative_optimised;
 	double seconds = 0;
 };
 

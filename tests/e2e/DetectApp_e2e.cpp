@@ -46,6 +46,8 @@ TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 	// true, keep their weight.
 	EXPECT_NE(report.find("\"robust_loops\": \"dcs\", \"rounds\": "), std::string::npos) << report;
 	EXPECT_NE(report.find("\"loops_rejected\": 0,"), std::string::npos) << report;
+	EXPECT_NE(report.find("\"relative_pose_error_optimized\": {\"segments\": "), std::string::npos) << report;
+	EXPECT_NE(out.find("relative error    "), std::string::npos) << out;
 }
 
 TEST(DetectApp, RunsOnTheKittiSampleAndWritesTheRunFolder)

@@ -3,6 +3,7 @@
 #include <placerec/pipeline/TrajectoryError.h>
 #include <placerec/verify/GeometricVerifier.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -29,6 +30,43 @@ TrajectoryError absoluteTrajectoryError(const Trajectory& estimate, const Trajec
 		out.max_m = std::max(out.max_m, e);
 	}
 	out.rmse_m = std::sqrt(sum2 / double(est.size()));
+	return out;
+}
+
+RelativePoseError relativePoseError(
+	const Trajectory& estimate, const Trajectory& ground_truth, double segment_m, double max_gap_s)
+{
+	using mrpt::poses::CPose3D;
+	std::vector<CPose3D> est, gt;
+	for (const auto& p : estimate.poses())
+		if (const auto g = ground_truth.interpolate(p.timestamp_s, max_gap_s))
+		{
+			est.emplace_back(p.pose);
+			gt.emplace_back(*g);
+		}
+	std::vector<double> along(gt.size(), 0.0);  // ground-truth path length from the first pose
+	for (size_t i = 1; i < gt.size(); i++) along[i] = along[i - 1] + gt[i].distanceTo(gt[i - 1]);
+	RelativePoseError out;
+	out.segment_m = segment_m;
+	double translation = 0, rotation = 0;
+	size_t j = 0;
+	for (size_t i = 0; i < gt.size(); i++)
+	{
+		j = std::max(j, i + 1);
+		while (j < gt.size() && along[j] - along[i] < segment_m) j++;
+		if (j >= gt.size()) break;
+		const double length = along[j] - along[i];
+		const CPose3D error = (est[j] - est[i]) - (gt[j] - gt[i]);
+		const Eigen::AngleAxisd angle(error.getRotationMatrix().asEigen());
+		translation += 100.0 * error.norm() / length;
+		rotation += std::abs(angle.angle()) * 180 / M_PI * 100.0 / length;
+		out.segments++;
+	}
+	if (out.segments > 0)
+	{
+		out.translation_percent = translation / double(out.segments);
+		out.rotation_deg_per_100m = rotation / double(out.segments);
+	}
 	return out;
 }
 

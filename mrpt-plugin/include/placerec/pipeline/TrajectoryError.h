@@ -24,6 +24,27 @@ struct TrajectoryError
 TrajectoryError absoluteTrajectoryError(
 	const Trajectory& estimate, const Trajectory& ground_truth, double max_gap_s = 1.0);
 
+/** Relative pose error per distance travelled (as KITTI's odometry
+ * benchmark scores it): for every estimate pose i with a ground-truth pose,
+ * the first later one j whose ground-truth path from i is at least
+ * `segment_m` long; the error of the estimated motion i -> j against the
+ * true one, (T_gt_i^-1 T_gt_j)^-1 (T_est_i^-1 T_est_j), its translation
+ * as a percentage of the path's length and its rotation in degrees per
+ * 100 m, averaged over the segments. Free of the alignment the absolute
+ * error needs, and blind to where along the drive an error was made: a
+ * pose graph that bends the trajectory locally to close a loop shows here
+ * and may not in the absolute error. */
+struct RelativePoseError
+{
+	size_t segments = 0;
+	double segment_m = 0;
+	double translation_percent = 0, rotation_deg_per_100m = 0;
+};
+
+/** With no segment the result has `segments` 0 and zero errors. */
+RelativePoseError relativePoseError(
+	const Trajectory& estimate, const Trajectory& ground_truth, double segment_m = 100.0, double max_gap_s = 1.0);
+
 }  // namespace placerec
 
 namespace placerec
