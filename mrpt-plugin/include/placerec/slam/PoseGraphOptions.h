@@ -44,7 +44,7 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 	 * chi-square of 6 degrees of freedom, so a loop as consistent as its
 	 * information says keeps its full weight), the most re-weighting
 	 * rounds, and the weight (s^2) below which a loop is rejected. */
-	RobustLoops robust_loops = RobustLoops::DynamicCovarianceScaling;
+	RobustLoops robust_loops = RobustLoops::None;
 	double dcs_phi = 16.8;
 	int robust_rounds = 20;
 	double loop_rejected_below = 0.1;
