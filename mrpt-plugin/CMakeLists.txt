@@ -13,6 +13,7 @@ set(PLACEREC_SOURCES
   src/core/FrameGrouper.cpp
   src/core/LidarCloud.cpp
   src/core/PoseInformation.cpp
+  src/core/RigidTransform.cpp
   src/core/Trajectory.cpp
   src/config/AppConfig.cpp
   src/config/IniSyntax.cpp

@@ -497,8 +497,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		  << "  \"pose_graph\": {\"chain\": \"" << graph.chain_source << "\", \"nodes\": " << graph.graph.nodes()
 		  << ", \"edges\": " << graph.graph.edges() << ", \"loop_edges\": " << graph.loop_edges
 		  << ", \"bridged_edges\": " << graph.bridged_edges
-		  << ", \"robust_loops\": \""
-		  << (m_graph_options.robust_loops == RobustLoops::DynamicCovarianceScaling ? "dcs" : "none") << "\""
+		  << ", \"robust_loops\": \"" << spelled(m_graph_options.robust_loops) << "\""
 		  << mrpt::format(", \"rounds\": %zu, \"loops_rejected\": %zu", optimisation.rounds, optimisation.loops_rejected)
 		  << mrpt::format(", \"iterations\": %zu, \"squared_error_before\": %.6g, \"squared_error_after\": %.6g, "
 						  "\"milliseconds\": %.1f}",

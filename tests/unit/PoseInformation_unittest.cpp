@@ -29,8 +29,6 @@ using mrpt::poses::CPose3D;
 
 namespace
 {
-Eigen::Isometry3d isometry(const TPose3D& p) { return toIsometry(p); }
-
 CPose3D exp6(const Vector6& x)
 {
 	mrpt::math::CVectorFixedDouble<6> v;
@@ -42,7 +40,7 @@ CPose3D exp6(const Vector6& x)
  * roll), without the adjoint: the convention the loops had before. */
 mrpt::math::CMatrixDouble66 matchFrameReordered(const mrpt::math::CMatrixDouble66& mrpt_info, const TPose3D& T)
 {
-	const Matrix6 inv_ad = adjointOf(isometry(T)).inverse();
+	const Matrix6 inv_ad = adjointOf(toIsometry(T)).inverse();
 	const Matrix6 left = inv_ad.transpose() * mrpt_info.asEigen() * inv_ad;
 	const int order[6] = {0, 1, 2, 5, 4, 3};
 	mrpt::math::CMatrixDouble66 out;
@@ -72,7 +70,7 @@ double worstDisagreement(
 	{
 		const CPose3D P_i = perturbation() + W;
 		const CPose3D P_j = perturbation() + (W + CPose3D(T_hat));
-		const double f = cost(isometry((P_j - P_i).asTPose()));
+		const double f = cost(toIsometry((P_j - P_i).asTPose()));
 		const double g = mrptEdgeSquaredError(P_i.asTPose(), P_j.asTPose(), T_hat, info);
 		worst = std::max(worst, std::abs(f - g) / std::max(f + g, 1e-12));
 	}
@@ -110,19 +108,19 @@ TEST(PoseInformation, TheAdjointMovesAPerturbationAcrossThePose)
 	const CPose3D T(4.0, -2.0, 0.5, 0.7, -0.1, 0.2);
 	Vector6 x;
 	x << 1e-5, -2e-5, 3e-5, 2e-5, -1e-5, 3e-5;
-	const CPose3D right = T + exp6(x), left = exp6(adjointOf(isometry(T.asTPose())) * x) + T;
+	const CPose3D right = T + exp6(x), left = exp6(adjointOf(toIsometry(T.asTPose())) * x) + T;
 	EXPECT_LT((right.asVectorVal() - left.asVectorVal()).norm(), 1e-8) << "second order in x only";
 }
 
 TEST(PoseInformation, MrptsOptimiserWeighsACorridorRegistrationAsItsResidualsDo)
 {
 	const TPose3D truth{4.0, 1.0, 0.05, 0.5, 0.01, 0.0};  // 29 degrees of yaw between the frames
-	const Eigen::Isometry3d T_truth = isometry(truth);
+	const Eigen::Isometry3d T_truth = toIsometry(truth);
 	std::vector<Eigen::Vector3f> match, query;
 	for (const auto& pp : corridor(0.25, 0)) match.push_back(pp.p.cast<float>());
 	const std::vector<PlanePoint> seen = corridor(0.25, 0.11);
 	for (const auto& pp : seen) query.push_back((T_truth.inverse() * pp.p).cast<float>());
-	const ScanRegistrationResult reg = registerScans(query, match, isometry({4.3, 0.8, 0.0, 0.47, 0.0, 0.0}));
+	const ScanRegistrationResult reg = registerScans(query, match, toIsometry({4.3, 0.8, 0.0, 0.47, 0.0, 0.0}));
 	ASSERT_TRUE(reg.converged);
 	const TPose3D T_hat = toTPose(reg.T_match_query);
 	const double sigma = 0.02;
@@ -158,7 +156,7 @@ TEST(PoseInformation, MrptsOptimiserWeighsAFarPointStereoLoopAsItsResidualsDo)
 	// keypoints: metres along their rays, centimetres across them. Exact
 	// positions (the fit lands on the truth), realistic covariances.
 	const TPose3D truth{5.0, 1.5, 0.1, 0.35, 0.01, -0.01};
-	const Eigen::Isometry3d T = isometry(truth);
+	const Eigen::Isometry3d T = toIsometry(truth);
 	std::mt19937 rng(11);
 	std::uniform_real_distribution<double> depth(15, 60), side(-0.4, 0.4), desc(0, 1);
 	const double f = 772, b = 0.24, sigma_px = 0.5;
@@ -191,7 +189,7 @@ TEST(PoseInformation, MrptsOptimiserWeighsAFarPointStereoLoopAsItsResidualsDo)
 	// The measurement's own cost: each pair's residual against the two
 	// points' covariances and the verifier's floor.
 	const double floor_variance = o.inlier_threshold_m * o.inlier_threshold_m / 11.345;
-	const Eigen::Isometry3d T_hat = isometry(r.T_match_query);
+	const Eigen::Isometry3d T_hat = toIsometry(r.T_match_query);
 	std::vector<Eigen::Matrix3d> weights;
 	for (size_t i = 0; i < n; i++)
 		weights.push_back((T_hat.linear() * q.covariances[i].cast<double>() * T_hat.linear().transpose() +

@@ -2,6 +2,7 @@
 #include <mrpt/poses/CPose3D.h>
 #include <mrpt/poses/Lie/SE.h>
 #include <placerec/core/PoseInformation.h>
+#include <placerec/core/RigidTransform.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -15,15 +16,6 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v)
 	Eigen::Matrix3d S;
 	S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
 	return S;
-}
-
-Eigen::Isometry3d isometryOf(const mrpt::math::TPose3D& p)
-{
-	const mrpt::poses::CPose3D c(p);
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.linear() = c.getRotationMatrix().asEigen();
-	T.translation() << c.x(), c.y(), c.z();
-	return T;
 }
 
 Matrix6 eigenOf(const mrpt::math::CMatrixDouble66& m) { return m.asEigen(); }
@@ -91,7 +83,7 @@ InformedEdge reanchoredLoop(
 	// perturbations of T_n_a, T_a_b, T_m_b), the edge's error is
 	//   (A D B^-1)^-1 * A exp(alpha) D exp(e) exp(-beta) B^-1
 	//   = exp(Ad_B (Ad_{D^-1} alpha + e - beta)) to first order.
-	const Eigen::Isometry3d D = isometryOf(T_a_b), B = isometryOf(T_m_b);
+	const Eigen::Isometry3d D = toIsometry(T_a_b), B = toIsometry(T_m_b);
 	const Matrix6 Ad_B = adjointOf(B), Ad_Dinv = adjointOf(D.inverse());
 	const Matrix6 L = eigenOf(information);
 	InformedEdge out;

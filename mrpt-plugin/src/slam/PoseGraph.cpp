@@ -9,8 +9,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace placerec
@@ -32,6 +32,8 @@ struct PoseGraph::Impl
 		double weight = 1;
 	};
 	std::vector<Loop> loops;
+
+	bool rejected(const Loop& l, const PoseGraphOptions& o) const { return l.weight < o.loop_rejected_below; }
 
 	double squaredErrorOf(const Loop& l) const
 	{
@@ -116,7 +118,7 @@ void PoseGraph::applyLoopWeights()
 	// together.
 	for (auto& l : m->loops)
 	{
-		const bool rejected = l.weight < m_options.loop_rejected_below;
+		const bool rejected = m->rejected(l, m_options);
 		if (rejected && l.edge)
 		{
 			m->graph.edges.erase(*l.edge);
@@ -188,7 +190,7 @@ PoseGraphOptimisation PoseGraph::optimise()
 		}
 	}
 	out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-	for (const auto& l : m->loops) out.loops_rejected += l.weight < m_options.loop_rejected_below ? 1 : 0;
+	for (const auto& l : m->loops) out.loops_rejected += m->rejected(l, m_options) ? 1 : 0;
 	// The objective as optimised: loops at their weights, rejected ones
 	// out of the graph (and out of the saved optimised graph).
 	out.final_squared_error = squaredError();
@@ -199,7 +201,7 @@ std::vector<LoopWeight> PoseGraph::loopWeights() const
 {
 	std::vector<LoopWeight> out;
 	for (const auto& l : m->loops)
-		out.push_back({size_t(l.match), size_t(l.query), l.weight, l.weight < m_options.loop_rejected_below});
+		out.push_back({size_t(l.match), size_t(l.query), l.weight, m->rejected(l, m_options)});
 	return out;
 }
 

@@ -142,23 +142,6 @@ std::pair<double, double> largestSigmas(const Eigen::Matrix<double, 6, 6>& infor
 	return {std::sqrt(std::max(0.0, t.eigenvalues()(2))), std::sqrt(std::max(0.0, r.eigenvalues()(2))) * 180 / M_PI};
 }
 
-Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& p)
-{
-	const mrpt::poses::CPose3D c(p);
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.linear() = c.getRotationMatrix().asEigen();
-	T.translation() << c.x(), c.y(), c.z();
-	return T;
-}
-
-mrpt::math::TPose3D toTPose(const Eigen::Isometry3d& T)
-{
-	mrpt::math::CMatrixDouble44 M;
-	for (int r = 0; r < 4; r++)
-		for (int c = 0; c < 4; c++) M(r, c) = T.matrix()(r, c);
-	return mrpt::poses::CPose3D(M).asTPose();
-}
-
 size_t bestRivalSupport(
 	const std::vector<SupportedHypothesis>& supported, const SupportedHypothesis& winner, size_t matches,
 	const VerificationOptions& o)

@@ -20,7 +20,8 @@ struct PoseGraphOptimisation
 	/** Optimisations run: 1 without robust loops, else until the loops'
 	 * weights settle (PoseGraphOptions::robust_rounds at most). */
 	size_t rounds = 0;
-	/** The optimiser's objective with every loop at full weight. */
+	/** The optimiser's objective before, with every loop at full weight,
+	 * and after, as optimised: loops at their weights, rejected ones out. */
 	double initial_squared_error = 0, final_squared_error = 0;
 	/** Loops whose weight ended below PoseGraphOptions::loop_rejected_below. */
 	size_t loops_rejected = 0;

@@ -20,6 +20,9 @@ enum class RobustLoops
 	DynamicCovarianceScaling
 };
 
+/** How the INI file and report.json spell a RobustLoops. */
+inline const char* spelled(RobustLoops r) { return r == RobustLoops::DynamicCovarianceScaling ? "dcs" : "none"; }
+
 /** The pose graph of a drive: how much its odometry edges are trusted and
  * how MRPT's sparse Levenberg-Marquardt optimises it. */
 struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
@@ -60,7 +63,8 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 		v.real("loop_min_sigma_deg", loop_min_sigma_deg, 1e-6, 90.0, "degrees");
 		v.integer("max_iterations", max_iterations, 1, 100000, "Levenberg-Marquardt iterations");
 		v.enumeration("robust_loops", robust_loops,
-					  {{"none", RobustLoops::None}, {"dcs", RobustLoops::DynamicCovarianceScaling}},
+					  {{spelled(RobustLoops::None), RobustLoops::None},
+					   {spelled(RobustLoops::DynamicCovarianceScaling), RobustLoops::DynamicCovarianceScaling}},
 					  "robust loop closure");
 		v.real("dcs_phi", dcs_phi, 1e-6, 1e6, "chi-square");
 		v.integer("robust_rounds", robust_rounds, 1, 1000, "re-weighting rounds at most");

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <mrpt/math/CMatrixFixed.h>
 #include <mrpt/math/TPose3D.h>
+#include <placerec/core/RigidTransform.h>
 #include <placerec/features/LocatedFeatures.h>
 #include <placerec/verify/VerificationOptions.h>
 
@@ -61,10 +62,6 @@ Eigen::Isometry3d fitRigidTransform(const std::vector<Eigen::Vector3d>& query, c
 Eigen::Isometry3d fitRigidTransform(
 	const std::vector<Eigen::Vector3d>& query, const std::vector<Eigen::Vector3d>& match,
 	const std::vector<double>& weights);
-
-/** Conversions between MRPT's poses and Eigen's rigid transforms. */
-Eigen::Isometry3d toIsometry(const mrpt::math::TPose3D& pose);
-mrpt::math::TPose3D toTPose(const Eigen::Isometry3d& T);
 
 /** Verifies a tentative loop (the paper's section III-B): ratio-test
  * matches, RANSAC over three-match rigid hypotheses scored by their
