@@ -17,7 +17,7 @@ target_include_directories(placerec_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plo
 target_link_libraries(placerec_plots PUBLIC placerec PRIVATE opencv_imgproc opencv_imgcodecs)
 target_compile_options(placerec_plots PRIVATE -Wall -Wextra)
 
-placerec_add_app(detect DetectApp detect/FabMapStage.cpp detect/LoopTables.cpp detect/DrivePoseGraph.cpp)
+placerec_add_app(detect DetectApp detect/FabMapStage.cpp detect/LoopTables.cpp)
 target_link_libraries(placerec_detect_app PUBLIC placerec_slam PRIVATE placerec_plots)
 placerec_add_app(eval EvalApp eval/EvalReport.cpp)
 target_link_libraries(placerec_eval_app PRIVATE placerec_plots)

@@ -85,6 +85,8 @@ set_target_properties(placerec PROPERTIES
 # only the programs that build graphs link mrpt-graphslam (and, through it,
 # MRPT's GUI and OpenGL).
 add_library(placerec_slam SHARED
+  src/slam/DriveLoopCloser.cpp
+  src/slam/DrivePoseGraph.cpp
   src/slam/PlaceRecognitionERD.cpp
   src/slam/PoseGraph.cpp
 )

@@ -1,7 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include "DetectApp.h"
 
-#include "DrivePoseGraph.h"
 #include "FabMapStage.h"
 #include "LoopTables.h"
 #include "TrajectoryPlot.h"
@@ -19,6 +18,7 @@
 #include <placerec/io/RawlogWriter.h>
 #include <placerec/io/TumFile.h>
 #include <placerec/pipeline/ModelFiles.h>
+#include <placerec/slam/DriveLoopCloser.h>
 
 #include <chrono>
 #include <filesystem>
@@ -191,8 +191,14 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		}
 		models.push_back(loadStreamModel(name, vocabulary, fabmap, m_vdlsd, m_sift, m_quantisation));
 	}
-	std::optional<LoopDetector> detector;
-	if (!models.empty()) detector.emplace(models, m_fabmap_options, m_verification, m_loop_options);
+	std::unique_ptr<LoopDetector> made;
+	if (!models.empty()) made = std::make_unique<LoopDetector>(models, m_fabmap_options, m_verification, m_loop_options);
+	// Loops are closed as the frames come: each frame's loop rows are
+	// flushed to loops.csv.partial, the online graph optimised every
+	// optimise_every_loops loops; the graph written at the end is the
+	// whole drive's.
+	DriveLoopCloser closer(std::move(made), m_verification, m_graph_options);
+	const LoopDetector* detector = closer.detector();
 
 	// The run folder must be writable before hours of processing start.
 	{
@@ -228,18 +234,8 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		std::string model, image;
 	};
 	std::vector<Row> rows;
-	std::vector<double> frame_times;
-	std::vector<FusedLoop> fused_loops;
+	const std::vector<double>& frame_times = closer.frameTimes();
 	std::vector<std::pair<size_t, size_t>> rejected_loops;
-	std::vector<std::optional<mrpt::math::TPose3D>> registrations;
-	std::shared_ptr<const LocatedFeatures> previous_lidar;
-	const std::optional<size_t> lidar_stream = [&]() -> std::optional<size_t> {
-		if (detector)
-			for (size_t k = 0; k < detector->streams().size(); k++)
-				if (detector->streams()[k] == "lidar") return k;
-		return std::nullopt;
-	}();
-	const GeometricVerifier registration(m_verification);
 	size_t warned = 0;
 	auto warn = [&](const std::string& text) {
 		if (warned++ < kWarningsShown) warnings << "placerec-detect: warning: " << text << "\n";
@@ -269,11 +265,9 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			}
 			if (f.stereo) r.image = mrpt::format("%dx%d", f.stereo->left.cols, f.stereo->left.rows);
 			rows.push_back(r);
-			frame_times.push_back(f.timestamp_s);
-			if (!detector) return;
-
-			// The odometry pose at the frame, for the detector's odometry gate.
-			const FrameResult result = detector->process(f, reader.odometrySoFar().poseNear(f.timestamp_s, 1.0));
+			const ClosedFrame closed = closer.process(f, reader.odometrySoFar());
+			if (!closed.detection) return;
+			const FrameResult& result = *closed.detection;
 			loops_csv->add(result, frame_times);
 			candidates_csv->add(result);
 			for (size_t k = 0; k < result.streams.size(); k++)
@@ -307,7 +301,6 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			}
 			if (result.fused)
 			{
-				fused_loops.push_back(*result.fused);
 				m_summary.fused.accepted++;
 				countLoopTruth(m_summary.fused, ground_truth, frame_times, result.fused->query_frame,
 							   result.fused->match_frame, result.fused->T_match_query);
@@ -319,19 +312,6 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 						rejected_loops.emplace_back(s.loop->query_frame, s.loop->match_frame);
 						break;
 					}
-			// Without odometry, consecutive scans registered by the
-			// verifier chain the pose graph (only while none has been seen).
-			if (lidar_stream && reader.odometryRecordsRead() == 0)
-			{
-				const auto& current = result.streams[*lidar_stream].located;
-				registrations.resize(f.index + 1);
-				if (current && previous_lidar)
-				{
-					const VerificationResult v = registration.verify(*current, *previous_lidar);
-					if (v.accepted) registrations[f.index] = v.T_match_query;
-				}
-				previous_lidar = current;
-			}
 		},
 		[&](double fraction) {
 			if (!m_quiet)
@@ -383,8 +363,9 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	}
 
 	// The pose graph: odometry (or registration) chain plus accepted loops.
-	DrivePoseGraph graph = buildDrivePoseGraph(frame_times, reader.odometry(), registrations, fused_loops, m_graph_options);
+	DrivePoseGraph graph = closer.finish(reader.odometry());
 	m_summary.chain_source = graph.chain_source;
+	m_summary.online_optimisations = closer.onlineOptimisations();
 	m_summary.graph_nodes = graph.graph.nodes();
 	m_summary.graph_edges = graph.graph.edges();
 	m_summary.loop_edges = graph.loop_edges;
@@ -415,7 +396,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 
 	if (detector)
 	{
-		const std::string title = fs::path(m_rawlog).filename().string() + ": " + std::to_string(fused_loops.size()) +
+		const std::string title = fs::path(m_rawlog).filename().string() + ": " + std::to_string(closer.loops().size()) +
 								  " loops accepted (" + m_loop_options.fusion + "), " +
 								  std::to_string(rejected_loops.size()) + " rejected by verification" +
 								  (ground_truth.empty() ? "" : "; ground truth");
@@ -427,7 +408,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			positions.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d(p->x, p->y)) : std::nullopt);
 		}
 		std::vector<std::pair<size_t, size_t>> accepted;
-		for (const auto& l : fused_loops) accepted.emplace_back(l.query_frame, l.match_frame);
+		for (const auto& l : closer.loops()) accepted.emplace_back(l.query_frame, l.match_frame);
 		const TrajectoryPlotData plot = detectionPlot(std::move(positions), std::move(accepted), rejected_loops, title);
 		writeTrajectoryPlot(m_out_dir + "/trajectory.png", plot);
 		loops_csv->commit();
@@ -494,9 +475,10 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			  << ", \"places\": " << record_fabmap[i].places << ", \"tentative_loops\": " << record_fabmap[i].tentative_loops
 			  << ", \"unmatched_records\": " << record_fabmap[i].unmatched_records << "}";
 		o << "],\n"
-		  << "  \"pose_graph\": {\"chain\": \"" << graph.chain_source << "\", \"nodes\": " << graph.graph.nodes()
+		  << "  \"pose_graph\": {\"chain\": \"" << spelled(graph.chain_source) << "\", \"nodes\": " << graph.graph.nodes()
 		  << ", \"edges\": " << graph.graph.edges() << ", \"loop_edges\": " << graph.loop_edges
 		  << ", \"bridged_edges\": " << graph.bridged_edges
+		  << ", \"online_optimisations\": " << closer.onlineOptimisations()
 		  << ", \"robust_loops\": \"" << spelled(m_graph_options.robust_loops) << "\""
 		  << mrpt::format(", \"rounds\": %zu, \"loops_rejected\": %zu", optimisation.rounds, optimisation.loops_rejected)
 		  << mrpt::format(", \"iterations\": %zu, \"squared_error_before\": %.6g, \"squared_error_after\": %.6g, "
@@ -560,7 +542,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	if (has_graph)
 	{
 		out << mrpt::format("  pose graph        %zu nodes (%s), %zu loop edges (%zu rejected by the robust loop closure); optimised in %zu iterations\n",
-							graph.graph.nodes(), graph.chain_source.c_str(), graph.loop_edges, optimisation.loops_rejected, optimisation.iterations);
+							graph.graph.nodes(), spelled(graph.chain_source), graph.loop_edges, optimisation.loops_rejected, optimisation.iterations);
 		if (m_summary.error_odometry)
 			out << mrpt::format("  trajectory error  %.3f m before loop closure, %.3f m after (RMS, %zu poses)\n",
 								m_summary.error_odometry->rmse_m, m_summary.error_optimised->rmse_m,

@@ -8,6 +8,7 @@
 #include <placerec/io/DriveReader.h>
 #include <placerec/pipeline/LoopDetectionOptions.h>
 #include <placerec/pipeline/TrajectoryError.h>
+#include <placerec/slam/DrivePoseGraph.h>
 #include <placerec/slam/PoseGraphOptions.h>
 #include <placerec/verify/VerificationOptions.h>
 
@@ -43,8 +44,12 @@ struct DetectSummary
 	DriveSummary drive;
 	std::vector<StreamCounts> streams;	///< per stream, in model order
 	StreamCounts fused;
-	std::string fusion, chain_source;
+	std::string fusion;
+	ChainSource chain_source = ChainSource::None;
 	size_t graph_nodes = 0, graph_edges = 0, loop_edges = 0;
+	/** Optimisations of the graph while the drive was read
+	 * (PoseGraphOptions::optimise_every_loops). */
+	size_t online_optimisations = 0;
 	std::optional<TrajectoryError> error_odometry, error_optimised;
 	std::optional<RelativePoseError> relative_odometry, relative_optimised;
 	double seconds = 0;

@@ -11,7 +11,9 @@
 #include <mrpt/graphslam/NRD/CFixedIntervalsNRD.h>
 #include <mrpt/core/format.h>
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/io/DriveReader.h>
 #include <placerec/io/RawlogReader.h>
+#include <placerec/pipeline/TrajectoryError.h>
 #include <placerec/io/TumFile.h>
 #include <placerec/slam/PlaceRecognitionERD.h>
 
@@ -56,20 +58,21 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 	graph.loadFromTextFile(dir.file("engine.graph"));
 	std::cout << "CGraphSlamEngine: " << graph.nodeCount() << " nodes, " << graph.edgeCount() << " edges, "
 			  << erd->framesProcessed() << " frames, " << erd->loopsRegistered() << " loops\n";
-	EXPECT_GE(erd->framesProcessed(), 59u) << "all but the first frame, which precedes the first odometry record";
+	// Frames are grouped by the reader's rule and handed on once the log
+	// has moved past them: every frame but the first (before the first
+	// odometry record) and the last (nothing in the log follows it, and the
+	// engine tells a decider of no end).
+	EXPECT_EQ(erd->framesProcessed(), 58u);
 	EXPECT_GE(erd->loopsRegistered(), 1u) << "the route drives a street again from frame 22";
 	EXPECT_GT(graph.nodeCount(), 40u);
 	EXPECT_EQ(graph.edgeCount(), graph.nodeCount() - 1 + erd->loopsRegistered());
 	// Each loop edge is the true motion between the nodes it joins, and
 	// agrees with the optimised nodes. The loops themselves are within 5 mm
 	// of the truth (placerec-detect on this drive); an edge adds the
-	// odometry from each frame to its node (up to a frame interval, 11 m),
-	// and the truth is interpolated between frames 1.1 s apart at the
-	// nodes' times: measured 0.05 - 0.67 m from the truth. The engine's
-	// optimised graph leaves 0.7 - 1.0 m between some loop edges and their
-	// nodes (seed 27: 0.82 and 0.78 m on 4 -> 23 and 5 -> 24, 1.01 m on
-	// 9 -> 28; most others 0.00), the anchoring's odometry error shared
-	// out by the optimiser: for SLAM-grade constraints, not these loops.
+	// odometry from each frame to its node (up to a frame interval, 11 m,
+	// its drift in the edge's information), and the truth is interpolated
+	// between frames 1.1 s apart at the nodes' times: measured 0.05 - 0.56
+	// m from the truth, and 0.00 - 0.27 m from the engine's optimised nodes.
 	const Trajectory truth = readTumTrajectory(dir.file("d/ground_truth.txt"));
 	size_t loop_edges = 0;
 	for (const auto& [ends, edge] : graph.edges)
@@ -89,6 +92,23 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 								  (between - edge.mean).norm());
 	}
 	EXPECT_EQ(loop_edges, erd->loopsRegistered());
+	// The engine's optimised poses against the truth, beside the odometry
+	// at the same times (the nodes' poses before any loop).
+	DriveReader drive(dir.file("d/drive.rawlog"), DriveReaderOptions{});
+	drive.read([](SensorFrame&) {});
+	Trajectory optimised, odometry;
+	for (const auto& [id, pose] : graph.nodes)
+		if (const auto t = erd->nodeTime(id); t && drive.odometry().poseNear(*t, 1.0))
+		{
+			optimised.append(*t, pose.asTPose());
+			odometry.append(*t, *drive.odometry().poseNear(*t, 1.0));
+		}
+	const TrajectoryError e_optimised = absoluteTrajectoryError(optimised, truth, 1.2);
+	const TrajectoryError e_odometry = absoluteTrajectoryError(odometry, truth, 1.2);
+	std::cout << mrpt::format("engine's optimised nodes %.3f m from the truth (RMS, %zu nodes), odometry %.3f m\n",
+							  e_optimised.rmse_m, e_optimised.poses, e_odometry.rmse_m);
+	EXPECT_GT(e_optimised.poses, 40u);
+	EXPECT_LT(e_optimised.rmse_m, e_odometry.rmse_m);
 
 	// The same through the project's app, which registers the decider by
 	// name; MRPT's graph-slam reads what it writes.

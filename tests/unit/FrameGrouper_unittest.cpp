@@ -93,3 +93,22 @@ TEST(FrameGrouper, FramesComeOutInTimeOrderAndUseEveryObservationOnce)
 	for (int u : used) EXPECT_EQ(u, 1);
 	EXPECT_EQ(frames.size(), 200u);  // every lidar has its own frame
 }
+
+TEST(FrameGrouper, AnotherRecordLaterInTheLogSettlesFramesAsAnObservationWould)
+{
+	// Odometry at 0.15 s: the pair at 0.0 s cannot change any more (nothing
+	// older than 0.15 - 2 x 0.05 s can still come); the lidar at 0.09 s can.
+	FrameGrouper g(0.05);
+	EXPECT_TRUE(g.push(L, 0.0, 0).empty());
+	EXPECT_TRUE(g.push(C, 0.02, 1).empty());
+	EXPECT_TRUE(g.push(L, 0.09, 2).empty());
+	EXPECT_TRUE(g.advanceTo(0.09).empty()) << "0.0 s is within 2 x 0.05 s of 0.09 s";
+	const auto settled = g.advanceTo(0.15);
+	ASSERT_EQ(settled.size(), 1u);
+	EXPECT_EQ(settled[0].lidar, 0u);
+	EXPECT_EQ(settled[0].camera, 1u);
+	const auto rest = g.flush();
+	ASSERT_EQ(rest.size(), 1u);
+	EXPECT_EQ(rest[0].lidar, 2u);
+	EXPECT_FALSE(rest[0].camera);
+}

@@ -17,6 +17,13 @@ std::vector<FrameSlots> FrameGrouper::push(SensorKind kind, double t_s, size_t i
 	return out;
 }
 
+std::vector<FrameSlots> FrameGrouper::advanceTo(double t_s)
+{
+	std::vector<FrameSlots> out;
+	settleBefore(t_s - 2 * m_max_dt_s, out, false);
+	return out;
+}
+
 std::vector<FrameSlots> FrameGrouper::flush()
 {
 	std::vector<FrameSlots> out;

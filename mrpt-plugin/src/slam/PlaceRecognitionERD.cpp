@@ -5,6 +5,7 @@
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/core/FrameGrouper.h>
 #include <placerec/core/PoseInformation.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/io/LidarAdaptor.h>
@@ -31,9 +32,15 @@ struct PlaceRecognitionERD::Parts
 	std::map<mrpt::graphs::TNodeID, double> node_time;
 	/** Per frame: its node and T_node_frame. */
 	std::vector<std::pair<mrpt::graphs::TNodeID, CPose3D>> frame_anchor;
-	mrpt::obs::CObservation::Ptr lidar, stereo;
-	bool seen_camera = false;
-	double first_t = -1, last_t = 0;
+	/** The reader's frame-grouping rule (DriveReader's): a scan and a
+	 * stereo pair that are each other's nearest within
+	 * max_time_difference_s make a frame, any other observation one alone,
+	 * settled once the log has moved 2 x max_time_difference_s past it. */
+	std::optional<FrameGrouper> grouper;
+	/** Observations waiting for their frame to settle, by grouper id. */
+	std::map<size_t, mrpt::obs::CObservation::Ptr> waiting;
+	size_t next_id = 0;
+	double first_t = -1;
 };
 
 PlaceRecognitionERD::PlaceRecognitionERD() : m(std::make_unique<Parts>())
@@ -57,6 +64,7 @@ void PlaceRecognitionERD::loadParams(const std::string& config_file)
 	m->graph.load(*config);
 	m->reading = settings.reading;
 	m->detector = settings.makeDetector(m->model_path);
+	m->grouper.emplace(m->reading.grouping.max_time_difference_s);
 }
 
 void PlaceRecognitionERD::printParams() const
@@ -89,37 +97,41 @@ bool PlaceRecognitionERD::updateState(
 	// root is the drive's start.
 	for (const auto& [id, pose] : this->m_graph->nodes)
 		if (!m->node_time.count(id)) m->node_time[id] = id == this->m_graph->root ? m->first_t : t;
+	std::vector<FrameSlots> settled;
 	if (const auto* o = dynamic_cast<const mrpt::obs::CObservationOdometry*>(observation.get()))
 	{
 		if (m->odometry.empty() || t > m->odometry.poses().back().timestamp_s)
 			m->odometry.append(t, CPose3D(o->odometry).asTPose());
+		settled = m->grouper->advanceTo(t);
 	}
-	else if (isLidarObservation(*observation))
-		m->lidar = observation;
-	else if (dynamic_cast<const mrpt::obs::CObservationStereoImages*>(observation.get()))
+	else if (const bool lidar = isLidarObservation(*observation);
+			 lidar || dynamic_cast<const mrpt::obs::CObservationStereoImages*>(observation.get()))
 	{
-		m->stereo = observation;
-		m->seen_camera = true;
+		m->waiting[m->next_id] = observation;
+		settled = m->grouper->push(lidar ? SensorKind::Lidar : SensorKind::Camera, t, m->next_id++);
 	}
-	m->last_t = t;
-	const bool pair = m->lidar && m->stereo &&
-					  std::abs(mrpt::Clock::toDouble(m->lidar->timestamp) - mrpt::Clock::toDouble(m->stereo->timestamp)) <=
-						  m->reading.grouping.max_time_difference_s;
-	if (pair || (m->lidar && !m->seen_camera)) processFrame(mrpt::Clock::toDouble(m->lidar->timestamp));
+	for (const FrameSlots& f : settled) processFrame(f);
 	return this->m_just_inserted_lc;
 }
 
-void PlaceRecognitionERD::processFrame(double t)
+void PlaceRecognitionERD::processFrame(const FrameSlots& slots)
 {
+	auto take = [&](const std::optional<size_t>& id) {
+		mrpt::obs::CObservation::Ptr o;
+		if (!id) return o;
+		o = m->waiting.at(*id);
+		m->waiting.erase(*id);
+		return o;
+	};
+	const mrpt::obs::CObservation::Ptr lidar = take(slots.lidar), stereo = take(slots.camera);
+	const double t = slots.timestamp_s;
 	SensorFrame frame;
 	frame.index = m_frames;
 	frame.timestamp_s = t;
-	frame.lidar = lidarCloudFromObservation(*m->lidar, m->reading.lidar);
-	if (m->stereo)
+	if (lidar) frame.lidar = lidarCloudFromObservation(*lidar, m->reading.lidar);
+	if (stereo)
 		frame.stereo = stereoPairFromObservation(
-			dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*m->stereo), m->reading.stereo, "graph-slam");
-	m->lidar.reset();
-	m->stereo.reset();
+			dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*stereo), m->reading.stereo, "graph-slam");
 	auto odometryAt = [&](double when) { return m->odometry.poseNear(when, kOdometryMaxGapS); };
 	// The frame's anchor: the latest node registered at or before it.
 	const auto odo_frame = odometryAt(t);

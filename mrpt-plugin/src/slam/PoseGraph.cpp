@@ -55,6 +55,13 @@ void PoseGraph::addNode(size_t frame, double timestamp_s, const mrpt::math::TPos
 }
 
 bool PoseGraph::hasNode(size_t frame) const { return m->graph.nodes.count(mrpt::graphs::TNodeID(frame)) > 0; }
+std::optional<mrpt::math::TPose3D> PoseGraph::pose(size_t frame) const
+{
+	const auto it = m->graph.nodes.find(mrpt::graphs::TNodeID(frame));
+	if (it == m->graph.nodes.end()) return std::nullopt;
+	return it->second.asTPose();
+}
+
 size_t PoseGraph::nodes() const { return m->graph.nodes.size(); }
 size_t PoseGraph::edges() const { return m->graph.edgeCount(); }
 

@@ -39,6 +39,10 @@ class FrameGrouper
 
 	/** Adds observation `id`; returns the frames this settles. */
 	std::vector<FrameSlots> push(SensorKind kind, double t_s, size_t id);
+	/** The stream has reached `t_s` (another record of the same log, an
+	 * odometry reading say): returns the frames that settles, as a sensor
+	 * observation at `t_s` would. */
+	std::vector<FrameSlots> advanceTo(double t_s);
 	/** Settles everything still pending (end of stream). */
 	std::vector<FrameSlots> flush();
 

@@ -3,6 +3,7 @@
 
 #include <mrpt/graphs/CNetworkOfPoses.h>
 #include <mrpt/graphslam/interfaces/CEdgeRegistrationDecider.h>
+#include <placerec/core/FrameGrouper.h>
 #include <placerec/core/Trajectory.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/pipeline/LoopDetector.h>
@@ -19,8 +20,12 @@ namespace placerec
  * project's LoopDetector on the drive's sensor frames and registers each
  * accepted (fused) loop as an edge between the graph's nodes.
  *
- * Observation-only rawlogs: a lidar scan and a stereo pair within 50 ms make
- * a frame (a scan alone while the drive has shown no camera). The node
+ * Observation-only rawlogs, grouped into frames by the rule DriveReader
+ * uses (FrameGrouper: a scan and a stereo pair that are each other's
+ * nearest within [frame_grouping] max_time_difference_s make one frame,
+ * any other observation a frame alone), each frame handed on once the log
+ * has moved past it (a sensor or odometry record 2 x that tolerance
+ * later). The node
  * decider places nodes where it likes (CFixedIntervalsNRD: by odometry), so
  * each frame is anchored to the latest node by the odometry between the
  * node's time and the frame's, and a loop between frames q and m becomes
@@ -52,7 +57,7 @@ class PlaceRecognitionERD
 	std::optional<double> nodeTime(mrpt::graphs::TNodeID node) const;
 
    private:
-	void processFrame(double t);
+	void processFrame(const FrameSlots& frame);
 
 	struct Parts;
 	std::unique_ptr<Parts> m;

@@ -7,6 +7,7 @@
 #include <placerec/slam/PoseGraphOptions.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,8 @@ class PoseGraph
 		const mrpt::math::CMatrixDouble66& information);
 
 	bool hasNode(size_t frame) const;
+	/** A node's current estimate (as added, or as last optimised). */
+	std::optional<mrpt::math::TPose3D> pose(size_t frame) const;
 	size_t nodes() const;
 	size_t edges() const;
 	size_t loopEdges() const { return m_loop_edges; }

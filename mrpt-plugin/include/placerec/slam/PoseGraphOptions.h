@@ -51,6 +51,11 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 	double dcs_phi = 16.8;
 	int robust_rounds = 20;
 	double loop_rejected_below = 0.1;
+	/** Online (DriveLoopCloser): the drive's graph so far is optimised
+	 * after every this many new loop edges, so the corrected trajectory is
+	 * known while driving; 0: only at the end of the drive. The end's
+	 * optimisation does not depend on it (it starts from the odometry). */
+	int optimise_every_loops = 10;
 
 	template <class V>
 	void visitFields(V& v)
@@ -69,6 +74,7 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 		v.real("dcs_phi", dcs_phi, 1e-6, 1e6, "chi-square");
 		v.integer("robust_rounds", robust_rounds, 1, 1000, "re-weighting rounds at most");
 		v.real("loop_rejected_below", loop_rejected_below, 0.0, 1.0, "loop weight (information scale)");
+		v.integer("optimise_every_loops", optimise_every_loops, 0, 1000000, "loop edges (online; 0: at the end only)");
 	}
 };
 
