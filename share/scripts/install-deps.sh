@@ -10,6 +10,8 @@ packages=(
   libopencv-dev libpcl-dev libwxgtk3.2-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  # The fuzz targets (share/scripts/fuzz.sh): clang's libFuzzer, ASan, UBSan.
+  clang libclang-rt-14-dev
   # Off-screen rendering for the simulator's cameras (MRPT's CFBORender
   # through EGL, in software where there is no GPU).
   libegl1 libegl-mesa0 libgl1-mesa-dri

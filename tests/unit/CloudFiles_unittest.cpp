@@ -111,3 +111,30 @@ TEST(CloudFiles, UnknownMissingAndMalformedFilesAreErrors)
 	writeFile(dir.file("junk.ply"), "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n");
 	EXPECT_NE(errorOf(dir.file("junk.ply")).find(dir.file("junk.ply")), std::string::npos);
 }
+
+// Found by the CloudFiles fuzz target: a header whose WIDTH is misspelt
+// declares no points, and PCL's conversion indexed the empty point vector;
+// a field wider than the point it is in would be read past its point.
+TEST(CloudFiles, HeadersThatDeclareNoPointsOrFieldsOutsideAPointAreHandled)
+{
+	TempDir dir;
+	std::string no_width = pcdHeader(3, "ascii") + asciiRows(3);
+	no_width.replace(no_width.find("WIDTH"), 5, "WiDTH");
+	writeFile(dir.file("no_width.pcd"), no_width);
+	try
+	{
+		EXPECT_EQ(readCloudFile(dir.file("no_width.pcd")).size(), 0u) << "no points declared, none read";
+	}
+	catch (const InputError& e)
+	{
+		EXPECT_NE(std::string(e.what()).find(dir.file("no_width.pcd")), std::string::npos) << e.what();
+	}
+	// x declared 8 bytes wide (a double) in a point of 4-byte fields whose
+	// last field then ends beyond the point.
+	std::string wide = pcdHeader(3, "binary") + binaryRows(3);
+	wide.replace(wide.find("SIZE 4 4 4 4"), 12, "SIZE 4 4 4 8");
+	wide.replace(wide.find("TYPE F F F F"), 12, "TYPE F F F F");
+	writeFile(dir.file("wide.pcd"), wide);
+	const std::string msg = errorOf(dir.file("wide.pcd"));
+	EXPECT_NE(msg.find(dir.file("wide.pcd")), std::string::npos) << msg;
+}

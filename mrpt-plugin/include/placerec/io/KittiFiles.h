@@ -9,7 +9,7 @@
 
 namespace placerec
 {
-/** A KITTI velodyne/*.bin scan: little-endian float32 records x y z
+/** A KITTI velodyne/NNNNNN.bin scan: little-endian float32 records x y z
  * reflectance, 16 bytes a point, in the Velodyne frame. Throws InputError when
  * the file is missing, empty, or its size is not a multiple of 16. */
 LidarCloud readKittiBin(const std::string& path);

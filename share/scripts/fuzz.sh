@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz/, clang with ASan and UBSan, in
+# build-fuzz/) and runs each for SECONDS (default 60), starting from the
+# seed corpora in the repository; prints each target's executions and exits
+# non-zero when any target found a crash, a sanitizer error, a leak, a hang
+# (over 10 s an input) or an allocation over 2 GB. What a target found is
+# left in build-fuzz/findings/TARGET/ (the input that did it).
+#
+#   bash share/scripts/fuzz.sh [SECONDS]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+seconds=${1:-60}
+root=$PWD
+build=$root/build-fuzz
+bash share/scripts/install-deps.sh
+CXX=clang++ cmake -S tests/fuzz -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.cmake.log" 2>&1 ||
+  { cat "$build.cmake.log"; exit 1; }
+cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1 || { tail -50 "$build.build.log"; exit 1; }
+
+# Each target's seeds: its own corpus, and the files the tests read.
+declare -A seeds=(
+  [TumFile]="tests/fuzz/corpus/TumFile tests/data/kitti00/ground_truth.txt"
+  [KittiFiles]="tests/data/kitti00"
+  [CloudFiles]="tests/fuzz/corpus/CloudFiles"
+  [IniConfig]="tests/fuzz/corpus/IniConfig config-ini"
+)
+failed=0
+printf '%-12s %12s %8s %s\n' target executions seconds result
+for target in TumFile KittiFiles CloudFiles IniConfig; do
+  work=$build/corpus/$target findings=$build/findings/$target
+  mkdir -p "$work" "$findings"
+  # Seeds that are single files go into the working corpus (libFuzzer
+  # takes folders).
+  dirs=()
+  for s in ${seeds[$target]}; do
+    if [ -d "$s" ]; then dirs+=("$root/$s"); else cp "$s" "$work/"; fi
+  done
+  # The whole default configuration is about 20 KB.
+  max_len=8192
+  [ "$target" = IniConfig ] && max_len=32768
+  log=$build/$target.log
+  set +e
+  (cd "$findings" && "$build/fuzz_$target" -max_total_time="$seconds" -max_len=$max_len -timeout=10 \
+     -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 "$work" "${dirs[@]}") > "$log" 2>&1
+  rc=$?
+  set -e
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  took=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -1)
+  if [ $rc -eq 0 ]; then
+    result=clean
+  else
+    result="FOUND (exit $rc): $(grep -m1 -E '^==[0-9]+==ERROR|^SUMMARY|runtime error|Timeout|out-of-memory' "$log" || echo "see $log")"
+    failed=1
+  fi
+  printf '%-12s %12s %8s %s\n' "$target" "${runs:-?}" "${took:-$seconds}" "$result"
+done
+exit $failed
