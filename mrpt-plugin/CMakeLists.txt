@@ -55,6 +55,7 @@ set(PLACEREC_SOURCES
   src/verify/FreeSpace.cpp
   src/verify/GeometricVerifier.cpp
   src/verify/ProjectionVerifier.cpp
+  src/verify/ScanCheck.cpp
   src/verify/ScanRefinement.cpp
   src/verify/ScanRegistration.cpp
   src/verify/TranslationProfile.cpp

@@ -23,10 +23,11 @@ declare -A seeds=(
   [KittiFiles]="tests/data/kitti00"
   [CloudFiles]="tests/fuzz/corpus/CloudFiles"
   [IniConfig]="tests/fuzz/corpus/IniConfig config-ini"
+  [RunFolder]="tests/fuzz/corpus/RunFolder"
 )
 failed=0
 printf '%-12s %12s %8s %s\n' target executions seconds result
-for target in TumFile KittiFiles CloudFiles IniConfig; do
+for target in TumFile KittiFiles CloudFiles IniConfig RunFolder; do
   work=$build/corpus/$target findings=$build/findings/$target
   mkdir -p "$work" "$findings"
   # Seeds that are single files go into the working corpus (libFuzzer
@@ -35,9 +36,10 @@ for target in TumFile KittiFiles CloudFiles IniConfig; do
   for s in ${seeds[$target]}; do
     if [ -d "$s" ]; then dirs+=("$root/$s"); else cp "$s" "$work/"; fi
   done
-  # The whole default configuration is about 20 KB.
+  # The whole default configuration is about 20 KB, a run folder's seed 8 KB.
   max_len=8192
   [ "$target" = IniConfig ] && max_len=32768
+  [ "$target" = RunFolder ] && max_len=16384
   log=$build/$target.log
   set +e
   (cd "$findings" && "$build/fuzz_$target" -max_total_time="$seconds" -max_len=$max_len -timeout=10 \

@@ -41,3 +41,4 @@ placerec_fuzz_target(CloudFiles ${PLACEREC_SRC}/io/CloudFiles.cpp ${PLACEREC_SRC
 target_link_libraries(fuzz_CloudFiles PRIVATE PkgConfig::PCL_IO)
 placerec_fuzz_target(IniConfig ${PLACEREC_SRC}/config/AppConfig.cpp ${PLACEREC_SRC}/config/IniSyntax.cpp
   ${PLACEREC_SRC}/config/OptionsBase.cpp)
+placerec_fuzz_target(RunFolder ${PLACEREC_SRC}/eval/RunFolder.cpp ${PLACEREC_SRC}/verify/ScanCheck.cpp)

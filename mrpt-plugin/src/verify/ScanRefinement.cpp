@@ -61,27 +61,6 @@ RegistrationScan registrationScan(const LidarCloud& scan, double voxel_m, bool l
 	return out;
 }
 
-const char* scanCheckName(ScanCheck c)
-{
-	switch (c)
-	{
-		case ScanCheck::NotRun: return "not_run";
-		case ScanCheck::Refined: return "refined";
-		case ScanCheck::NoOverlap: return "no_overlap";
-		case ScanCheck::Disagrees: return "disagrees";
-		case ScanCheck::Degenerate: return "degenerate";
-	}
-	return "?";
-}
-
-std::optional<ScanCheck> parseScanCheck(const std::string& name)
-{
-	for (ScanCheck c :
-		 {ScanCheck::NotRun, ScanCheck::Refined, ScanCheck::NoOverlap, ScanCheck::Disagrees, ScanCheck::Degenerate})
-		if (name == scanCheckName(c)) return c;
-	return std::nullopt;
-}
-
 std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
 	const Eigen::Matrix<double, 6, 6>& H, size_t pairs)
 {
