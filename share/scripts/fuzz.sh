@@ -24,10 +24,11 @@ declare -A seeds=(
   [CloudFiles]="tests/fuzz/corpus/CloudFiles"
   [IniConfig]="tests/fuzz/corpus/IniConfig config-ini"
   [RunFolder]="tests/fuzz/corpus/RunFolder"
+  [ModelFiles]=""
 )
 failed=0
 printf '%-12s %12s %8s %s\n' target executions seconds result
-for target in TumFile KittiFiles CloudFiles IniConfig RunFolder; do
+for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
   work=$build/corpus/$target findings=$build/findings/$target
   mkdir -p "$work" "$findings"
   # Seeds that are single files go into the working corpus (libFuzzer
@@ -42,7 +43,8 @@ for target in TumFile KittiFiles CloudFiles IniConfig RunFolder; do
   [ "$target" = RunFolder ] && max_len=16384
   log=$build/$target.log
   set +e
-  (cd "$findings" && "$build/fuzz_$target" -max_total_time="$seconds" -max_len=$max_len -timeout=10 \
+  # ModelFiles writes its own seeds (real payloads from the real writers).
+  (cd "$findings" && PLACEREC_FUZZ_SEEDS="$work" "$build/fuzz_$target" -max_total_time="$seconds" -max_len=$max_len -timeout=10 \
      -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 "$work" "${dirs[@]}") > "$log" 2>&1
   rc=$?
   set -e

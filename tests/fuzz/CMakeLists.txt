@@ -42,3 +42,8 @@ target_link_libraries(fuzz_CloudFiles PRIVATE PkgConfig::PCL_IO)
 placerec_fuzz_target(IniConfig ${PLACEREC_SRC}/config/AppConfig.cpp ${PLACEREC_SRC}/config/IniSyntax.cpp
   ${PLACEREC_SRC}/config/OptionsBase.cpp)
 placerec_fuzz_target(RunFolder ${PLACEREC_SRC}/eval/RunFolder.cpp ${PLACEREC_SRC}/verify/ScanCheck.cpp)
+find_package(OpenMP REQUIRED)
+placerec_fuzz_target(ModelFiles ${PLACEREC_SRC}/bow/Vocabulary.cpp ${PLACEREC_SRC}/bow/NearestCentre.cpp
+  ${PLACEREC_SRC}/fabmap/FabMapModel.cpp ${PLACEREC_SRC}/fabmap/ChowLiuTree.cpp ${PLACEREC_SRC}/fabmap/AppearanceVector.cpp
+  ${PLACEREC_SRC}/io/ChecksummedFile.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp)
+target_link_libraries(fuzz_ModelFiles PRIVATE OpenMP::OpenMP_CXX)

@@ -157,3 +157,14 @@ TEST(Vocabulary, BadFilesAndDataAreErrors)
 	nan(3, 2) = std::numeric_limits<float>::quiet_NaN();
 	EXPECT_THROW(kMeans(nan, 10, 10, 1e-3, 1), std::invalid_argument);
 }
+
+// Found by the ModelFiles fuzz target: a vocabulary file of no words read
+// its empty centres through a null pointer; it is now refused.
+TEST(Vocabulary, AFileOfNoWordsIsAnError)
+{
+	TempDir dir;
+	saveVocabulary(dir.file("empty.voc"), Vocabulary(DescriptorMatrix(0, 8), "vdlsd"));
+	const std::string msg = inputErrorMessage([&] { loadVocabulary(dir.file("empty.voc"), "vdlsd"); });
+	EXPECT_NE(msg.find(dir.file("empty.voc")), std::string::npos) << msg;
+	EXPECT_NE(msg.find("holds no words"), std::string::npos) << msg;
+}

@@ -162,7 +162,9 @@ Vocabulary loadVocabulary(const std::string& path, const std::string& expected_k
 	size_t pos = 0;
 	auto get = [&](void* p, size_t n) {
 		if (all.size() - pos < n) throw InputError(path, "vocabulary file is truncated");
-		std::memcpy(p, all.data() + pos, n);
+		// An empty destination's data() may be null, which memcpy must not
+		// get even for no bytes (found by fuzzing).
+		if (n > 0) std::memcpy(p, all.data() + pos, n);
 		pos += n;
 	};
 	uint64_t kind_len;
@@ -173,6 +175,9 @@ Vocabulary loadVocabulary(const std::string& path, const std::string& expected_k
 	uint32_t k, len;
 	get(&k, 4);
 	get(&len, 4);
+	if (k == 0 || len == 0)
+		throw InputError(path, "vocabulary file holds no words (" + std::to_string(k) + " centres of length " +
+								   std::to_string(len) + ")");
 	if (uint64_t(k) * len * sizeof(float) != all.size() - pos)
 		throw InputError(path, "vocabulary file is truncated (centres)");
 	DescriptorMatrix centres(k, len);

@@ -82,7 +82,9 @@ class Reader
 		const uint64_t n = pod<uint64_t>();
 		if (n > (m_in.size() - m_pos) / sizeof(T)) throw InputError(m_path, "FAB-MAP model file is truncated");
 		std::vector<T> v(n);
-		std::memcpy(v.data(), m_in.data() + m_pos, n * sizeof(T));
+		// An empty vector's data() may be null, which memcpy must not get
+		// even for no bytes (found by fuzzing).
+		if (n > 0) std::memcpy(v.data(), m_in.data() + m_pos, n * sizeof(T));
 		m_pos += n * sizeof(T);
 		return v;
 	}
