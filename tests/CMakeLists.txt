@@ -58,6 +58,7 @@ add_executable(placerec_unittests
   unit/VocabularyTree_unittest.cpp
   e2e/DetectApp_e2e.cpp
   e2e/DriveLoopCloser_e2e.cpp
+  e2e/Reproducibility_e2e.cpp
   e2e/EvalApp_e2e.cpp
   e2e/GraphSlamDecider_e2e.cpp
   e2e/LoopDetection_e2e.cpp
