@@ -7,9 +7,24 @@
 # left in build-fuzz/findings/TARGET/ (the input that did it).
 #
 #   bash share/scripts/fuzz.sh [SECONDS]
+#   bash share/scripts/fuzz.sh --smoke
+#
+# --smoke (what share/scripts/test.sh runs): each target from a fresh
+# corpus, libFuzzer's seed fixed and a fixed number of executions (the
+# inputs still vary a little between runs: the scratch file's name holds
+# the process id, and error messages quote it). Exploring (SECONDS) uses a
+# new random seed each time and keeps the corpus it grew in
+# build-fuzz/corpus/.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-seconds=${1:-60}
+smoke=false
+if [ "${1:-}" = --smoke ]; then smoke=true; seconds=600; else seconds=${1:-60}; fi
+# Smoke executions per target: about 20 s each on two cores. CloudFiles
+# fewer: PCL's readers (not instrumented) once corrupted the heap in about
+# 700,000 inputs (share/doc/hardening.md), still open, and a smoke test
+# must not fail at random on it.
+declare -A smoke_runs=([TumFile]=300000 [KittiFiles]=60000 [CloudFiles]=10000 [IniConfig]=25000
+  [RunFolder]=30000 [ModelFiles]=200000)
 root=$PWD
 build=$root/build-fuzz
 bash share/scripts/install-deps.sh
@@ -30,6 +45,12 @@ failed=0
 printf '%-12s %12s %8s %s\n' target executions seconds result
 for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
   work=$build/corpus/$target findings=$build/findings/$target
+  limits=(-max_total_time="$seconds")
+  if $smoke; then
+    work=$build/smoke-corpus/$target
+    rm -rf "$work"
+    limits=(-seed=1 -runs="${smoke_runs[$target]}" -max_total_time="$seconds")
+  fi
   mkdir -p "$work" "$findings"
   # Seeds that are single files go into the working corpus (libFuzzer
   # takes folders).
@@ -44,7 +65,7 @@ for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
   log=$build/$target.log
   set +e
   # ModelFiles writes its own seeds (real payloads from the real writers).
-  (cd "$findings" && PLACEREC_FUZZ_SEEDS="$work" "$build/fuzz_$target" -max_total_time="$seconds" -max_len=$max_len -timeout=10 \
+  (cd "$findings" && PLACEREC_FUZZ_SEEDS="$work" "$build/fuzz_$target" "${limits[@]}" -max_len=$max_len -timeout=10 \
      -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 "$work" "${dirs[@]}") > "$log" 2>&1
   rc=$?
   set -e
@@ -56,6 +77,6 @@ for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
     result="FOUND (exit $rc): $(grep -m1 -E '^==[0-9]+==ERROR|^SUMMARY|runtime error|Timeout|out-of-memory' "$log" || echo "see $log")"
     failed=1
   fi
-  printf '%-12s %12s %8s %s\n' "$target" "${runs:-?}" "${took:-$seconds}" "$result"
+  printf '%-12s %12s %8s %s\n' "$target" "${runs:-?}" "${took:-?}" "$result"
 done
 exit $failed
