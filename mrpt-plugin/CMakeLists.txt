@@ -54,6 +54,7 @@ set(PLACEREC_SOURCES
   src/pipeline/TrajectoryError.cpp
   src/verify/FreeSpace.cpp
   src/verify/GeometricVerifier.cpp
+  src/verify/MatchesAtPose.cpp
   src/verify/ProjectionVerifier.cpp
   src/verify/ScanCheck.cpp
   src/verify/ScanRefinement.cpp

@@ -190,7 +190,14 @@ void drawLoopInspector(const LoopEvidence& e, int width, int height, cv::Mat& im
 		if (e.video)
 			for (const auto& [qi, mi] : e.video->inlier_pairs)
 			{
-				const auto pq = project(*e.query->stereo, e.query_video.positions[qi]);
+				// A guided match's query keypoint may be image-only: its pixel
+				// is where it was seen.
+				if (qi >= e.query_video.keypointCount() || mi >= e.match_video.size()) continue;
+				std::optional<cv::Point2d> pq;
+				if (qi < e.query_video.size())
+					pq = project(*e.query->stereo, e.query_video.positions[qi]);
+				else
+					pq = cv::Point2d(e.query_video.keypointPixel(qi).x(), e.query_video.keypointPixel(qi).y());
 				const auto pm = project(*e.match->stereo, e.match_video.positions[mi]);
 				if (!pq || !pm) continue;
 				const cv::Point a(left_box.x + int(pq->x * sq), left_box.y + int(pq->y * sq));

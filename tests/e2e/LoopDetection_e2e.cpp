@@ -85,6 +85,9 @@ struct HeldOutWorld
 	int seed;
 	int length_m;
 	double or_recall_floor, lidar_same_direction_floor, lidar_reverse_floor;
+	/** Of the video stream's same-direction revisits whose tentative loop
+	 * was at a true place, the share it accepted. */
+	double video_acceptance_floor;
 };
 
 void PrintTo(const HeldOutWorld& w, std::ostream* os) { *os << w.profile << w.seed; }
@@ -126,6 +129,8 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 	std::cout << mrpt::format(
 		"%s video same-direction revisits: %zu tentative at a true place, %zu accepted\n", name.c_str(),
 		video.tentative_true, video.accepted_true);
+	ASSERT_GT(video.tentative_true, 0u);
+	EXPECT_GE(double(video.accepted_true) / double(video.tentative_true), w.video_acceptance_floor);
 	// Every column, video included: a loop with its transform off by more
 	// than 1 m or 5 degrees counts as false. (Vision alone once accepted a
 	// rare wrong transform, urban 105's 204 -> 21, 2.1 m off: far points
@@ -169,11 +174,16 @@ INSTANTIATE_TEST_SUITE_P(
 		// model is deterministic; retraining on slightly different
 		// descriptors once moved single worlds by up to 0.08 with the ten
 		// together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.89, 0.94, 0.80}, HeldOutWorld{"urban", 102, 1360, 0.83, 0.87, 0.75},
-		HeldOutWorld{"urban", 103, 1360, 0.85, 0.94, 0.69}, HeldOutWorld{"urban", 104, 1360, 0.88, 0.95, 0.80},
-		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.86}, HeldOutWorld{"rural", 201, 2400, 0.69, 0.95, 0.54},
-		HeldOutWorld{"rural", 202, 2400, 0.79, 0.92, 0.62}, HeldOutWorld{"rural", 203, 2400, 0.77, 0.95, 0.63},
-		HeldOutWorld{"rural", 204, 2400, 0.79, 0.95, 0.62}, HeldOutWorld{"rural", 205, 2400, 0.84, 0.88, 0.78}),
+		// Video acceptance (of the same-direction revisits whose tentative
+		// loop was at a true place) measured 2026-12-22 with stereo points
+		// to 30 m depth sigma and guided matching: urban 0.959 0.946 0.938
+		// 0.875 0.862, rural 0.927 0.872 0.947 0.908 0.889; floors 0.03
+		// under.
+		HeldOutWorld{"urban", 101, 1360, 0.89, 0.94, 0.80, 0.92}, HeldOutWorld{"urban", 102, 1360, 0.83, 0.87, 0.75, 0.91},
+		HeldOutWorld{"urban", 103, 1360, 0.85, 0.94, 0.69, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.88, 0.95, 0.80, 0.84},
+		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.86, 0.83}, HeldOutWorld{"rural", 201, 2400, 0.69, 0.95, 0.54, 0.89},
+		HeldOutWorld{"rural", 202, 2400, 0.79, 0.92, 0.62, 0.84}, HeldOutWorld{"rural", 203, 2400, 0.77, 0.95, 0.63, 0.91},
+		HeldOutWorld{"rural", 204, 2400, 0.79, 0.95, 0.62, 0.87}, HeldOutWorld{"rural", 205, 2400, 0.84, 0.88, 0.78, 0.85}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

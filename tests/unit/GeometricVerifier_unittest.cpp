@@ -228,6 +228,117 @@ TEST(GeometricVerifier, StereoCovariancesDoNotExcuseAWrongPlace)
 	EXPECT_LE(r.inliers, 50u) << "no transform explains both halves";
 }
 
+namespace
+{
+/** Descriptors as SIFT's are: whole numbers 0 - 255. */
+void toByteDescriptors(LocatedFeatures& f)
+{
+	f.descriptors = (f.descriptors * 255.f).array().round().matrix();
+}
+
+/** `f` with its features from `first` on moved to the image-only keypoints
+ * (pixel and descriptor, no point): seen in the left image, not in the
+ * right one. */
+LocatedFeatures withImageOnly(const LocatedFeatures& f, size_t first)
+{
+	LocatedFeatures out = f;
+	const Eigen::Index n = f.descriptors.rows() - Eigen::Index(first);
+	out.image_only_descriptors = f.descriptors.bottomRows(n).cast<uint8_t>();
+	out.image_only_pixels.assign(f.pixels.begin() + long(first), f.pixels.end());
+	out.descriptors.conservativeResize(Eigen::Index(first), Eigen::NoChange);
+	out.positions.resize(first);
+	out.covariances.resize(first);
+	out.pixels.resize(first);
+	return out;
+}
+
+/** A revisit whose whole-image ratio test keeps 9 right matches: 120
+ * features seen by both frames, the query triangulating the first 40 only
+ * (the rest image-only), and the match frame holding a copy of each of
+ * features 9 - 39's descriptor elsewhere in the scene (repeated texture),
+ * nearer in descriptor space than the feature itself.
+ * `related`: whether the match's features beyond the first 9 are the
+ * query's (a revisit) or other ones (a place sharing 9 features). */
+void makeRepeatedTextureRevisit(const mrpt::math::TPose3D& truth, bool related, LocatedFeatures& q, LocatedFeatures& m)
+{
+	makeStereoPair(truth, 120, q, m, 17);
+	toByteDescriptors(q);
+	toByteDescriptors(m);
+	std::mt19937 rng(23);
+	std::uniform_int_distribution<int> byte(0, 255), noise(-4, 4);
+	// The revisit's descriptors are the first visit's, a little changed.
+	for (Eigen::Index i = 0; i < m.descriptors.rows(); i++)
+		for (Eigen::Index k = 0; k < m.descriptors.cols(); k++)
+			m.descriptors(i, k) = float(std::clamp(int(m.descriptors(i, k)) + noise(rng), 0, 255));
+	if (!related)
+		for (Eigen::Index i = 9; i < m.descriptors.rows(); i++)
+			for (Eigen::Index k = 0; k < m.descriptors.cols(); k++) m.descriptors(i, k) = float(byte(rng));
+	const size_t n = m.size();
+	m.descriptors.conservativeResize(Eigen::Index(n + 31), Eigen::NoChange);
+	for (size_t k = 9; k < 40; k++)
+	{
+		const size_t decoy = n + (k - 9);
+		m.descriptors.row(Eigen::Index(decoy)) = q.descriptors.row(Eigen::Index(k));
+		// Another feature's place, a metre aside.
+		m.positions.push_back(m.positions[(k + 50) % n] + Eigen::Vector3f(0, 1, 0));
+		m.covariances.push_back(m.covariances[(k + 50) % n]);
+	}
+	addPixels(q);
+	addPixels(m);
+	q = withImageOnly(q, 40);
+}
+}  // namespace
+
+// Repeated texture leaves the whole-image ratio test too few matches for a
+// revisit (9 < min_inliers), though they fix its pose. Guided matching at
+// that pose finds the rest, the 80 image-only keypoints among them (their
+// pixels are all 2D-3D needs of the query), and the loop verifies both
+// ways at the true pose; without it the loop is lost.
+TEST(GeometricVerifier, GuidedMatchingFindsWhatTheRatioTestLostAtTheFirstPose)
+{
+	const mrpt::math::TPose3D truth{-3.5, 0.3, 0.0, 0.03, 0.0, 0.0};
+	LocatedFeatures q, m;
+	makeRepeatedTextureRevisit(truth, true, q, m);
+	ASSERT_EQ(q.size(), 40u);
+	ASSERT_EQ(q.keypointCount(), 120u);
+	const auto pairs = matchDescriptors(q, m, 0.9, true);
+	EXPECT_EQ(std::count_if(pairs.begin(), pairs.end(), [](const auto& p) { return p.first == p.second; }), 9)
+		<< "of " << pairs.size() << " ratio-test matches";
+	VerificationOptions unguided;
+	unguided.guided_min_inliers = 0;
+	const VerificationResult lost = GeometricVerifier(unguided).verify(q, m);
+	EXPECT_FALSE(lost.accepted) << lost.reason;
+	const VerificationResult found = GeometricVerifier(VerificationOptions{}).verify(q, m);
+	std::printf("repeated texture: without guided matching %s; with: %s, %zu inliers, %.3f m %.3f deg from the truth\n",
+				lost.reason.c_str(), found.reason.c_str(), found.inliers, distanceBetween(found.T_match_query, truth),
+				angleBetween(found.T_match_query, truth));
+	EXPECT_TRUE(found.accepted) << found.reason;
+	EXPECT_NE(found.reason.find("guided"), std::string::npos) << found.reason;
+	EXPECT_EQ(lost.guided_matches, 0u);
+	EXPECT_GE(found.guided_matches, 100u);
+	EXPECT_NE(found.reason.find("the other way"), std::string::npos) << found.reason;
+	EXPECT_GE(found.inliers, 100u);
+	const size_t image_only = size_t(std::count_if(found.inlier_pairs.begin(), found.inlier_pairs.end(),
+												   [&](const auto& p) { return p.first >= q.size(); }));
+	EXPECT_GE(image_only, 70u) << "image-only keypoints are inliers too";
+	for (const auto& [qi, mj] : found.inlier_pairs) EXPECT_EQ(qi, mj) << "every inlier is the same feature";
+	EXPECT_LT(distanceBetween(found.T_match_query, truth), 0.25);
+	EXPECT_LT(angleBetween(found.T_match_query, truth), 0.5);
+}
+
+// A place that shares only those 9 features with the query (its others
+// unrelated) gets nothing from guided matching: no keypoint near where its
+// points project looks like them, and the loop stays rejected.
+TEST(GeometricVerifier, GuidedMatchingDoesNotMakeAPlaceOfNineSharedFeatures)
+{
+	const mrpt::math::TPose3D truth{-3.5, 0.3, 0.0, 0.03, 0.0, 0.0};
+	LocatedFeatures q, m;
+	makeRepeatedTextureRevisit(truth, false, q, m);
+	const VerificationResult r = GeometricVerifier(VerificationOptions{}).verify(q, m);
+	EXPECT_FALSE(r.accepted) << r.reason;
+	EXPECT_LT(r.inliers, 12u) << r.reason;
+}
+
 TEST(GeometricVerifier, ClosedFormFitRecoversAKnownMotion)
 {
 	const mrpt::math::TPose3D truth{3.0, -1.5, 0.4, 0.7, -0.05, 0.03};

@@ -1,6 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
 #include <gtest/gtest.h>
+#include <placerec/bow/StreamWords.h>
 #include <placerec/features/SiftExtractor.h>
+#include <placerec/features/VdLsdOptions.h>
+#include <placerec/io/DriveReader.h>
 #include <placerec/features/StereoMatcher.h>
 
 #include <algorithm>
@@ -16,6 +19,27 @@ using placerec::test::mrptDataset;
 namespace
 {
 cv::Mat realImage() { return cv::imread(mrptDataset("stereo-calib/0_left.jpg"), cv::IMREAD_GRAYSCALE); }
+
+/** A rendered scene with exact depth: the real image as a textured plane
+ * `depth` metres in front of a rectified pair (fx 800 px, 24 cm baseline)
+ * looking forward on the vehicle (z_cam = x_vehicle), 1.5 m up. */
+StereoPair planeAt(double depth)
+{
+	const cv::Mat left = realImage();
+	const double fx = 800, baseline = 0.24, disparity = fx * baseline / depth;
+	cv::Mat right;
+	const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -disparity, 0, 1, 0);
+	cv::warpAffine(left, right, shift, left.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+	StereoPair pair;
+	pair.left = left;
+	pair.right = right;
+	pair.fx = pair.fy = fx;
+	pair.cx = left.cols / 2.0;
+	pair.cy = left.rows / 2.0;
+	pair.baseline_m = baseline;
+	pair.left_camera_pose_on_vehicle = mrpt::math::TPose3D(0, 0, 1.5, -M_PI / 2, 0, -M_PI / 2);
+	return pair;
+}
 }  // namespace
 
 TEST(SiftExtractor, SmallestScalesAreDroppedAndTheCapKeepsTheStrongest)
@@ -87,21 +111,9 @@ TEST(SiftExtractor, BadImagesAreErrors)
 // rectified pair (fx 800 px, 24 cm baseline: disparity 19.2 px).
 TEST(StereoMatcher, TriangulatedDepthOfAPlaneAtTenMetres)
 {
-	const cv::Mat left = realImage();
-	const double fx = 800, baseline = 0.24, depth = 10.0, disparity = fx * baseline / depth;
-	cv::Mat right;
-	const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -disparity, 0, 1, 0);
-	cv::warpAffine(left, right, shift, left.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-
-	StereoPair pair;
-	pair.left = left;
-	pair.right = right;
-	pair.fx = pair.fy = fx;
-	pair.cx = left.cols / 2.0;
-	pair.cy = left.rows / 2.0;
-	pair.baseline_m = baseline;
-	// Camera looking forward on the vehicle: z_cam = x_vehicle.
-	pair.left_camera_pose_on_vehicle = mrpt::math::TPose3D(0, 0, 1.5, -M_PI / 2, 0, -M_PI / 2);
+	const double depth = 10.0;
+	const StereoPair pair = planeAt(depth);
+	const cv::Mat &left = pair.left, &right = pair.right;
 
 	const SiftOptions o;
 	const SiftExtractor x(o);
@@ -119,6 +131,32 @@ TEST(StereoMatcher, TriangulatedDepthOfAPlaneAtTenMetres)
 	std::printf("stereo: %zu of %zu features triangulated, median depth error %.3f%%\n", points.size(), lf.size(),
 				100 * err[err.size() / 2]);
 	EXPECT_LT(err[err.size() / 2], 0.02) << "median relative depth error";
+}
+
+// A textured plane 60 m ahead (disparity 3.2 px, depth sigma 13 m):
+// its features fix directions, which the 2D-3D verification weighs by
+// their covariance, so they verify at the default max_depth_sigma_m (30
+// m) and, but for stereo mismatches, not at 10 m. The words use every
+// feature either way.
+TEST(StereoMatcher, FarFeaturesVerifyUpToTheDepthSigmaGate)
+{
+	SensorFrame frame;
+	frame.stereo = planeAt(60.0);
+
+	const SiftOptions by_default;
+	SiftOptions near_only;
+	near_only.max_depth_sigma_m = 10.0;
+	const auto kept = makeStreamFeatures("video", VdLsdOptions{}, by_default)->extract(frame);
+	const auto dropped = makeStreamFeatures("video", VdLsdOptions{}, near_only)->extract(frame);
+	ASSERT_TRUE(kept && dropped);
+	std::printf("plane at 60 m: %zu of %ld features verify at 30 m depth sigma, %zu at 10 m\n", kept->located.size(),
+				long(kept->descriptors.rows()), dropped->located.size());
+	EXPECT_GT(kept->located.size(), size_t(kept->descriptors.rows()) / 3);
+	// Those left at 10 m are mismatches the stereo put nearer than 51 m.
+	EXPECT_LT(dropped->located.size(), kept->located.size() / 5);
+	for (const auto& p : dropped->located.positions) EXPECT_LT(p.x(), 52.f);
+	EXPECT_EQ(kept->descriptors.rows(), dropped->descriptors.rows());
+	for (const auto& c : kept->located.covariances) EXPECT_LE(std::sqrt(c.trace()), 30.0f);
 }
 
 TEST(StereoMatcher, NoMatchesWithoutFeaturesOrCalibration)

@@ -108,6 +108,18 @@ class VideoFeatures : public StreamFeatures
 			out.located.pixels.emplace_back(px.x, px.y);
 		}
 		out.located.camera = cameraOf(*f.stereo);
+		std::vector<char> located(left.size(), 0);
+		for (size_t k : usable) located[points[k].left_index] = 1;
+		const size_t image_only = left.size() - usable.size();
+		out.located.image_only_descriptors.resize(Eigen::Index(image_only), left.descriptors.cols());
+		out.located.image_only_pixels.reserve(image_only);
+		for (size_t i = 0, r = 0; i < left.size(); i++)
+		{
+			if (located[i]) continue;
+			out.located.image_only_descriptors.row(Eigen::Index(r++)) =
+				left.descriptors.row(Eigen::Index(i)).cwiseMax(0.f).cwiseMin(255.f).cast<uint8_t>();
+			out.located.image_only_pixels.emplace_back(left.keypoints[i].pt.x, left.keypoints[i].pt.y);
+		}
 		out.descriptors = std::move(left.descriptors);
 		return out;
 	}

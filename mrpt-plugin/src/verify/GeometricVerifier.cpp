@@ -5,6 +5,7 @@
 #include <placerec/verify/GeometricVerifier.h>
 #include <placerec/verify/ProjectionVerifier.h>
 
+#include "MatchesAtPose.h"
 #include "VerificationGates.h"
 
 #include <Eigen/Geometry>
@@ -203,10 +204,32 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	const bool projectable = query.camera && query.pixels.size() == query.size();
 	if (!projectable || m_opts.stereo_verification == StereoVerification::Points)
 		return verifyPoints(query, match, pairs);
-	VerificationResult projected = verifyByProjection(query, match, pairs, m_opts);
-	if (projected.accepted) confirmTheOtherWay(projected, query, match, pairs);
+	std::vector<std::pair<size_t, size_t>> used;
+	VerificationResult projected = verifyGuided(query, match, pairs, used);
+	if (projected.accepted) confirmTheOtherWay(projected, query, match, used);
 	if (m_opts.stereo_verification == StereoVerification::Projection || projected.accepted) return projected;
 	return verifyPoints(query, match, pairs);
+}
+
+VerificationResult GeometricVerifier::verifyGuided(
+	const LocatedFeatures& query, const LocatedFeatures& match, const std::vector<std::pair<size_t, size_t>>& pairs,
+	std::vector<std::pair<size_t, size_t>>& used) const
+{
+	used = pairs;
+	VerificationResult first = verifyByProjection(query, match, pairs, m_opts);
+	if (first.accepted || m_opts.guided_min_inliers <= 0 || first.inliers < size_t(m_opts.guided_min_inliers) ||
+		first.inliers >= size_t(m_opts.min_inliers))
+		return first;
+	const auto guided = matchesAtPose(query, match, toIsometry(first.T_match_query), m_opts);
+	// Fewer than min_inliers found at the pose: the larger set could not
+	// pass either, and a second RANSAC is the verification's largest cost.
+	if (guided.size() < size_t(m_opts.min_inliers)) return first;
+	used = withNewPairs(guided, pairs);
+	VerificationResult again = verifyByProjection(query, match, used, m_opts);
+	again.guided_matches = guided.size();
+	again.reason += " (guided: " + std::to_string(guided.size()) + " matches at the first pose's " +
+					std::to_string(first.inliers) + " inliers)";
+	return again;
 }
 
 void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const LocatedFeatures& query,
@@ -214,10 +237,14 @@ void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const Lo
 										   const std::vector<std::pair<size_t, size_t>>& pairs) const
 {
 	if (m_opts.two_way_tolerance_m <= 0 || !match.camera || match.pixels.size() != match.size()) return;
-	std::vector<std::pair<size_t, size_t>> swapped;
+	// The other way needs the query's points: its image-only keypoints'
+	// matches are left out, and its own guided matching looks among the
+	// match's image-only keypoints.
+	std::vector<std::pair<size_t, size_t>> swapped, used;
 	swapped.reserve(pairs.size());
-	for (const auto& [i, j] : pairs) swapped.emplace_back(j, i);
-	const VerificationResult back = verifyByProjection(match, query, swapped, m_opts);
+	for (const auto& [i, j] : pairs)
+		if (i < query.size()) swapped.emplace_back(j, i);
+	const VerificationResult back = verifyGuided(match, query, swapped, used);
 	char why[200];
 	if (!back.accepted)
 	{

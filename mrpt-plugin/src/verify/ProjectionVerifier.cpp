@@ -62,7 +62,8 @@ VerificationResult verifyByProjection(
 	{
 		const Eigen::Vector3f& X = match.positions[j];
 		object.emplace_back(X.x(), X.y(), X.z());
-		image.emplace_back(query.pixels[i].x(), query.pixels[i].y());
+		const Eigen::Vector2f& px = query.keypointPixel(i);
+		image.emplace_back(px.x(), px.y());
 	}
 	const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
 	const double thr2 = o.reprojection_threshold_px * o.reprojection_threshold_px;
@@ -86,7 +87,7 @@ VerificationResult verifyByProjection(
 	auto supports = [&](const Eigen::Isometry3d& T_cm, size_t k) {
 		const Projection p = project(cam, T_cm, match.positions[pairs[k].second].cast<double>());
 		if (!p.in_front) return false;
-		const Eigen::Vector2d r = p.pixel - query.pixels[pairs[k].first].cast<double>();
+		const Eigen::Vector2d r = p.pixel - query.keypointPixel(pairs[k].first).cast<double>();
 		const double r2 = r.squaredNorm();
 		if (r2 < thr2) return true;
 		if (r2 > 100 * thr2) return false;
@@ -126,13 +127,17 @@ VerificationResult verifyByProjection(
 	// is solved: most samples of a wrong candidate's matches, few of a
 	// right one's, none of a rival's (a shift by one period of a fence keeps
 	// distances too).
+	// Image-only query keypoints (guided matches) have no point to compare.
 	const bool uncertain = query.covariances.size() == query.size() && match.covariances.size() == match.size();
+	auto located = [&](size_t k) { return pairs[k].first < query.size(); };
 	std::vector<double> spread2(pairs.size(), 0.0);
 	if (uncertain)
 		for (size_t k = 0; k < pairs.size(); k++)
-			spread2[k] = double(query.covariances[pairs[k].first].trace() + match.covariances[pairs[k].second].trace());
+			if (located(k))
+				spread2[k] = double(query.covariances[pairs[k].first].trace() + match.covariances[pairs[k].second].trace());
 	auto keepsDistance = [&](size_t a, size_t b)
 	{
+		if (!located(a) || !located(b)) return true;
 		return keepsRigidDistance(
 			query.positions[pairs[a].first].cast<double>(), query.positions[pairs[b].first].cast<double>(),
 			match.positions[pairs[a].second].cast<double>(), match.positions[pairs[b].second].cast<double>(),
@@ -220,7 +225,7 @@ VerificationResult verifyByProjection(
 				// Perturbing the camera pose on the left: c' = c + dt + dw x c.
 				const Eigen::Matrix<double, 2, 6> J = Jp * movedPointJacobian(p.in_camera);
 				const Eigen::Matrix2d W = pixelCovarianceAt(T_cm, Jp, mj).inverse();
-				const Eigen::Vector2d r = p.pixel - query.pixels[qi].cast<double>();
+				const Eigen::Vector2d r = p.pixel - query.keypointPixel(qi).cast<double>();
 				H += J.transpose() * W * J;
 				g += J.transpose() * W * r;
 			}
@@ -246,6 +251,8 @@ VerificationResult verifyByProjection(
 	// be biased as a whole (measured: every point 10 m ahead 0.85 m
 	// further in one frame than in the other, 25 - 75 chi-square), which
 	// says nothing against any one feature.
+	// An image-only query keypoint has no triangulation to agree with: its
+	// reprojection is the whole test.
 	auto consistentInliers = [&]() {
 		std::vector<size_t> in;
 		for (size_t k = 0; k < pairs.size(); k++)
@@ -255,15 +262,26 @@ VerificationResult verifyByProjection(
 		std::vector<double> chi2;
 		for (size_t k : in)
 		{
+			if (!located(k))
+			{
+				chi2.push_back(-1);
+				continue;
+			}
 			const auto& [qi, mj] = pairs[k];
 			const Eigen::Vector3d d = T_mq * query.positions[qi].cast<double>() - match.positions[mj].cast<double>();
 			const Eigen::Matrix3d C = match.covariances[mj].cast<double>() +
 									  T_mq.linear() * query.covariances[qi].cast<double>() * T_mq.linear().transpose();
 			chi2.push_back(d.dot(C.ldlt().solve(d)));
 		}
-		std::vector<double> sorted = chi2;
-		std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
-		const double scale = std::max(1.0, sorted[sorted.size() / 2] / 2.37);
+		std::vector<double> sorted;
+		for (double c : chi2)
+			if (c >= 0) sorted.push_back(c);
+		double scale = 1.0;
+		if (!sorted.empty())
+		{
+			std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+			scale = std::max(1.0, sorted[sorted.size() / 2] / 2.37);
+		}
 		std::vector<size_t> consistent;
 		for (size_t n = 0; n < in.size(); n++)
 			if (chi2[n] < 16.27 * scale) consistent.push_back(in[n]);
@@ -304,7 +322,7 @@ VerificationResult verifyByProjection(
 		Jc.rightCols<3>() = R_cm * skew(X);
 		const Eigen::Matrix<double, 2, 6> J = Jp * Jc;
 		A += J.transpose() * pixelCovarianceAt(T_cm, Jp, mj).inverse() * J;
-		sum2 += (p.pixel - query.pixels[qi].cast<double>()).squaredNorm();
+		sum2 += (p.pixel - query.keypointPixel(qi).cast<double>()).squaredNorm();
 	}
 	res.reprojection_rms_px = best.empty() ? 0 : std::sqrt(sum2 / double(best.size()));
 	res.information = mrptLoopInformation(A, T_match_query);
@@ -325,7 +343,7 @@ VerificationResult verifyByProjection(
 			r.depth = to_point.norm();
 			r.ray = to_point / r.depth;
 			r.depth_sigma = std::sqrt(std::max(1e-8, r.ray.dot(match.covariances[mj].cast<double>() * r.ray)));
-			r.pixel = query.pixels[qi].cast<double>();
+			r.pixel = query.keypointPixel(qi).cast<double>();
 			rays.push_back(r);
 		}
 		const TranslationProfile profile =

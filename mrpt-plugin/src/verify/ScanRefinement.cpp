@@ -231,6 +231,7 @@ ScanRefinementResult refineWithScanRegistration(
 						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f",
 						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint);
 		v.reason = why;
+		if (v.guided_matches > 0) v.reason += ", guided matches " + std::to_string(v.guided_matches);
 		if (out.features_overruled)
 		{
 			std::snprintf(why, sizeof why, ", features at %.2f m sensor-bound: ICP moved %.2f m", features_m, moved_m);

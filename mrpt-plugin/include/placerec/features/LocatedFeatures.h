@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/StdVector>
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -37,8 +38,25 @@ struct LocatedFeatures
 	 * the other frame's points into this image (2D-3D). */
 	std::vector<Eigen::Vector2f> pixels;
 	std::optional<PinholeCamera> camera;
+	/** Stereo features: the image's other keypoints, those without a usable
+	 * stereo depth (no match in the right image, or too far to triangulate):
+	 * where each was seen and its descriptor. Guided matching
+	 * (src/verify/MatchesAtPose.h) looks among them for the other frame's
+	 * points too: a far feature's pixel is known though its depth is not,
+	 * and a pixel is all the 2D-3D verification needs of the query's side.
+	 * SIFT's descriptor values are whole numbers 0 - 255: kept as bytes. */
+	std::vector<Eigen::Vector2f> image_only_pixels;
+	Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> image_only_descriptors;
 
+	/** The located features (positions, covariances, pixels). */
 	size_t size() const { return positions.size(); }
+	/** Located and image-only keypoints: verification's query indices
+	 * below size() are located ones, the rest image-only ones. */
+	size_t keypointCount() const { return positions.size() + image_only_pixels.size(); }
+	const Eigen::Vector2f& keypointPixel(size_t i) const
+	{
+		return i < positions.size() ? pixels[i] : image_only_pixels[i - positions.size()];
+	}
 };
 
 }  // namespace placerec

@@ -36,10 +36,15 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 	double keypoint_sigma_px = 0.5;
 	/** Stereo points whose depth is less certain than this (one sigma,
 	 * metres) are not used to verify: near the horizon a point constrains a
-	 * direction only, and enough of them let a wrong transform collect
-	 * inliers (10 m: about 51 m away at 640x480 with a 24 cm baseline, 72 m
-	 * at KITTI's 1241x376 and 54 cm). */
-	double max_depth_sigma_m = 10.0;
+	 * direction only (30 m: about 89 m away at 640x480 with a 24 cm
+	 * baseline, 128 m at KITTI's 1241x376 and 54 cm). The 2D-3D verification
+	 * weighs each point's projection by its covariance, so a far point
+	 * counts for the direction it fixes and not for the translation; the
+	 * translation profile and the two-way check keep a loop that far points
+	 * alone support from being accepted. At 10 m, rural revisits lost half
+	 * their points to this gate and a third of their loops to "too few
+	 * inliers" (share/doc/recall-at-full-precision.md). */
+	double max_depth_sigma_m = 30.0;
 
 	template <class V>
 	void visitFields(V& v)

@@ -31,6 +31,10 @@ struct VerificationResult
 	 * rival_angle_deg from it whose inliers are mostly (two thirds) other
 	 * matches than the best one's. */
 	size_t ransac_inliers = 0, rival_inliers = 0;
+	/** Stereo loops verified again with guided matches
+	 * (VerificationOptions::guided_min_inliers): how many guided matching
+	 * found at the first pose; 0 when it did not run. */
+	size_t guided_matches = 0;
 	/** RMS distance of the inliers after the least-squares fit, metres
 	 * (3D-3D), or their RMS reprojection error, pixels (2D-3D). */
 	double residual_m = 0, reprojection_rms_px = 0;
@@ -90,6 +94,14 @@ class GeometricVerifier
 	VerificationResult verifyPoints(
 		const LocatedFeatures& query, const LocatedFeatures& match,
 		const std::vector<std::pair<size_t, size_t>>& pairs) const;
+	/** 2D-3D (verifyByProjection); when its pose has at least
+	 * guided_min_inliers but fewer than min_inliers inliers and guided
+	 * matching (src/verify/MatchesAtPose.h) finds at least min_inliers
+	 * matches at that pose, again with those added. `used`: the matches of
+	 * the result. */
+	VerificationResult verifyGuided(
+		const LocatedFeatures& query, const LocatedFeatures& match, const std::vector<std::pair<size_t, size_t>>& pairs,
+		std::vector<std::pair<size_t, size_t>>& used) const;
 	/** 2D-3D the other way (two_way_tolerance_m): rejects `forward` when the
 	 * match's features do not verify against the query's points, or put
 	 * the pose elsewhere. */

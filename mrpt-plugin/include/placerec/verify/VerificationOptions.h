@@ -79,6 +79,21 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * 1.8 m; the other way was 5 mm off). 0 m: one way only. */
 	double two_way_tolerance_m = 0.5;
 	double two_way_tolerance_deg = 2.0;
+	/** A stereo loop verified by projection that found a pose with at
+	 * least `guided_min_inliers` inliers but fewer than `min_inliers` is
+	 * verified again with the matches guided matching finds at that pose
+	 * added, when they are at least `min_inliers`
+	 * (src/verify/MatchesAtPose.h): a query keypoint, triangulated or
+	 * image-only, within
+	 * `guided_window_px` of where the pose projects a match point (widened
+	 * by the point's covariance), nearer in descriptor space than
+	 * `guided_ratio` times the window's second nearest and within
+	 * `guided_max_distance` of the descriptors' mean length. Every gate
+	 * then applies to the larger set as to the first. 0: off. */
+	int guided_min_inliers = 6;
+	double guided_window_px = 4.0;
+	double guided_ratio = 0.9;
+	double guided_max_distance = 0.5;
 	/** A stereo loop accepted by projection is rejected unless moving the
 	 * query camera this far along any axis, with the rotation and every
 	 * inlier's depth (within its stereo prior) re-fitted, raises the
@@ -196,6 +211,10 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("reprojection_threshold_px", reprojection_threshold_px, 0.1, 100.0, "pixels");
 		v.real("two_way_tolerance_m", two_way_tolerance_m, 0.0, 100.0, "metres, 0: off");
 		v.real("two_way_tolerance_deg", two_way_tolerance_deg, 0.0, 180.0, "degrees");
+		v.integer("guided_min_inliers", guided_min_inliers, 0, 1000000, "inliers of the first pose, 0: off");
+		v.real("guided_window_px", guided_window_px, 0.1, 100.0, "pixels");
+		v.real("guided_ratio", guided_ratio, 0.1, 1.0, "best / second-best distance in the window");
+		v.real("guided_max_distance", guided_max_distance, 0.0, 2.0, "of the descriptors' mean length");
 		v.real("translation_profile_m", translation_profile_m, 0.0, 100.0, "metres, 0: off");
 		v.real("translation_profile_chi2", translation_profile_chi2, 0.0, 1e6, "chi-square, one dof");
 		v.integer("seed", seed, 0, 2147483647, "RANSAC sampling seed");
