@@ -4,6 +4,8 @@
 // CFixedIntervalsNRD, optimisation by its CLevMarqGSO, loops by
 // PlaceRecognitionERD.
 #include <gtest/gtest.h>
+
+#include <set>
 #include <mrpt/graphslam/CGraphSlamEngine.h>
 #include <mrpt/opengl/CDisk.h>
 #include <mrpt/opengl/CSphere.h>
@@ -18,6 +20,9 @@
 #include <placerec/slam/PlaceRecognitionERD.h>
 
 #include "TestData.h"
+
+#include <algorithm>
+#include <set>
 
 using namespace placerec;
 using namespace placerec::test;
@@ -55,7 +60,10 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 	}
 	Graph graph;
 	engine.getGraph().saveToTextFile(dir.file("engine.graph"));
-	graph.loadFromTextFile(dir.file("engine.graph"));
+	// Every edge as the engine holds it: two loops can join the same pair
+	// of nodes (frames anchored on the same nodes), and MRPT's loader
+	// collapses duplicated edges by default.
+	graph.loadFromTextFile(dir.file("engine.graph"), false);
 	std::cout << "CGraphSlamEngine: " << graph.nodeCount() << " nodes, " << graph.edgeCount() << " edges, "
 			  << erd->framesProcessed() << " frames, " << erd->loopsRegistered() << " loops\n";
 	// Frames are grouped by the reader's rule and handed on once the log
@@ -75,9 +83,11 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 	// m from the truth, and 0.00 - 0.27 m from the engine's optimised nodes.
 	const Trajectory truth = readTumTrajectory(dir.file("d/ground_truth.txt"));
 	size_t loop_edges = 0;
+	std::set<std::pair<mrpt::graphs::TNodeID, mrpt::graphs::TNodeID>> odometry_edges;
 	for (const auto& [ends, edge] : graph.edges)
 	{
-		if (ends.second == ends.first + 1) continue;
+		// The first edge between consecutive nodes is the odometry's.
+		if (ends.second == ends.first + 1 && odometry_edges.insert(ends).second) continue;
 		loop_edges++;
 		const auto t1 = erd->nodeTime(ends.first), t2 = erd->nodeTime(ends.second);
 		ASSERT_TRUE(t1 && t2) << ends.first << " -> " << ends.second;
@@ -124,7 +134,11 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 			  std::string::npos)
 		<< out;
 	ASSERT_EQ(runCommand("graph-slam --3d --info -i " + dir.file("app.graph"), out), 0) << out;
-	EXPECT_NE(out.find("Edge count                         : " + std::to_string(graph.edgeCount())), std::string::npos)
+	// graph-slam loads a graph with its duplicated edges collapsed.
+	std::set<std::pair<mrpt::graphs::TNodeID, mrpt::graphs::TNodeID>> joined;
+	for (const auto& [ends, edge] : graph.edges)
+		joined.insert({std::min(ends.first, ends.second), std::max(ends.first, ends.second)});
+	EXPECT_NE(out.find("Edge count                         : " + std::to_string(joined.size())), std::string::npos)
 		<< out;
 	EXPECT_NE(runCommand(binPath("placerec-graphslam") + " --ini " + engine_ini + " --rawlog " +
 							 dir.file("d/drive.rawlog") + " --edge-reg CLoopCloserERD",
