@@ -1,10 +1,10 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/core/NearestTwo.h>
 #include <placerec/features/StereoMatcher.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace placerec
 {
@@ -28,22 +28,15 @@ std::vector<StereoPoint> matchStereo(
 		const cv::Point2f pl = left.keypoints[i].pt;
 		const auto lo = std::lower_bound(by_row.begin(), by_row.end(), pl.y - tol,
 										 [&](size_t r, float y) { return right.keypoints[r].pt.y < y; });
-		float best = std::numeric_limits<float>::infinity(), second = best;
-		size_t best_j = 0;
+		NearestTwo nearest;
 		for (auto it = lo; it != by_row.end() && right.keypoints[*it].pt.y <= pl.y + tol; ++it)
 		{
 			const float d = pl.x - right.keypoints[*it].pt.x;
 			if (d < options.min_disparity_px || d > options.max_disparity_px) continue;
-			const float dist = (left.descriptors.row(Eigen::Index(i)) - right.descriptors.row(Eigen::Index(*it))).norm();
-			if (dist < best)
-			{
-				second = best;
-				best = dist;
-				best_j = *it;
-			}
-			else if (dist < second)
-				second = dist;
+			nearest.offer((left.descriptors.row(Eigen::Index(i)) - right.descriptors.row(Eigen::Index(*it))).norm(), *it);
 		}
+		const float best = nearest.best, second = nearest.second;
+		const size_t best_j = nearest.arg;
 		if (!std::isfinite(best) || (std::isfinite(second) && best >= options.stereo_ratio * second)) continue;
 
 		StereoPoint s;

@@ -1,5 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/poses/CPose3D.h>
+#include <placerec/core/NearestTwo.h>
 #include <placerec/core/PoseInformation.h>
 #include <placerec/core/SplitMix64.h>
 #include <placerec/verify/GeometricVerifier.h>
@@ -16,7 +17,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <tuple>
 
 namespace placerec
@@ -39,21 +39,10 @@ std::vector<std::pair<size_t, size_t>> matchDescriptors(
 	const float r2 = float(ratio * ratio);
 	for (Eigen::Index i = 0; i < nq; i++)
 	{
-		float best = std::numeric_limits<float>::infinity(), second = best;
-		Eigen::Index arg = -1;
-		for (Eigen::Index j = 0; j < nm; j++)
-		{
-			const float v = std::max(0.0f, d(i, j));
-			if (v < best)
-			{
-				second = best;
-				best = v;
-				arg = j;
-			}
-			else if (v < second)
-				second = v;
-		}
-		if (arg < 0 || !(best < r2 * second)) continue;
+		NearestTwo nearest;
+		for (Eigen::Index j = 0; j < nm; j++) nearest.offer(std::max(0.0f, d(i, j)), size_t(j));
+		if (!nearest.found() || !(nearest.best < r2 * nearest.second)) continue;
+		const Eigen::Index arg = Eigen::Index(nearest.arg);
 		if (mutual && best_of_match[size_t(arg)] != i) continue;
 		out.emplace_back(size_t(i), size_t(arg));
 	}

@@ -3,6 +3,8 @@
 
 #include "PinholeProjection.h"
 
+#include <placerec/core/NearestTwo.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -106,23 +108,16 @@ std::vector<std::pair<size_t, size_t>> matchesAtPose(
 		const double radius = std::sqrt(kChi2TwoDof99 * Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()(1));
 		if (!(radius <= max_radius)) continue;
 		const Eigen::Matrix2d S_inv = S.inverse();
-		float best = std::numeric_limits<float>::infinity(), second = best;
-		size_t arg = 0;
+		NearestTwo nearest;
 		grid.forEachNear(p, radius, [&](size_t i) {
 			const Eigen::Vector2d r = query.keypointPixel(i).cast<double>() - p;
 			if (r.dot(S_inv * r) >= kChi2TwoDof99) return;
-			const float d = (descriptors.row(Eigen::Index(i)) - match.descriptors.row(Eigen::Index(j))).norm();
-			if (d < best)
-			{
-				second = best;
-				best = d;
-				arg = i;
-			}
-			else if (d < second)
-				second = d;
+			nearest.offer((descriptors.row(Eigen::Index(i)) - match.descriptors.row(Eigen::Index(j))).norm(), i);
 		});
+		const float best = nearest.best;
+		if (!nearest.found() || !(best * best < ratio2 * nearest.second * nearest.second)) continue;
+		const size_t arg = nearest.arg;
 		const float scale = 0.5f * (query_norms(Eigen::Index(arg)) + match_norms(Eigen::Index(j)));
-		if (!std::isfinite(best) || !(best * best < ratio2 * second * second)) continue;
 		if (!(best <= float(o.guided_max_distance) * scale)) continue;
 		if (best < best_for_query[arg].second) best_for_query[arg] = {j, best};
 	}
@@ -135,16 +130,15 @@ std::vector<std::pair<size_t, size_t>> withNewPairs(
 	std::vector<std::pair<size_t, size_t>> pairs, const std::vector<std::pair<size_t, size_t>>& more)
 {
 	size_t query_end = 0, match_end = 0;
-	for (const auto& [i, j] : pairs)
-	{
-		query_end = std::max(query_end, i + 1);
-		match_end = std::max(match_end, j + 1);
-	}
-	for (const auto& [i, j] : more)
-	{
-		query_end = std::max(query_end, i + 1);
-		match_end = std::max(match_end, j + 1);
-	}
+	auto reach = [&](const std::vector<std::pair<size_t, size_t>>& set) {
+		for (const auto& [i, j] : set)
+		{
+			query_end = std::max(query_end, i + 1);
+			match_end = std::max(match_end, j + 1);
+		}
+	};
+	reach(pairs);
+	reach(more);
 	std::vector<char> query_used(query_end, 0), match_used(match_end, 0);
 	for (const auto& [i, j] : pairs) query_used[i] = match_used[j] = 1;
 	for (const auto& [i, j] : more)
