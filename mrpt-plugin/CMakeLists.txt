@@ -60,6 +60,7 @@ set(PLACEREC_SOURCES
   src/verify/ScanRefinement.cpp
   src/verify/ScanRegistration.cpp
   src/verify/TranslationProfile.cpp
+  src/verify/TwoWayAgreement.cpp
 )
 
 add_library(placerec SHARED ${PLACEREC_SOURCES})

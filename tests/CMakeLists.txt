@@ -21,6 +21,7 @@ set(PLACEREC_TEST_DEFINITIONS
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
   unit/BeamTable_unittest.cpp
+  unit/TwoWayAgreement_unittest.cpp
   unit/ChowLiuTree_unittest.cpp
   unit/CloudFiles_unittest.cpp
   unit/CommandLine_unittest.cpp

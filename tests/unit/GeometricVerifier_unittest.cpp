@@ -155,6 +155,17 @@ TEST(GeometricVerifier, TwoWayProjectionRejectsAFrameWhoseDepthsAreWrong)
 	EXPECT_TRUE(fooled.accepted) << fooled.reason;
 	EXPECT_GT(distanceBetween(fooled.T_match_query, truth), 1.0);
 	EXPECT_FALSE(checked.accepted);
+
+	// Depths 30% long: the ways 0.5 - 1 m apart, within the caps, but each
+	// way fits its pixels exactly and is sure to centimetres, so the gap is
+	// far outside their covariances and the loop stays rejected.
+	LocatedFeatures longer = m;
+	for (auto& p : longer.positions) p *= 1.3f;
+	for (auto& c : longer.covariances) c *= 1.69f;
+	const VerificationResult slightly = GeometricVerifier(two_way).verify(q, longer);
+	std::printf("depths 30%% long: %s\n", slightly.reason.c_str());
+	EXPECT_FALSE(slightly.accepted);
+	EXPECT_NE(slightly.reason.find("the two ways disagree"), std::string::npos) << slightly.reason;
 }
 
 // The 2D-3D RANSAC skips samples whose points are not as far apart in one

@@ -7,6 +7,7 @@
 #include <placerec/verify/ProjectionVerifier.h>
 
 #include "MatchesAtPose.h"
+#include "TwoWayAgreement.h"
 #include "VerificationGates.h"
 
 #include <Eigen/Geometry>
@@ -243,18 +244,29 @@ void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const Lo
 	}
 	// forward: the query in the match's frame; back: the match in the
 	// query's. Their product is the identity when the two ways agree.
-	const Eigen::Isometry3d loop = toIsometry(forward.T_match_query) * toIsometry(back.T_match_query);
-	const double apart_m = loop.translation().norm();
-	const double apart_deg = Eigen::AngleAxisd(loop.linear()).angle() * 180 / M_PI;
-	if (apart_m > m_opts.two_way_tolerance_m || apart_deg > m_opts.two_way_tolerance_deg)
+	const TwoWayAgreement two = compareTwoWays(
+		toIsometry(forward.T_match_query), forward.information, toIsometry(back.T_match_query), back.information);
+	const bool close = two.apart_m <= m_opts.two_way_tolerance_m && two.apart_deg <= m_opts.two_way_tolerance_deg;
+	const bool consistent = two.apart_m <= m_opts.two_way_max_m && two.apart_deg <= m_opts.two_way_max_deg &&
+							two.squared_mahalanobis <= m_opts.two_way_max_chi2;
+	if (!close && !consistent)
 	{
 		forward.accepted = false;
-		std::snprintf(why, sizeof why, "the two ways disagree (%.2f m, %.2f deg apart)", apart_m, apart_deg);
+		std::snprintf(why, sizeof why, "the two ways disagree (%.2f m, %.2f deg apart, chi2 %.1f)", two.apart_m,
+					  two.apart_deg, two.squared_mahalanobis);
 		forward.reason = why;
 		return;
 	}
-	std::snprintf(why, sizeof why, "; the other way %.2f m, %.2f deg apart", apart_m, apart_deg);
+	std::snprintf(why, sizeof why, "; the other way %.2f m, %.2f deg apart, chi2 %.1f", two.apart_m, two.apart_deg,
+				  two.squared_mahalanobis);
 	forward.reason += why;
+	if (close) return;
+	// Farther apart than the fixed tolerance but within both ways'
+	// uncertainty: neither way is the better guess, their mean is, and its
+	// information says how far apart they were.
+	forward.T_match_query = toTPose(two.mean);
+	forward.information = two.mean_information;
+	forward.reason += ": their mean";
 }
 
 VerificationResult GeometricVerifier::verifyPoints(
