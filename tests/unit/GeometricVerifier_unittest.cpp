@@ -129,7 +129,8 @@ void addPixels(LocatedFeatures& f)
 // match frame whose depths are all twice the truth (its pixels right) fits
 // the query at twice the true motion, exactly; the other way (the query's
 // depths into the match's image) finds the true motion, so the two
-// disagree and the loop is rejected.
+// disagree by more than the caps and the loop is rejected; depths 30% long
+// put the ways within the caps, and the loop keeps the pose half way.
 TEST(GeometricVerifier, TwoWayProjectionRejectsAFrameWhoseDepthsAreWrong)
 {
 	const mrpt::math::TPose3D truth{-1.8, 0.1, 0.0, 0.01, 0.0, 0.0};
@@ -156,16 +157,25 @@ TEST(GeometricVerifier, TwoWayProjectionRejectsAFrameWhoseDepthsAreWrong)
 	EXPECT_GT(distanceBetween(fooled.T_match_query, truth), 1.0);
 	EXPECT_FALSE(checked.accepted);
 
-	// Depths 30% long: the ways 0.5 - 1 m apart, within the caps, but each
-	// way fits its pixels exactly and is sure to centimetres, so the gap is
-	// far outside their covariances and the loop stays rejected.
+	// Depths 30% long: the ways 0.55 m apart, within the caps. Neither is
+	// taken: the loop keeps the pose half way, nearer the truth than the
+	// way that trusted the long depths, with the gap in its information.
 	LocatedFeatures longer = m;
 	for (auto& p : longer.positions) p *= 1.3f;
 	for (auto& c : longer.covariances) c *= 1.69f;
-	const VerificationResult slightly = GeometricVerifier(two_way).verify(q, longer);
-	std::printf("depths 30%% long: %s\n", slightly.reason.c_str());
-	EXPECT_FALSE(slightly.accepted);
-	EXPECT_NE(slightly.reason.find("the two ways disagree"), std::string::npos) << slightly.reason;
+	const VerificationResult long_one_way = GeometricVerifier(one_way).verify(q, longer);
+	const VerificationResult halved = GeometricVerifier(two_way).verify(q, longer);
+	std::printf("depths 30%% long: one way %.2f m from the truth; two ways: %s, %.2f m from the truth\n",
+				distanceBetween(long_one_way.T_match_query, truth), halved.reason.c_str(),
+				distanceBetween(halved.T_match_query, truth));
+	ASSERT_TRUE(halved.accepted) << halved.reason;
+	EXPECT_NE(halved.reason.find("half way"), std::string::npos) << halved.reason;
+	EXPECT_GT(distanceBetween(long_one_way.T_match_query, truth), 0.45);
+	EXPECT_LT(distanceBetween(halved.T_match_query, truth),
+			  0.6 * distanceBetween(long_one_way.T_match_query, truth));
+	// One sigma along the gap is at least half of it.
+	const Eigen::Matrix<double, 6, 6> C = halved.information.asEigen().inverse();
+	EXPECT_GT(std::sqrt(C.topLeftCorner<3, 3>().eigenvalues().real().maxCoeff()), 0.25);
 }
 
 // The 2D-3D RANSAC skips samples whose points are not as far apart in one

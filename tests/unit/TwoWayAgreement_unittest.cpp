@@ -1,8 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 // The two ways of a 2D-3D loop compared (src/verify/TwoWayAgreement.h):
 // the gap's squared Mahalanobis distance against its closed form, the mean
-// against the information-weighted average it must be, and the mean's
-// information against the gap it has to admit.
+// half way between the ways, and the mean's information against the gap it
+// has to admit.
 #include <gtest/gtest.h>
 
 #include <placerec/core/PoseInformation.h>
@@ -80,17 +80,22 @@ TEST(TwoWayAgreement, ATranslationGapMatchesItsClosedForm)
 	EXPECT_NEAR(C(1, 1), s * s, 1e-9);
 }
 
-// The better-determined way weighs more: a back way ten times surer puts
-// the mean a hundredth of the gap from it, and the gap's distance is
-// measured in the looser way's covariance.
-TEST(TwoWayAgreement, TheSurerWayPullsTheMean)
+// The mean is half way whatever the ways' informations say (they are
+// overconfident, so they do not weigh it): a back way ten times surer
+// leaves it in the middle, and the gap's distance is measured in the
+// looser way's covariance.
+TEST(TwoWayAgreement, TheMeanIsHalfWayWhateverTheInformations)
 {
 	const double g = 0.6;
 	const auto loose = informationOf(sigmasOf(0.3, 0.3, 0.3, 1e-6));
 	const auto sure = informationOf(sigmasOf(0.03, 0.03, 0.03, 1e-6));
 	const TwoWayAgreement two = compareTwoWays(ahead(-4.0), loose, ahead(-4.0 - g).inverse(), sure);
-	EXPECT_NEAR(two.mean.translation().x(), -4.0 - g * 100.0 / 101.0, 1e-6);
+	EXPECT_NEAR(two.mean.translation().x(), -4.0 - g / 2, 1e-9);
 	EXPECT_NEAR(two.squared_mahalanobis, g * g / (0.09 + 0.0009), 1e-6);
+	// Its variance along the gap: the mean of the informations' and half
+	// the gap squared.
+	const Matrix6 C = two.mean_information.asEigen().inverse();
+	EXPECT_NEAR(C(0, 0), 2.0 / (1 / 0.09 + 1 / 0.0009) + g * g / 4, 1e-9);
 }
 
 // The distance does not depend on which way is called forward: swapping

@@ -247,9 +247,8 @@ void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const Lo
 	const TwoWayAgreement two = compareTwoWays(
 		toIsometry(forward.T_match_query), forward.information, toIsometry(back.T_match_query), back.information);
 	const bool close = two.apart_m <= m_opts.two_way_tolerance_m && two.apart_deg <= m_opts.two_way_tolerance_deg;
-	const bool consistent = two.apart_m <= m_opts.two_way_max_m && two.apart_deg <= m_opts.two_way_max_deg &&
-							two.squared_mahalanobis <= m_opts.two_way_max_chi2;
-	if (!close && !consistent)
+	const bool within_caps = two.apart_m <= m_opts.two_way_max_m && two.apart_deg <= m_opts.two_way_max_deg;
+	if (!close && !within_caps)
 	{
 		forward.accepted = false;
 		std::snprintf(why, sizeof why, "the two ways disagree (%.2f m, %.2f deg apart, chi2 %.1f)", two.apart_m,
@@ -261,12 +260,13 @@ void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const Lo
 				  two.squared_mahalanobis);
 	forward.reason += why;
 	if (close) return;
-	// Farther apart than the fixed tolerance but within both ways'
-	// uncertainty: neither way is the better guess, their mean is, and its
-	// information says how far apart they were.
+	// Farther apart than the tolerance, within the caps: neither way is
+	// the better guess, the pose half way is, and its information says how
+	// far apart they were. (The chi2 is reported, not gated on: the ways'
+	// informations are overconfident, true loops' gaps measure 10 - 900.)
 	forward.T_match_query = toTPose(two.mean);
 	forward.information = two.mean_information;
-	forward.reason += ": their mean";
+	forward.reason += ": the pose half way kept";
 }
 
 VerificationResult GeometricVerifier::verifyPoints(

@@ -64,10 +64,9 @@ TwoWayAgreement compareTwoWays(const Eigen::Isometry3d& forward, const mrpt::mat
 	const Vector6 d = pseudoLog(forward.inverse() * back.inverse());
 	const Matrix6 B = adjointOf(back);
 	const Matrix6 Ib_there = flooredInverse(B * Sb * B.transpose());
-	const Matrix6 sum = If + Ib_there;
-	const Vector6 step = sum.ldlt().solve(Ib_there * d);
-	out.mean = forward * pseudoExp(step);
 	const Vector6 half = 0.5 * d;
+	out.mean = forward * pseudoExp(half);
+	const Matrix6 sum = If + Ib_there;
 	const Matrix6 mean_covariance = flooredInverse(0.5 * sum) + half * half.transpose();
 	const Matrix6 info = flooredInverse(mean_covariance);
 	out.mean_information = 0.5 * (info + info.transpose());

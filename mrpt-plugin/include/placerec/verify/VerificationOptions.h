@@ -79,16 +79,14 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * 1.8 m; the other way was 5 mm off). 0 m: one way only. */
 	double two_way_tolerance_m = 0.5;
 	double two_way_tolerance_deg = 2.0;
-	/** Beyond that tolerance and up to these, the two ways agree when
-	 * their gap is within `two_way_max_chi2` of their covariances summed
-	 * (e^T S^-1 e, 6 degrees of freedom; src/verify/TwoWayAgreement.h):
-	 * the loop keeps the two ways' mean, with their gap in its
-	 * information. The caps stay under the 1 m / 5 degrees a loop's
-	 * transform is judged by. two_way_max_m at or under the tolerance: the
-	 * fixed tolerance alone. */
-	double two_way_max_m = 0.0;
+	/** Beyond that tolerance and up to these, the loop keeps the two
+	 * ways' information-weighted mean, its information widened by the gap
+	 * (src/verify/TwoWayAgreement.h): neither way is then the better
+	 * guess, and the mean is within half the gap of the better one. The
+	 * caps stay under the 1 m / 5 degrees a loop's transform is judged by.
+	 * At or under the tolerance: the tolerance alone. */
+	double two_way_max_m = 1.0;
 	double two_way_max_deg = 2.0;
-	double two_way_max_chi2 = 16.8;
 	/** A stereo loop verified by projection that found a pose with at
 	 * least `guided_min_inliers` inliers but fewer than `min_inliers` is
 	 * verified again with the matches guided matching finds at that pose
@@ -223,7 +221,6 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("two_way_tolerance_deg", two_way_tolerance_deg, 0.0, 180.0, "degrees");
 		v.real("two_way_max_m", two_way_max_m, 0.0, 100.0, "metres");
 		v.real("two_way_max_deg", two_way_max_deg, 0.0, 180.0, "degrees");
-		v.real("two_way_max_chi2", two_way_max_chi2, 0.0, 1e9, "squared Mahalanobis distance, 6 degrees of freedom");
 		v.integer("guided_min_inliers", guided_min_inliers, 0, 1000000, "inliers of the first pose, 0: off");
 		v.real("guided_window_px", guided_window_px, 0.1, 100.0, "pixels");
 		v.real("guided_ratio", guided_ratio, 0.1, 1.0, "best / second-best distance in the window");
