@@ -177,12 +177,14 @@ INSTANTIATE_TEST_SUITE_P(
 		// Video acceptance (of the same-direction revisits whose tentative
 		// loop was at a true place) measured 2026-12-22 with stereo points
 		// to 30 m depth sigma and guided matching: urban 0.959 0.946 0.938
-		// 0.875 0.862, rural 0.927 0.872 0.947 0.908 0.889; floors 0.03
-		// under.
-		HeldOutWorld{"urban", 101, 1360, 0.89, 0.94, 0.80, 0.92}, HeldOutWorld{"urban", 102, 1360, 0.83, 0.87, 0.75, 0.91},
-		HeldOutWorld{"urban", 103, 1360, 0.85, 0.94, 0.69, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.88, 0.95, 0.80, 0.84},
-		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.86, 0.83}, HeldOutWorld{"rural", 201, 2400, 0.69, 0.95, 0.54, 0.89},
-		HeldOutWorld{"rural", 202, 2400, 0.79, 0.92, 0.62, 0.84}, HeldOutWorld{"rural", 203, 2400, 0.77, 0.95, 0.63, 0.91},
+		// 0.875 0.862, rural 0.927 0.872 0.947 0.908 0.889; on 2026-12-23
+		// with the two ways 0.5 - 1 m apart kept half way: urban 0.986 0.982
+		// 0.938 0.938 0.892, rural 0.927 0.872 0.960 0.908 0.889. Floors
+		// 0.03 under.
+		HeldOutWorld{"urban", 101, 1360, 0.89, 0.94, 0.80, 0.95}, HeldOutWorld{"urban", 102, 1360, 0.83, 0.87, 0.75, 0.95},
+		HeldOutWorld{"urban", 103, 1360, 0.85, 0.94, 0.69, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.88, 0.95, 0.80, 0.90},
+		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.86, 0.86}, HeldOutWorld{"rural", 201, 2400, 0.69, 0.95, 0.54, 0.89},
+		HeldOutWorld{"rural", 202, 2400, 0.79, 0.92, 0.62, 0.84}, HeldOutWorld{"rural", 203, 2400, 0.77, 0.95, 0.63, 0.93},
 		HeldOutWorld{"rural", 204, 2400, 0.79, 0.95, 0.62, 0.87}, HeldOutWorld{"rural", 205, 2400, 0.84, 0.88, 0.78, 0.85}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
