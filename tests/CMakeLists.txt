@@ -21,7 +21,6 @@ set(PLACEREC_TEST_DEFINITIONS
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
   unit/BeamTable_unittest.cpp
-  unit/TwoWayAgreement_unittest.cpp
   unit/ChowLiuTree_unittest.cpp
   unit/CloudFiles_unittest.cpp
   unit/CommandLine_unittest.cpp
@@ -53,6 +52,7 @@ add_executable(placerec_unittests
   unit/StereoAdaptor_unittest.cpp
   unit/TranslationProfile_unittest.cpp
   unit/TumFile_unittest.cpp
+  unit/TwoWayAgreement_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
   unit/Vocabulary_unittest.cpp
   unit/ViewerModel_unittest.cpp

@@ -26,17 +26,14 @@ mrpt::math::CMatrixDouble66 mrptOf(const Matrix6& m)
 	out = 0.5 * (m + m.transpose());
 	return out;
 }
+}  // namespace
 
-/** The inverse of a symmetric positive semi-definite matrix, its
- * eigenvalues floored at `floor` first: a direction a registration leaves
- * free has almost no information, and a near-infinite covariance there. */
 Matrix6 flooredInverse(const Matrix6& m, double floor)
 {
 	const Eigen::SelfAdjointEigenSolver<Matrix6> eig(0.5 * (m + m.transpose()));
 	const Vector6 inv = eig.eigenvalues().cwiseMax(floor).cwiseInverse();
 	return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
-}  // namespace
 
 Matrix6 adjointOf(const Eigen::Isometry3d& T)
 {

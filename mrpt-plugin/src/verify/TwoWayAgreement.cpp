@@ -3,8 +3,6 @@
 
 #include <placerec/core/PoseInformation.h>
 
-#include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <cmath>
 
 namespace placerec
@@ -30,17 +28,6 @@ Eigen::Isometry3d pseudoExp(const Vector6& v)
 	T.translation() = v.head<3>();
 	return T;
 }
-
-/** The inverse of a symmetric positive semi-definite matrix, its
- * eigenvalues floored relative to the largest: an information's free
- * direction becomes a very large, finite variance. */
-Matrix6 flooredInverse(const Matrix6& m)
-{
-	const Eigen::SelfAdjointEigenSolver<Matrix6> eig(0.5 * (m + m.transpose()));
-	const double floor = std::max(1e-12, 1e-12 * eig.eigenvalues().cwiseAbs().maxCoeff());
-	const Vector6 inv = eig.eigenvalues().cwiseMax(floor).cwiseInverse();
-	return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
-}
 }  // namespace
 
 TwoWayAgreement compareTwoWays(const Eigen::Isometry3d& forward, const mrpt::math::CMatrixDouble66& forward_information,
@@ -51,24 +38,24 @@ TwoWayAgreement compareTwoWays(const Eigen::Isometry3d& forward, const mrpt::mat
 	out.apart_m = gap.translation().norm();
 	out.apart_deg = Eigen::AngleAxisd(gap.linear()).angle() * 180 / M_PI;
 
+	// An information's free direction becomes a very large, finite variance.
+	constexpr double kFloor = 1e-12;
 	const Matrix6 If = forward_information.asEigen(), Ib = back_information.asEigen();
-	const Matrix6 Sf = flooredInverse(If), Sb = flooredInverse(Ib);
 	// forward exp(ef) back exp(eb) = forward back exp(Ad_{back^-1} ef + eb).
 	const Matrix6 A = adjointOf(back.inverse());
-	const Matrix6 S = A * Sf * A.transpose() + Sb;
+	const Matrix6 S = A * flooredInverse(If, kFloor) * A.transpose() + flooredInverse(Ib, kFloor);
 	const Vector6 e = pseudoLog(gap);
-	out.squared_mahalanobis = e.dot(flooredInverse(S) * e);
+	out.squared_mahalanobis = e.dot(flooredInverse(S, kFloor) * e);
 
-	// The back way's T_match_query is back^-1 = forward exp(d): its
-	// covariance there, (back exp(eb))^-1 = back^-1 exp(-Ad_back eb).
+	// The back way's T_match_query is back^-1 = forward exp(d), perturbed
+	// as (back exp(eb))^-1 = back^-1 exp(-Ad_back eb): its information
+	// there is Ad_back^-T Ib Ad_back^-1, and Ad_back^-1 = A.
 	const Vector6 d = pseudoLog(forward.inverse() * back.inverse());
-	const Matrix6 B = adjointOf(back);
-	const Matrix6 Ib_there = flooredInverse(B * Sb * B.transpose());
+	const Matrix6 Ib_there = A.transpose() * Ib * A;
 	const Vector6 half = 0.5 * d;
 	out.mean = forward * pseudoExp(half);
-	const Matrix6 sum = If + Ib_there;
-	const Matrix6 mean_covariance = flooredInverse(0.5 * sum) + half * half.transpose();
-	const Matrix6 info = flooredInverse(mean_covariance);
+	const Matrix6 mean_covariance = flooredInverse(0.5 * (If + Ib_there), kFloor) + half * half.transpose();
+	const Matrix6 info = flooredInverse(mean_covariance, kFloor);
 	out.mean_information = 0.5 * (info + info.transpose());
 	return out;
 }

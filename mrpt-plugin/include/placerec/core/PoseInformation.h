@@ -32,6 +32,11 @@ namespace placerec
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
+/** The inverse of a symmetric positive semi-definite matrix, its
+ * eigenvalues floored at `floor` first: a direction a registration leaves
+ * free has almost no information, and a near-infinite covariance there. */
+Matrix6 flooredInverse(const Matrix6& m, double floor);
+
 /** Adjoint of T in (translation, rotation vector) order: to first order
  * exp(Ad_T x) * T = T * exp(x). */
 Matrix6 adjointOf(const Eigen::Isometry3d& T);

@@ -79,10 +79,11 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * 1.8 m; the other way was 5 mm off). 0 m: one way only. */
 	double two_way_tolerance_m = 0.5;
 	double two_way_tolerance_deg = 2.0;
-	/** Beyond that tolerance and up to these, the loop keeps the two
-	 * ways' information-weighted mean, its information widened by the gap
+	/** Beyond that tolerance and up to these, the loop keeps the pose
+	 * half way between the two ways, its information widened by the gap
 	 * (src/verify/TwoWayAgreement.h): neither way is then the better
-	 * guess, and the mean is within half the gap of the better one. The
+	 * guess, and the pose half way is within half the gap of the better
+	 * one. The
 	 * caps stay under the 1 m / 5 degrees a loop's transform is judged by.
 	 * At or under the tolerance: the tolerance alone. */
 	double two_way_max_m = 1.0;
