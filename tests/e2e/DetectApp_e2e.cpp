@@ -42,9 +42,15 @@ TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 	EXPECT_NE(csv.find("\n0,1782043200.000000,"), std::string::npos) << csv.substr(0, 300);
 	const std::string report = readFile(dir.file("run/report.json"));
 	EXPECT_NE(report.find("sample/urban/drive.rawlog"), std::string::npos);
-	// Robust loop closure is off by default (see [pose_graph]).
-	EXPECT_NE(report.find("\"robust_loops\": \"none\", \"rounds\": 1"), std::string::npos) << report;
-	EXPECT_NE(report.find("\"loops_rejected\": 0,"), std::string::npos) << report;
+	// Robust loop closure is on by default (see [pose_graph]). The sample
+	// drive's loops are all true; at most one is rejected (2026-12-23: 36
+	// -> 105, exact, at a frame whose odometry yaw is 3.5 degrees off in a
+	// sharp turn, far beyond the odometry noise the graph assumes).
+	EXPECT_NE(report.find("\"robust_loops\": \"dcs\""), std::string::npos) << report;
+	EXPECT_TRUE(
+		report.find("\"loops_rejected\": 0,") != std::string::npos ||
+		report.find("\"loops_rejected\": 1,") != std::string::npos)
+		<< report;
 	EXPECT_NE(report.find("\"relative_pose_error_optimized\": {\"segments\": "), std::string::npos) << report;
 	EXPECT_NE(out.find("relative error    "), std::string::npos) << out;
 }

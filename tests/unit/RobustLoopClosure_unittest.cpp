@@ -67,7 +67,8 @@ struct PlantedLoop
 	size_t match, query;
 };
 PoseGraph graphOf(
-	const SimulatedDrive& d, size_t planted, RobustLoops robust, std::vector<PlantedLoop>& planted_out, Trajectory& gt)
+	const SimulatedDrive& d, double yaw_bias_deg, size_t planted, RobustLoops robust,
+	std::vector<PlantedLoop>& planted_out, Trajectory& gt)
 {
 	std::mt19937 rng(17);
 	std::normal_distribution<double> unit(0, 1);
@@ -84,7 +85,7 @@ PoseGraph graphOf(
 		{
 			const CPose3D truth_step = d.truth[i] - d.truth[i - 1];
 			const double len = truth_step.norm();
-			step = truth_step + CPose3D(0.01 * len * unit(rng), 0.005 * len * unit(rng), 0, (0.02 + 0.02 * unit(rng)) * M_PI / 180, 0, 0);
+			step = truth_step + CPose3D(0.01 * len * unit(rng), 0.005 * len * unit(rng), 0, (yaw_bias_deg + 0.02 * unit(rng)) * M_PI / 180, 0, 0);
 			estimate = estimate + step;
 		}
 		g.addNode(i, double(i), estimate.asTPose());
@@ -116,11 +117,12 @@ struct Outcome
 	size_t planted_kept = 0, true_rejected = 0;
 };
 
-Outcome optimised(const SimulatedDrive& d, double fraction, RobustLoops robust)
+Outcome optimised(const SimulatedDrive& d, double yaw_bias_deg, double fraction, RobustLoops robust)
 {
 	std::vector<PlantedLoop> planted;
 	Trajectory gt;
-	PoseGraph g = graphOf(d, size_t(std::lround(fraction * double(d.revisits.size()))), robust, planted, gt);
+	PoseGraph g =
+		graphOf(d, yaw_bias_deg, size_t(std::lround(fraction * double(d.revisits.size()))), robust, planted, gt);
 	const TrajectoryError odometry = absoluteTrajectoryError(g.trajectory(), gt);
 	const PoseGraphOptimisation run = g.optimise();
 	std::cout << "    odometry ATE " << odometry.rmse_m << " m, " << run.rounds << " rounds, " << run.iterations
@@ -138,25 +140,56 @@ Outcome optimised(const SimulatedDrive& d, double fraction, RobustLoops robust)
 }
 }  // namespace
 
-class RobustLoopClosure : public ::testing::TestWithParam<std::pair<sim::Profile, uint64_t>>
+// The only loop between two stretches of a drive has no neighbour to
+// corroborate it and starts metres from closing; it is kept when the
+// odometry can absorb it within its noise.
+TEST(RobustLoopClosure, KeepsALoneTrueLoop)
+{
+	SimulatedDrive d = simulatedDrive(sim::Profile::Urban, 61);
+	ASSERT_GE(d.revisits.size(), 20u);
+	d.revisits = {d.revisits[d.revisits.size() / 2]};
+	std::vector<PlantedLoop> planted;
+	Trajectory gt;
+	PoseGraph g = graphOf(d, 0.02, 0, RobustLoops::DynamicCovarianceScaling, planted, gt);
+	const double odometry_m = absoluteTrajectoryError(g.trajectory(), gt).rmse_m;
+	g.optimise();
+	ASSERT_EQ(g.loopWeights().size(), 1u);
+	EXPECT_FALSE(g.loopWeights()[0].rejected);
+	EXPECT_DOUBLE_EQ(g.loopWeights()[0].weight, 1.0);
+	PoseGraph plain = graphOf(d, 0.02, 0, RobustLoops::None, planted, gt);
+	plain.optimise();
+	const double plain_m = absoluteTrajectoryError(plain.trajectory(), gt).rmse_m;
+	std::cout << "one loop: odometry " << odometry_m << " m, least squares " << plain_m << " m\n";
+	EXPECT_NEAR(absoluteTrajectoryError(g.trajectory(), gt).rmse_m, plain_m, 0.01);
+}
+
+/** A simulated route and its odometry's yaw bias a step (degrees). */
+struct DriftingDrive
+{
+	sim::Profile profile;
+	uint64_t seed;
+	double yaw_bias_deg;
+};
+
+class RobustLoopClosure : public ::testing::TestWithParam<DriftingDrive>
 {
 };
 
 TEST_P(RobustLoopClosure, PlantedFalseLoopsAreRejectedAndLeaveTheTrajectoryAlone)
 {
-	const auto [profile, seed] = GetParam();
+	const auto [profile, seed, yaw_bias_deg] = GetParam();
 	const SimulatedDrive d = simulatedDrive(profile, seed);
 	ASSERT_GE(d.revisits.size(), 20u) << "the route revisits its streets";
-	const Outcome clean = optimised(d, 0.0, RobustLoops::DynamicCovarianceScaling);
-	const Outcome plain = optimised(d, 0.0, RobustLoops::None);
+	const Outcome clean = optimised(d, yaw_bias_deg, 0.0, RobustLoops::DynamicCovarianceScaling);
+	const Outcome plain = optimised(d, yaw_bias_deg, 0.0, RobustLoops::None);
 	std::cout << d.truth.size() << " frames, " << d.revisits.size() << " true loops: ATE " << clean.ate_m
 			  << " m (least squares " << plain.ate_m << " m)\n";
 	EXPECT_EQ(clean.true_rejected, 0u) << "a consistent graph keeps every loop";
 	EXPECT_LE(clean.ate_m, 1.1 * plain.ate_m + 0.01) << "robustness costs a clean graph nothing";
 	for (const double fraction : {0.1, 0.2})
 	{
-		const Outcome robust = optimised(d, fraction, RobustLoops::DynamicCovarianceScaling);
-		const Outcome fooled = optimised(d, fraction, RobustLoops::None);
+		const Outcome robust = optimised(d, yaw_bias_deg, fraction, RobustLoops::DynamicCovarianceScaling);
+		const Outcome fooled = optimised(d, yaw_bias_deg, fraction, RobustLoops::None);
 		std::cout << "  " << fraction * 100 << "% planted: ATE " << robust.ate_m << " m, " << robust.planted_kept
 				  << " planted kept, " << robust.true_rejected << " true rejected (least squares: " << fooled.ate_m
 				  << " m)\n";
@@ -166,12 +199,16 @@ TEST_P(RobustLoopClosure, PlantedFalseLoopsAreRejectedAndLeaveTheTrajectoryAlone
 	}
 }
 
+// Odometry 3 - 6 m off at the end (0.02 degrees of yaw bias a step), and
+// tens of metres off (0.1 degrees a step, as the held-out rural 201 drive's
+// odometry: 35 m), where loops late in the drive start far from closing.
 INSTANTIATE_TEST_SUITE_P(
 	SimulatedDrives, RobustLoopClosure,
 	::testing::Values(
-		std::pair{sim::Profile::Urban, uint64_t(61)}, std::pair{sim::Profile::Urban, uint64_t(62)},
-		std::pair{sim::Profile::Rural, uint64_t(63)}, std::pair{sim::Profile::Rural, uint64_t(64)}),
+		DriftingDrive{sim::Profile::Urban, 61, 0.02}, DriftingDrive{sim::Profile::Urban, 62, 0.02},
+		DriftingDrive{sim::Profile::Rural, 63, 0.02}, DriftingDrive{sim::Profile::Rural, 64, 0.02},
+		DriftingDrive{sim::Profile::Urban, 61, 0.1}, DriftingDrive{sim::Profile::Rural, 64, 0.1}),
 	[](const auto& info) {
-		return std::string(info.param.first == sim::Profile::Urban ? "urban" : "rural") +
-			   std::to_string(info.param.second);
+		return std::string(info.param.profile == sim::Profile::Urban ? "urban" : "rural") +
+			   std::to_string(info.param.seed) + (info.param.yaw_bias_deg > 0.05 ? "_drifting" : "");
 	});

@@ -10,16 +10,25 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 #include <optional>
 #include <stdexcept>
 
 namespace placerec
 {
+namespace
+{
+/** The 99% point of a chi-square of 6 degrees of freedom. */
+constexpr double kChi2Six99 = 16.81;
+}  // namespace
+
 struct PoseGraph::Impl
 {
 	using Graph = mrpt::graphs::CNetworkOfPoses3DInf;
 	Graph graph;
 	std::map<size_t, double> timestamps;
+	/** The node poses as added. */
+	Graph::global_poses_t initial;
 	/** A loop edge: where it sits in the graph while it is there
 	 * (multimap iterators stay valid as other edges come and go), its
 	 * ends, transform and information as added, its weight. */
@@ -30,10 +39,18 @@ struct PoseGraph::Impl
 		mrpt::poses::CPose3D T;
 		mrpt::math::CMatrixDouble66 information;
 		double weight = 1;
+		/** Judged by the robust loop closure at least once (with robust
+		 * loops, a loop enters the graph in time order, in a batch of its
+		 * neighbours in time; see optimise()). */
+		bool admitted = false;
 	};
 	std::vector<Loop> loops;
 
-	bool rejected(const Loop& l, const PoseGraphOptions& o) const { return l.weight < o.loop_rejected_below; }
+	bool rejected(const Loop& l, const PoseGraphOptions& o) const
+	{
+		return l.admitted && l.weight < o.loop_rejected_below;
+	}
+	bool inGraph(const Loop& l, const PoseGraphOptions& o) const { return l.admitted && !rejected(l, o); }
 
 	double squaredErrorOf(const Loop& l) const
 	{
@@ -51,6 +68,7 @@ void PoseGraph::addNode(size_t frame, double timestamp_s, const mrpt::math::TPos
 {
 	if (m->graph.nodes.empty()) m->graph.root = mrpt::graphs::TNodeID(frame);
 	m->graph.nodes[mrpt::graphs::TNodeID(frame)] = mrpt::poses::CPose3D(pose);
+	m->initial[mrpt::graphs::TNodeID(frame)] = mrpt::poses::CPose3D(pose);
 	m->timestamps[frame] = timestamp_s;
 }
 
@@ -99,7 +117,7 @@ void PoseGraph::addLoopEdge(
 	info = s.cwiseInverse().asDiagonal() * n * s.cwiseInverse().asDiagonal();
 	const mrpt::graphs::TNodeID from(match), to(query);
 	const auto edge = m->graph.edges.insert({{from, to}, mrpt::poses::CPose3DPDFGaussianInf(mrpt::poses::CPose3D(T), info)});
-	m->loops.push_back({edge, from, to, mrpt::poses::CPose3D(T), info, 1.0});
+	m->loops.push_back({edge, from, to, mrpt::poses::CPose3D(T), info, 1.0, false});
 	m_loop_edges++;
 }
 
@@ -118,20 +136,21 @@ double PoseGraph::squaredError() const
 
 void PoseGraph::applyLoopWeights()
 {
-	// A loop below the rejection line leaves the graph. Scaling it down is
+	// A loop below the rejection line, or not yet admitted, is out of the
+	// graph. Scaling it down is
 	// not enough: MRPT's Levenberg-Marquardt accepts a step by the
 	// unweighted sum of the edges' squared errors, so a far wrong loop,
 	// however light, vetoes every step that does not bring its two places
 	// together.
 	for (auto& l : m->loops)
 	{
-		const bool rejected = m->rejected(l, m_options);
-		if (rejected && l.edge)
+		const bool out = !m->inGraph(l, m_options);
+		if (out && l.edge)
 		{
 			m->graph.edges.erase(*l.edge);
 			l.edge.reset();
 		}
-		else if (!rejected)
+		else if (!out)
 		{
 			if (!l.edge)
 				l.edge = m->graph.edges.insert(
@@ -144,57 +163,28 @@ void PoseGraph::applyLoopWeights()
 PoseGraphOptimisation PoseGraph::optimise()
 {
 	PoseGraphOptimisation out;
-	for (auto& l : m->loops) l.weight = 1;
-	applyLoopWeights();
-	out.initial_squared_error = squaredError();
+	const bool robust = m_options.robust_loops == RobustLoops::DynamicCovarianceScaling && !m->loops.empty();
+	{
+		// The objective with every loop at full weight.
+		const auto saved = m->loops;
+		for (auto& l : m->loops) l.weight = 1, l.admitted = true;
+		applyLoopWeights();
+		out.initial_squared_error = squaredError();
+		if (robust)
+		{
+			for (size_t i = 0; i < m->loops.size(); i++)
+				m->loops[i].weight = saved[i].weight, m->loops[i].admitted = saved[i].admitted;
+			applyLoopWeights();
+		}
+	}
 	if (m->graph.nodes.size() < 2) return out;
 	const auto t0 = std::chrono::steady_clock::now();
-	mrpt::containers::yaml params = mrpt::containers::yaml::Map();
-	params["max_iterations"] = size_t(m_options.max_iterations);
-	// MRPT stops when the step is below e2 times the norm of all poses
-	// stacked: on a drive of hundreds of poses hundreds of metres out, a
-	// step of centimetres. Ours stop on the step itself.
-	params["e2"] = 1e-8;
-	auto levenbergMarquardt = [&] {
-		mrpt::graphslam::TResultInfoSpaLevMarq info;
-		mrpt::graphslam::optimize_graph_spa_levmarq(m->graph, info, nullptr, params);
-		out.iterations += info.num_iters;
-		out.rounds++;
-	};
-	const bool robust = m_options.robust_loops == RobustLoops::DynamicCovarianceScaling && !m->loops.empty();
 	if (!robust)
-		levenbergMarquardt();
+		levenbergMarquardt(out);
 	else
 	{
-		// Iteratively re-weighted, with phi graduated from the loops' median
-		// chi-square at the initial estimate (the odometry) down to the
-		// configured phi, fourfold a round. At the odometry a true loop is
-		// off by the drift (metres) and a false one by the distance between
-		// two unrelated places (tens of metres), so with phi at the median
-		// (most loops are true) the false ones start faded and the estimate
-		// moves towards the true ones before phi is tightened. Started at
-		// the configured phi, every loop would fade together; started with
-		// plain least squares, a single strong false loop folds the map
-		// before any loop is judged.
-		std::vector<double> chi2;
-		for (const auto& l : m->loops) chi2.push_back(m->squaredErrorOf(l));
-		std::nth_element(chi2.begin(), chi2.begin() + long(chi2.size() / 2), chi2.end());
-		double phi = std::max(m_options.dcs_phi, chi2[chi2.size() / 2]);
-		for (int round = 0; round < m_options.robust_rounds; round++)
-		{
-			double change = 0;
-			for (auto& l : m->loops)
-			{
-				const double s = std::min(1.0, 2 * phi / (phi + m->squaredErrorOf(l)));
-				change = std::max(change, std::abs(s * s - l.weight));
-				l.weight = s * s;
-			}
-			const bool at_phi = phi <= m_options.dcs_phi;
-			if (round > 0 && at_phi && change < 1e-3) break;
-			applyLoopWeights();
-			levenbergMarquardt();
-			phi = std::max(m_options.dcs_phi, phi / 4);
-		}
+		for (const auto& batch : admissionBatches()) admitRobustly(batch, out);
+		offerRejectedLoopsAgain(out);
 	}
 	out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 	for (const auto& l : m->loops) out.loops_rejected += m->rejected(l, m_options) ? 1 : 0;
@@ -202,6 +192,193 @@ PoseGraphOptimisation PoseGraph::optimise()
 	// out of the graph (and out of the saved optimised graph).
 	out.final_squared_error = squaredError();
 	return out;
+}
+
+void PoseGraph::levenbergMarquardt(PoseGraphOptimisation& out)
+{
+	mrpt::containers::yaml params = mrpt::containers::yaml::Map();
+	params["max_iterations"] = size_t(m_options.max_iterations);
+	// MRPT stops when the step is below e2 times the norm of all poses
+	// stacked: on a drive of hundreds of poses hundreds of metres out, a
+	// step of centimetres. Ours stop on the step itself.
+	params["e2"] = 1e-8;
+	mrpt::graphslam::TResultInfoSpaLevMarq info;
+	mrpt::graphslam::optimize_graph_spa_levmarq(m->graph, info, nullptr, params);
+	out.iterations += info.num_iters;
+	out.rounds++;
+}
+
+std::vector<std::vector<size_t>> PoseGraph::admissionBatches() const
+{
+	// The loops not yet admitted, in time order (by the later frame, the
+	// one the vehicle was at when the loop was found), in batches of
+	// robust_batch_loops; a short last batch joins the one before, so no
+	// batch is a lone loop that would set its own scale. With none to
+	// admit, one empty batch re-judges the admitted loops.
+	std::vector<size_t> pending;
+	for (size_t i = 0; i < m->loops.size(); i++)
+		if (!m->loops[i].admitted) pending.push_back(i);
+	std::sort(pending.begin(), pending.end(), [&](size_t a, size_t b) {
+		const auto& la = m->loops[a];
+		const auto& lb = m->loops[b];
+		return std::tie(la.query, la.match, a) < std::tie(lb.query, lb.match, b);
+	});
+	const size_t n = size_t(std::max(1, m_options.robust_batch_loops));
+	std::vector<std::vector<size_t>> batches;
+	for (size_t i = 0; i < pending.size(); i += n)
+		batches.emplace_back(pending.begin() + long(i), pending.begin() + long(std::min(pending.size(), i + n)));
+	if (batches.size() > 1 && batches.back().size() < (n + 1) / 2)
+	{
+		batches[batches.size() - 2].insert(
+			batches[batches.size() - 2].end(), batches.back().begin(), batches.back().end());
+		batches.pop_back();
+	}
+	if (batches.empty()) batches.emplace_back();
+	return batches;
+}
+
+void PoseGraph::offerRejectedLoopsAgain(PoseGraphOptimisation& out)
+{
+	// A true loop that no other loop corroborates (the only one found
+	// between two stretches of the drive) fades when it is judged at an
+	// estimate that has not closed it yet, and once out of the graph the
+	// estimate never moves towards it. Offered again, alone, at full
+	// weight: kept if closing it raises the objective by no more than the
+	// 99% point of a 6-dof chi-square, the innovation test of one more
+	// 6-dof measurement: the odometry and the other loops absorb it within
+	// their noise. A false loop between places tens of metres apart costs
+	// the graph far more than that wherever loops or the odometry hold it.
+	for (auto& l : m->loops)
+	{
+		if (!m->rejected(l, m_options)) continue;
+		const double before = squaredError();
+		const auto poses = m->graph.nodes;
+		const double weight = l.weight;
+		l.weight = 1;
+		applyLoopWeights();
+		levenbergMarquardt(out);
+		if (squaredError() - before <= kChi2Six99) continue;
+		// MRPT's Levenberg-Marquardt accepts a step only if it lowers the
+		// unweighted sum of squared edge errors, so from an estimate that
+		// left the loop open it often cannot take the first step that closes
+		// it; from the initial estimate, with every edge far off, it can.
+		m->graph.nodes = m->initial;
+		levenbergMarquardt(out);
+		if (squaredError() - before <= kChi2Six99) continue;
+		l.weight = weight;
+		applyLoopWeights();
+		m->graph.nodes = poses;
+	}
+}
+
+std::map<size_t, double> PoseGraph::travelledDistances() const
+{
+	std::map<size_t, double> out;
+	double sum = 0;
+	const mrpt::poses::CPose3D* previous = nullptr;
+	for (const auto& [id, pose] : m->graph.nodes)
+	{
+		if (previous) sum += pose.distanceTo(*previous);
+		out[size_t(id)] = sum;
+		previous = &pose;
+	}
+	return out;
+}
+
+bool PoseGraph::corroborate(size_t loop_x, size_t loop_y, const std::map<size_t, double>& travelled) const
+{
+	const Impl::Loop& x = m->loops[loop_x];
+	const Impl::Loop& y = m->loops[loop_y];
+	// Loops a -> b and c -> d with b near d and a near c: the cycle a -> b
+	// (loop x), b -> d, d -> c (loop y backwards), c -> a closes if both
+	// loops are true, whatever the drift, since it runs through the
+	// odometry only between near frames (the current estimate there).
+	const auto chain = [&](size_t from, size_t to) { return std::abs(travelled.at(to) - travelled.at(from)); };
+	const double l_match = chain(x.match, y.match), l_query = chain(x.query, y.query);
+	if (l_match > m_options.robust_partner_chain_m || l_query > m_options.robust_partner_chain_m) return false;
+	const auto& nodes = m->graph.nodes;
+	const mrpt::poses::CPose3D T_b_d = nodes.at(y.query) - nodes.at(x.query);
+	const mrpt::poses::CPose3D T_a_c_by_loops = x.T + T_b_d + (-y.T);
+	const Vector6 e = mrptEdgeError(nodes.at(x.match).asTPose(), nodes.at(y.match).asTPose(), T_a_c_by_loops.asTPose());
+	// Isotropic variances: both loops at the graph's floors, each chain as
+	// its odometry edges would be over that length in steps of the mean
+	// length, its rotation's random walk swinging the far end's position.
+	const double st = m_options.loop_min_sigma_m, sr = m_options.loop_min_sigma_deg * M_PI / 180;
+	double var_t = 2 * st * st, var_r = 2 * sr * sr;
+	for (const auto& [length, steps] : {std::pair{l_match, std::abs(long(y.match) - long(x.match))},
+										std::pair{l_query, std::abs(long(y.query) - long(x.query))}})
+	{
+		if (steps == 0) continue;
+		const Matrix6 step = odometryCovariance(
+			length / double(steps), m_options.odometry_sigma_m, m_options.odometry_sigma_per_m,
+			m_options.odometry_sigma_deg, m_options.odometry_sigma_deg_per_m);
+		var_t += double(steps) * step(0, 0) + double(steps) * step(3, 3) * length * length / 3;
+		var_r += double(steps) * step(3, 3);
+	}
+	return e.head<3>().squaredNorm() / var_t + e.tail<3>().squaredNorm() / var_r <= kChi2Six99;
+}
+
+void PoseGraph::admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimisation& out)
+{
+	// Dynamic covariance scaling as iteratively re-weighted rounds, phi
+	// graduated from the new loops' median chi-square at the current
+	// estimate down to the configured phi, fourfold a round; every loop
+	// admitted so far is re-weighted at each round's phi, so one rejected
+	// earlier comes back once the estimate agrees with it.
+	//
+	// Why in time order: at the estimate the earlier loops left, a new
+	// true loop is off by the drift since the last loop closed (centimetres
+	// to metres) and a false one by the distance between two unrelated
+	// places (tens of metres), so with phi at the batch's median (most
+	// loops are true) the false ones start faded. Judged all at once at
+	// the odometry, loops late in a drive that drifted tens of metres sit
+	// far above the whole drive's median and fade with the false ones,
+	// never to return. Started at the configured phi, every loop off by
+	// drift would fade together; started with plain least squares, a single
+	// strong false loop folds the map before any loop is judged.
+	//
+	// Only loops a neighbour corroborates set the scale: in a stretch of
+	// the drive where no true loop was found, a batch may hold false loops
+	// alone, and its median would then be a false loop's.
+	double phi = m_options.dcs_phi;
+	if (!batch.empty())
+	{
+		const auto travelled = travelledDistances();
+		std::vector<double> chi2;
+		for (size_t i : batch)
+		{
+			bool corroborated = false;
+			for (size_t j = 0; j < m->loops.size() && !corroborated; j++)
+			{
+				const bool candidate = j != i && (m->inGraph(m->loops[j], m_options) ||
+												  std::find(batch.begin(), batch.end(), j) != batch.end());
+				corroborated = candidate && corroborate(i, j, travelled);
+			}
+			if (corroborated) chi2.push_back(m->squaredErrorOf(m->loops[i]));
+		}
+		if (!chi2.empty())
+		{
+			std::nth_element(chi2.begin(), chi2.begin() + long(chi2.size() / 2), chi2.end());
+			phi = std::max(phi, chi2[chi2.size() / 2]);
+		}
+		for (size_t i : batch) m->loops[i].admitted = true;
+	}
+	for (int round = 0; round < m_options.robust_rounds; round++)
+	{
+		double change = 0;
+		for (auto& l : m->loops)
+		{
+			if (!l.admitted) continue;
+			const double s = std::min(1.0, 2 * phi / (phi + m->squaredErrorOf(l)));
+			change = std::max(change, std::abs(s * s - l.weight));
+			l.weight = s * s;
+		}
+		const bool at_phi = phi <= m_options.dcs_phi;
+		if (round > 0 && at_phi && change < 1e-3) break;
+		applyLoopWeights();
+		levenbergMarquardt(out);
+		phi = std::max(m_options.dcs_phi, phi / 4);
+	}
 }
 
 std::vector<LoopWeight> PoseGraph::loopWeights() const

@@ -6,6 +6,7 @@
 #include <placerec/core/Trajectory.h>
 #include <placerec/slam/PoseGraphOptions.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,7 +76,12 @@ class PoseGraph
 	 * the edges of e^T I e, e MRPT's edge error (mrptEdgeError). */
 	double squaredError() const;
 	/** Optimises the node poses with mrpt::graphslam::optimize_graph_spa_levmarq,
-	 * loops weighted as PoseGraphOptions::robust_loops says. */
+	 * loops weighted as PoseGraphOptions::robust_loops says. With robust
+	 * loops, the loops added since the last call are judged in time order
+	 * from the current estimate, a batch at a time; those judged before keep
+	 * their weights as a starting point and are re-judged with each batch.
+	 * Called once on a whole drive's graph, every loop is judged in time
+	 * order from the odometry. */
 	PoseGraphOptimisation optimise();
 	/** Every loop edge's weight, in the order they were added (all 1
 	 * before optimise()). */
@@ -94,8 +100,30 @@ class PoseGraph
 	size_t m_loop_edges = 0;
 
 	/** Scales every loop's information by its weight (from its information
-	 * as added). */
+	 * as added); loops rejected or not yet admitted are out of the graph. */
 	void applyLoopWeights();
+	/** One run of MRPT's sparse Levenberg-Marquardt, counted in `out`. */
+	void levenbergMarquardt(PoseGraphOptimisation& out);
+	/** The loops the robust loop closure has not judged yet, in time order,
+	 * in batches of PoseGraphOptions::robust_batch_loops (loop indices). */
+	std::vector<std::vector<size_t>> admissionBatches() const;
+	/** Admits a batch of loops and re-weights every admitted loop until
+	 * the weights settle (dynamic covariance scaling, phi graduated from
+	 * the batch's median chi-square). */
+	void admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimisation& out);
+	/** Each rejected loop, offered once more alone at full weight at the
+	 * settled estimate: kept if closing it raises the objective by no more
+	 * than a 6-dof chi-square's 99% point. */
+	void offerRejectedLoopsAgain(PoseGraphOptimisation& out);
+	/** Each node's distance travelled from the first, along the current
+	 * estimate, by frame. */
+	std::map<size_t, double> travelledDistances() const;
+	/** Whether two loops (indices in the order added) between the same two stretches of the drive
+	 * (their matches, and their queries, within
+	 * PoseGraphOptions::robust_partner_chain_m of each other) agree: the
+	 * cycle through both and the odometry between them closes within the
+	 * 99% bound of the graph's loop floors and odometry noise. */
+	bool corroborate(size_t loop_x, size_t loop_y, const std::map<size_t, double>& travelled) const;
 };
 
 }  // namespace placerec

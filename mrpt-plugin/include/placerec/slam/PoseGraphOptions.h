@@ -10,13 +10,16 @@ enum class RobustLoops
 {
 	/** Plain least squares: every loop keeps its information. */
 	None,
-	/** Dynamic covariance scaling (Agarwal et al., ICRA 2013): each loop's
-	 * information is scaled by s^2, s = min(1, 2 phi / (phi + chi2)) at
-	 * the current estimate, re-optimised until the scales settle, phi
-	 * graduated from the loops' median chi-square at the odometry down to
-	 * dcs_phi; a loop whose weight falls below loop_rejected_below leaves
-	 * the graph for that round. A loop the odometry and the other loops
-	 * contradict fades; consistent ones keep their full weight. */
+	/** Dynamic covariance scaling (Agarwal et al., ICRA 2013), the loops
+	 * admitted in time order: each loop's information is scaled by s^2,
+	 * s = min(1, 2 phi / (phi + chi2)) at the current estimate,
+	 * re-optimised until the scales settle. Loops enter robust_batch_loops
+	 * at a time, phi graduated from the median chi-square of a batch's
+	 * corroborated loops (those a neighbouring loop agrees with) at the
+	 * estimate the earlier loops left, down to dcs_phi; a loop whose weight
+	 * falls below loop_rejected_below leaves the graph for that round. A
+	 * loop the odometry and the other loops contradict fades; consistent
+	 * ones keep their full weight. */
 	DynamicCovarianceScaling
 };
 
@@ -47,10 +50,17 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 	 * chi-square of 6 degrees of freedom, so a loop as consistent as its
 	 * information says keeps its full weight), the most re-weighting
 	 * rounds, and the weight (s^2) below which a loop is rejected. */
-	RobustLoops robust_loops = RobustLoops::None;
+	RobustLoops robust_loops = RobustLoops::DynamicCovarianceScaling;
 	double dcs_phi = 16.8;
 	int robust_rounds = 20;
 	double loop_rejected_below = 0.1;
+	/** Robust loops are judged in time order, this many at a time (a
+	 * batch's median chi-square sets its starting phi). */
+	int robust_batch_loops = 10;
+	/** Only loops corroborated by a neighbour (another loop whose match and
+	 * query frames are each within this distance travelled of its own, and
+	 * which closes a cycle with it) set a batch's scale. */
+	double robust_partner_chain_m = 60;
 	/** Online (DriveLoopCloser): the drive's graph so far is optimised
 	 * after every this many new loop edges, so the corrected trajectory is
 	 * known while driving; 0: only at the end of the drive. The end's
@@ -74,6 +84,8 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 		v.real("dcs_phi", dcs_phi, 1e-6, 1e6, "chi-square");
 		v.integer("robust_rounds", robust_rounds, 1, 1000, "re-weighting rounds at most");
 		v.real("loop_rejected_below", loop_rejected_below, 0.0, 1.0, "loop weight (information scale)");
+		v.integer("robust_batch_loops", robust_batch_loops, 1, 1000000, "loops judged together");
+		v.real("robust_partner_chain_m", robust_partner_chain_m, 0.0, 1e6, "metres travelled");
 		v.integer("optimise_every_loops", optimise_every_loops, 0, 1000000, "loop edges (online; 0: at the end only)");
 	}
 };
