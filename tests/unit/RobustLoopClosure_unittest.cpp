@@ -171,6 +171,12 @@ struct DriftingDrive
 	double yaw_bias_deg;
 };
 
+void PrintTo(const DriftingDrive& d, std::ostream* os)
+{
+	*os << (d.profile == sim::Profile::Urban ? "urban " : "rural ") << d.seed << ", yaw bias " << d.yaw_bias_deg
+		<< " degrees a step";
+}
+
 class RobustLoopClosure : public ::testing::TestWithParam<DriftingDrive>
 {
 };
