@@ -23,8 +23,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
-#include <map>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,63 +33,70 @@ using namespace placerec;
 
 namespace
 {
-/** A run's graph at the odometry, rebuilt as placerec-detect built it: an
- * edge from a node to the next one is odometry (its information follows
- * from the options), any other edge a loop (its information as saved,
- * already capped). */
-struct RunGraph
+/** A run folder as placerec-detect left it: graph_odometry.graph (the
+ * drive's nodes at the odometry, its odometry and loop edges) and the
+ * nodes' times (trajectory_odometry.txt, a pose per node in frame order).
+ * An edge from a node to the next one is odometry, any other a loop. */
+struct SavedRun
 {
-	PoseGraph graph;
+	mrpt::graphs::CNetworkOfPoses3DInf graph;
 	std::map<size_t, double> timestamp_s;
-	/** Each loop's T_match_query and information, by (match, query). */
+	/** Each loop's T_match_query and information (as saved, already
+	 * capped), by (match, query). */
 	std::map<std::pair<size_t, size_t>, mrpt::poses::CPose3DPDFGaussianInf> loops;
+	/** The odometry edges, by (from, to). */
+	std::map<std::pair<size_t, size_t>, mrpt::poses::CPose3DPDFGaussianInf> odometry;
 };
 
-RunGraph graphOf(const fs::path& run, const Trajectory& stamps, const PoseGraphOptions& options)
+SavedRun readRun(const fs::path& run)
 {
-	mrpt::graphs::CNetworkOfPoses3DInf saved;
-	saved.loadFromTextFile((run / "graph_odometry.graph").string());
-	if (saved.nodes.size() != stamps.size())
+	SavedRun out;
+	out.graph.loadFromTextFile((run / "graph_odometry.graph").string());
+	const Trajectory stamps = readTumTrajectory((run / "trajectory_odometry.txt").string());
+	if (out.graph.nodes.size() != stamps.size())
 		throw std::runtime_error(
-			run.string() + ": graph_odometry.graph has " + std::to_string(saved.nodes.size()) +
+			run.string() + ": graph_odometry.graph has " + std::to_string(out.graph.nodes.size()) +
 			" nodes, trajectory_odometry.txt " + std::to_string(stamps.size()) + " poses");
-	RunGraph out{PoseGraph(options), {}, {}};
-	PoseGraph& g = out.graph;
-	std::map<mrpt::graphs::TNodeID, mrpt::graphs::TNodeID> next;
-	size_t k = 0;
-	mrpt::graphs::TNodeID previous = 0;
-	for (const auto& [id, pose] : saved.nodes)
+	std::map<size_t, size_t> next;
+	size_t k = 0, previous = 0;
+	for (const auto& [id, pose] : out.graph.nodes)
 	{
-		const double t = stamps.poses()[k].timestamp_s;
-		g.addNode(id, t, pose.asTPose());
-		out.timestamp_s[id] = t;
+		out.timestamp_s[id] = stamps.poses()[k].timestamp_s;
 		if (k++ > 0) next[previous] = id;
 		previous = id;
 	}
-	for (const auto& [ids, edge] : saved.edges)
+	for (const auto& [ids, edge] : out.graph.edges)
 	{
 		const auto n = next.find(ids.first);
-		if (n != next.end() && n->second == ids.second)
-			g.addOdometryEdge(ids.first, ids.second, edge.mean.asTPose());
-		else
-		{
-			g.addLoopEdge(ids.first, ids.second, edge.mean.asTPose(), edge.cov_inv);
-			out.loops[{ids.first, ids.second}] = edge;
-		}
+		auto& into = n != next.end() && n->second == ids.second ? out.odometry : out.loops;
+		into[{ids.first, ids.second}] = edge;
 	}
 	return out;
+}
+
+/** The run's graph rebuilt as placerec-detect built it: odometry edges
+ * with the options' noise, loops with their saved information. */
+PoseGraph graphOf(const SavedRun& run, const PoseGraphOptions& options)
+{
+	PoseGraph g(options);
+	for (const auto& [id, pose] : run.graph.nodes) g.addNode(id, run.timestamp_s.at(id), pose.asTPose());
+	for (const auto& [ids, edge] : run.odometry)
+		g.addOdometryEdge(ids.first, ids.second, edge.mean.asTPose());
+	for (const auto& [ids, edge] : run.loops)
+		g.addLoopEdge(ids.first, ids.second, edge.mean.asTPose(), edge.cov_inv);
+	return g;
 }
 
 /** Each loop's squared error at the true poses, in the optimiser's
  * objective (its information as in the graph): what a loop as certain as
  * its information claims keeps under a 6-dof chi-square's quantiles. */
-std::vector<double> squaredErrorsAtTruth(const RunGraph& rg, const Trajectory& truth)
+std::vector<double> squaredErrorsAtTruth(const SavedRun& run, const Trajectory& truth)
 {
 	std::vector<double> out;
-	for (const auto& [ids, edge] : rg.loops)
+	for (const auto& [ids, edge] : run.loops)
 	{
-		const auto pm = truth.interpolate(rg.timestamp_s.at(ids.first), 1.0);
-		const auto pq = truth.interpolate(rg.timestamp_s.at(ids.second), 1.0);
+		const auto pm = truth.interpolate(run.timestamp_s.at(ids.first), 1.0);
+		const auto pq = truth.interpolate(run.timestamp_s.at(ids.second), 1.0);
 		if (pm && pq) out.push_back(mrptEdgeSquaredError(*pm, *pq, edge.mean.asTPose(), edge.cov_inv));
 	}
 	std::sort(out.begin(), out.end());
@@ -97,17 +104,15 @@ std::vector<double> squaredErrorsAtTruth(const RunGraph& rg, const Trajectory& t
 }
 
 /** The odometry edges' squared errors at the true poses, per component of
- * MRPT's edge error (x, y, z, rx, ry, rz) in the options' noise. */
-Vector6 odometrySquaredErrorsAtTruth(const fs::path& run, const RunGraph& rg, const Trajectory& truth)
+ * MRPT's edge error (x, y, z, rx, ry, rz), in the noise the run's graph
+ * was saved with. */
+Vector6 odometrySquaredErrorsAtTruth(const SavedRun& run, const Trajectory& truth)
 {
-	mrpt::graphs::CNetworkOfPoses3DInf saved;
-	saved.loadFromTextFile((run / "graph_odometry.graph").string());
 	Vector6 sum = Vector6::Zero();
-	for (const auto& [ids, edge] : saved.edges)
+	for (const auto& [ids, edge] : run.odometry)
 	{
-		if (rg.loops.count({ids.first, ids.second})) continue;
-		const auto pi = truth.interpolate(rg.timestamp_s.at(ids.first), 1.0);
-		const auto pj = truth.interpolate(rg.timestamp_s.at(ids.second), 1.0);
+		const auto pi = truth.interpolate(run.timestamp_s.at(ids.first), 1.0);
+		const auto pj = truth.interpolate(run.timestamp_s.at(ids.second), 1.0);
 		if (!pi || !pj) continue;
 		const Vector6 e = mrptEdgeError(*pi, *pj, edge.mean.asTPose());
 		for (int k = 0; k < 6; k++) sum(k) += e(k) * e(k) * edge.cov_inv(k, k);
@@ -144,22 +149,29 @@ int main(int argc, char** argv)
 		return 2;
 	}
 	std::printf(
-		"| run | loops | chi2 at the truth: median, 90%%, largest | method | trajectory error | rejected (true among them) | "
-		"rounds | ms |\n");
+		"| run | loops | chi2 at the truth: median, 90%%, largest | method | trajectory error | rejected (true "
+		"among them) | rounds | ms |\n");
 	std::printf("|---|---|---|---|---|---|---|---|\n");
 	try
 	{
 		for (size_t a = 0; a < args.size(); a += 2)
 		{
-			const fs::path run = args[a];
-			const Trajectory stamps = readTumTrajectory((run / "trajectory_odometry.txt").string());
+			const fs::path folder = args[a];
+			const SavedRun run = readRun(folder);
 			const Trajectory truth = readTumTrajectory(args[a + 1]);
+			const auto chi2 = squaredErrorsAtTruth(run, truth);
+			if (list)
+			{
+				const Vector6 odo = odometrySquaredErrorsAtTruth(run, truth);
+				std::fprintf(
+					stderr, "%s: odometry at the truth: %.0f %.0f %.0f %.0f %.0f %.0f\n", folder.c_str(), odo(0),
+					odo(1), odo(2), odo(3), odo(4), odo(5));
+			}
 			for (const RobustLoops method : {RobustLoops::None, RobustLoops::DynamicCovarianceScaling})
 			{
 				PoseGraphOptions o = options;
 				o.robust_loops = method;
-				RunGraph rg = graphOf(run, stamps, o);
-				PoseGraph& g = rg.graph;
+				PoseGraph g = graphOf(run, o);
 				const PoseGraphOptimisation r = g.optimise();
 				const TrajectoryError ate = absoluteTrajectoryError(g.trajectory(), truth);
 				size_t rejected = 0, rejected_true = 0;
@@ -168,24 +180,18 @@ int main(int argc, char** argv)
 					if (!w.rejected) continue;
 					rejected++;
 					const LoopTruth t = loopAgainstGroundTruth(
-						truth, rg.timestamp_s.at(w.query), rg.timestamp_s.at(w.match),
-						rg.loops.at({w.match, w.query}).mean.asTPose());
+						truth, run.timestamp_s.at(w.query), run.timestamp_s.at(w.match),
+						run.loops.at({w.match, w.query}).mean.asTPose());
 					if (t.isTrue()) rejected_true++;
 					if (list)
 						std::fprintf(
 							stderr, "  rejected %zu -> %zu: weight %.3g, %.2f m / %.2f deg from the truth\n", w.match,
 							w.query, w.weight, t.translation_error_m, t.rotation_error_deg);
 				}
-				const auto chi2 = squaredErrorsAtTruth(rg, truth);
-				if (list && method == RobustLoops::None)
-				{
-					const Vector6 o = odometrySquaredErrorsAtTruth(run, rg, truth);
-					std::fprintf(stderr, "  odometry at the truth: %.0f %.0f %.0f %.0f %.0f %.0f\n", o(0), o(1), o(2), o(3), o(4), o(5));
-				}
 				std::printf(
-					"| %s | %zu | %.0f, %.0f, %.0f | %s | %.3f m | %zu (%zu) | %zu | %.0f |\n", run.string().c_str(),
-					g.loopEdges(), quantile(chi2, 0.5), quantile(chi2, 0.9), chi2.empty() ? 0.0 : chi2.back(), spelled(method), ate.rmse_m, rejected,
-					rejected_true, r.rounds, r.milliseconds);
+					"| %s | %zu | %.0f, %.0f, %.0f | %s | %.3f m | %zu (%zu) | %zu | %.0f |\n", folder.c_str(),
+					g.loopEdges(), quantile(chi2, 0.5), quantile(chi2, 0.9), chi2.empty() ? 0.0 : chi2.back(),
+					spelled(method), ate.rmse_m, rejected, rejected_true, r.rounds, r.milliseconds);
 			}
 		}
 	}

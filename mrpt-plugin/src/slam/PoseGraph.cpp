@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <tuple>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 
 namespace placerec
 {
@@ -344,16 +344,16 @@ void PoseGraph::admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimis
 	if (!batch.empty())
 	{
 		const auto travelled = travelledDistances();
+		// A loop's partners: the loops in the graph and the batch's others.
+		std::vector<bool> partner(m->loops.size());
+		for (size_t j = 0; j < m->loops.size(); j++) partner[j] = m->inGraph(m->loops[j], m_options);
+		for (size_t j : batch) partner[j] = true;
 		std::vector<double> chi2;
 		for (size_t i : batch)
 		{
 			bool corroborated = false;
 			for (size_t j = 0; j < m->loops.size() && !corroborated; j++)
-			{
-				const bool candidate = j != i && (m->inGraph(m->loops[j], m_options) ||
-												  std::find(batch.begin(), batch.end(), j) != batch.end());
-				corroborated = candidate && corroborate(i, j, travelled);
-			}
+				corroborated = j != i && partner[j] && corroborate(i, j, travelled);
 			if (corroborated) chi2.push_back(m->squaredErrorOf(m->loops[i]));
 		}
 		if (!chi2.empty())
