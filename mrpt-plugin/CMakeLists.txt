@@ -59,6 +59,7 @@ set(PLACEREC_SOURCES
   src/verify/ScanCheck.cpp
   src/verify/ScanRefinement.cpp
   src/verify/ScanRegistration.cpp
+  src/verify/SlideRival.cpp
   src/verify/TranslationProfile.cpp
   src/verify/TwoWayAgreement.cpp
 )

@@ -48,6 +48,7 @@ add_executable(placerec_unittests
   unit/ScanRegistration_unittest.cpp
   unit/SiftStereo_unittest.cpp
   unit/Simulator_unittest.cpp
+  unit/SlideRival_unittest.cpp
   unit/StreetNetwork_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
   unit/TranslationProfile_unittest.cpp

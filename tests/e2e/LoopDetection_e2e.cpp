@@ -162,30 +162,28 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-21 with every frame verifying FAB-MAP's 15 best
+		// Measured 2026-12-23 on the simulator whose heading follows the
+		// path's tangent (every world's drive changed with it, and the model
+		// trained on its drives), every frame verifying FAB-MAP's 15 best
 		// lidar candidates and 5 best video ones (FAB-MAP threshold and
-		// hypothesis floor 0), the lidar local maps, the scans registered as
-		// local maps, the free-space check and slide rivals that must pass
-		// it (OR recall, lidar same-direction and reverse accepted, of the
-		// revisits): urban 0.929 0.974 0.833, 0.862 0.905 0.783, 0.882
-		// 0.971 0.723, 0.914 0.980 0.836, 0.942 0.971 0.897; rural 0.724
-		// 0.983 0.577, 0.823 0.955 0.655, 0.805 0.987 0.670, 0.820 0.989
-		// 0.653, 0.873 0.914 0.811. Each floor is 0.03 under its figure (the
-		// model is deterministic; retraining on slightly different
-		// descriptors once moved single worlds by up to 0.08 with the ten
-		// together unchanged).
-		// Video acceptance (of the same-direction revisits whose tentative
-		// loop was at a true place) measured 2026-12-22 with stereo points
-		// to 30 m depth sigma and guided matching: urban 0.959 0.946 0.938
-		// 0.875 0.862, rural 0.927 0.872 0.947 0.908 0.889; on 2026-12-23
-		// with the two ways 0.5 - 1 m apart kept half way: urban 0.986 0.982
-		// 0.938 0.938 0.892, rural 0.927 0.872 0.960 0.908 0.889. Floors
-		// 0.03 under.
-		HeldOutWorld{"urban", 101, 1360, 0.89, 0.94, 0.80, 0.95}, HeldOutWorld{"urban", 102, 1360, 0.83, 0.87, 0.75, 0.95},
-		HeldOutWorld{"urban", 103, 1360, 0.85, 0.94, 0.69, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.88, 0.95, 0.80, 0.90},
-		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.86, 0.86}, HeldOutWorld{"rural", 201, 2400, 0.69, 0.95, 0.54, 0.89},
-		HeldOutWorld{"rural", 202, 2400, 0.79, 0.92, 0.62, 0.84}, HeldOutWorld{"rural", 203, 2400, 0.77, 0.95, 0.63, 0.93},
-		HeldOutWorld{"rural", 204, 2400, 0.79, 0.95, 0.62, 0.87}, HeldOutWorld{"rural", 205, 2400, 0.84, 0.88, 0.78, 0.85}),
+		// hypothesis floor 0), the lidar local maps, the free-space check and
+		// slide rivals (OR recall, lidar same-direction and reverse accepted,
+		// of the revisits): urban 0.946 1.000 0.838, 0.858 0.947 0.735,
+		// 0.912 0.960 0.803, 0.856 0.944 0.720, 0.935 0.974 0.885; rural
+		// 0.690 0.754 0.568, 0.832 0.948 0.667, 0.886 0.966 0.697, 0.850
+		// 0.984 0.556, 0.902 0.985 0.835. Video acceptance (of the
+		// same-direction revisits whose tentative loop was at a true place),
+		// with the camera's slide rivals and the two ways within 1 degree:
+		// urban 0.931 0.904 0.878 0.800 0.875, rural 0.788 0.862 1.000 0.984
+		// 0.803. Each floor is 0.03 under its figure (the model is
+		// deterministic; retraining on slightly different descriptors once
+		// moved single worlds by up to 0.08 with the ten together
+		// unchanged).
+		HeldOutWorld{"urban", 101, 1360, 0.91, 0.97, 0.80, 0.90}, HeldOutWorld{"urban", 102, 1360, 0.82, 0.91, 0.70, 0.87},
+		HeldOutWorld{"urban", 103, 1360, 0.88, 0.93, 0.77, 0.84}, HeldOutWorld{"urban", 104, 1360, 0.82, 0.91, 0.69, 0.77},
+		HeldOutWorld{"urban", 105, 1360, 0.90, 0.94, 0.85, 0.84}, HeldOutWorld{"rural", 201, 2400, 0.66, 0.72, 0.53, 0.75},
+		HeldOutWorld{"rural", 202, 2400, 0.80, 0.91, 0.63, 0.83}, HeldOutWorld{"rural", 203, 2400, 0.85, 0.93, 0.66, 0.97},
+		HeldOutWorld{"rural", 204, 2400, 0.82, 0.95, 0.52, 0.95}, HeldOutWorld{"rural", 205, 2400, 0.87, 0.95, 0.80, 0.77}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

@@ -139,6 +139,49 @@ TEST(SimRoute, RevisitsPlacesInBothDirections)
 	}
 }
 
+// The odometry is the truth sampled at 10 Hz, and a frame between two
+// samples is placed by interpolating them; both hold only if the heading
+// turns smoothly and points where the vehicle goes (no crabbing).
+TEST(SimRoute, HeadingTurnsSmoothlyAlongTheDirectionOfMotion)
+{
+	for (Profile p : {Profile::Urban, Profile::Rural})
+		for (uint64_t seed : {3, 8})
+		{
+			const World w = generateWorld({p, seed, 3000});
+			const Route route(w, p == Profile::Urban ? 8.0 : 11.0);
+			double worst_step = 0, worst_crab = 0, worst_between = 0, worst_clearance = -1e9;
+			const double dt = 0.02;
+			for (double t = 0.1; t + 0.1 < route.duration(); t += dt)
+			{
+				const auto a = route.poseAt(t), b = route.poseAt(t + dt);
+				worst_clearance = std::max(worst_clearance, w.road_map.clearance(a.x, a.y));
+				worst_step = std::max(worst_step, headingDifference(a.yaw, b.yaw));
+				const auto before = route.poseAt(t - 0.05), after = route.poseAt(t + 0.05);
+				if (std::hypot(after.x - before.x, after.y - before.y) > 0.05)
+					worst_crab = std::max(
+						worst_crab, headingDifference(a.yaw, std::atan2(after.y - before.y, after.x - before.x)));
+				// Half way between two 10 Hz samples.
+				const auto s0 = route.poseAt(t - 0.05), s1 = route.poseAt(t + 0.05);
+				const double mid = s0.yaw + std::remainder(s1.yaw - s0.yaw, 2 * M_PI) / 2;
+				worst_between = std::max(worst_between, headingDifference(a.yaw, mid));
+			}
+			const double deg = M_PI / 180;
+			std::cout << profileName(p) << " " << seed << ": heading step " << worst_step / deg << " deg in "
+					  << dt << " s, crab " << worst_crab / deg << " deg, between 10 Hz samples "
+					  << worst_between / deg << " deg, nearest the road's edge " << -worst_clearance << " m\n";
+			// Before the path was smoothed and the heading taken from its
+			// tangent: steps of 8 - 15 degrees in 0.02 s, crabbing by 15 - 51
+			// degrees and 4 - 7 off half way between two samples. Corners
+			// turn at 1 - 1.5 rad/s; the sharpest turns (135 degrees at an
+			// acute junction of rural 3, its Bezier legs 2.5 m) at up to 4.
+			EXPECT_LT(worst_step, 5.0 * dt) << profileName(p) << " " << seed;
+			EXPECT_LT(worst_crab, 1.5 * deg) << profileName(p) << " " << seed;
+			EXPECT_LT(worst_between, 2.0 * deg) << profileName(p) << " " << seed;
+			// Smoothing rounds corners, but never off the carriageway.
+			EXPECT_LT(worst_clearance, -0.3) << profileName(p) << " " << seed;
+		}
+}
+
 TEST(SimRoute, FollowsTheTerrain)
 {
 	const World w = generateWorld({Profile::Rural, 3, 3000});

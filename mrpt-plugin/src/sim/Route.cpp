@@ -8,6 +8,56 @@
 
 namespace placerec::sim
 {
+namespace
+{
+using Point2 = std::array<double, 2>;
+
+std::vector<double> cumulativeLength(const std::vector<Point2>& points)
+{
+	std::vector<double> c(points.size(), 0.0);
+	for (size_t k = 1; k < points.size(); k++)
+		c[k] = c[k - 1] + std::hypot(points[k][0] - points[k - 1][0], points[k][1] - points[k - 1][1]);
+	return c;
+}
+
+/** The path resampled every step metres of its length, then averaged four
+ * times over +-half_width_m (narrower near the ends, which stay where they
+ * are). A moving average keeps an evenly sampled straight line as it is and
+ * turns a kink into a curve of continuous heading several half widths long;
+ * wider averages cut corners towards the kerb (1 m keeps rural lanes at
+ * least 0.5 m from the road's edge, 3 m did not). */
+std::vector<Point2> smoothedPath(const std::vector<Point2>& raw, const std::vector<double>& cumulative, double step,
+								 double half_width_m)
+{
+	const double length = cumulative.back();
+	const size_t n = size_t(std::ceil(length / step)) + 1;
+	std::vector<Point2> even(n);
+	for (size_t i = 0, k = 1; i < n; i++)
+	{
+		const double s = std::min(length, double(i) * step);
+		while (k + 1 < raw.size() && cumulative[k] < s) k++;
+		const double seg = cumulative[k] - cumulative[k - 1];
+		const double f = seg > 0 ? std::clamp((s - cumulative[k - 1]) / seg, 0.0, 1.0) : 0;
+		even[i] = {raw[k - 1][0] + f * (raw[k][0] - raw[k - 1][0]), raw[k - 1][1] + f * (raw[k][1] - raw[k - 1][1])};
+	}
+	const size_t w = size_t(std::lround(half_width_m / step));
+	for (int pass = 0; pass < 4; pass++)
+	{
+		std::vector<Point2> sum(n + 1, Point2{0, 0});
+		for (size_t i = 0; i < n; i++) sum[i + 1] = {sum[i][0] + even[i][0], sum[i][1] + even[i][1]};
+		std::vector<Point2> out(n);
+		for (size_t i = 0; i < n; i++)
+		{
+			const size_t h = std::min({w, i, n - 1 - i});
+			const double m = double(2 * h + 1);
+			out[i] = {(sum[i + h + 1][0] - sum[i - h][0]) / m, (sum[i + h + 1][1] - sum[i - h][1]) / m};
+		}
+		even = std::move(out);
+	}
+	return even;
+}
+}  // namespace
+
 Route::Route(const World& world, double cruise_speed_mps)
 	: m_world(world), m_speed(cruise_speed_mps),
 	  m_plan(planRoute(world.network, world.profile, world.seed, world.route_length_m))
@@ -94,11 +144,30 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 		cursor = b;
 	}
 
-	m_cumulative.assign(m_points.size(), 0.0);
-	for (size_t k = 1; k < m_points.size(); k++)
-		m_cumulative[k] = m_cumulative[k - 1] +
-			std::hypot(m_points[k][0] - m_points[k - 1][0], m_points[k][1] - m_points[k - 1][1]);
-	for (double& c : corner_at) c = m_cumulative[size_t(c)];
+	// Corners on short or bowed streets leave kinks the Bezier cannot round
+	// (its legs are at most half a segment): resampled evenly and smoothed,
+	// the path keeps its straights and turns without kinks.
+	const std::vector<double> raw_cumulative = cumulativeLength(m_points);
+	for (double& c : corner_at) c = raw_cumulative[size_t(c)];
+	m_points = smoothedPath(m_points, raw_cumulative, step, 1.0);
+	m_cumulative = cumulativeLength(m_points);
+	for (double& c : corner_at)
+		c = m_cumulative[std::min(m_points.size() - 1, size_t(std::lround(c / step)))];
+
+	// The tangent at each sample from its neighbours, unwrapped, so the
+	// heading between two samples is interpolated along the turn: the
+	// vehicle points where it moves and turns continuously (odometry
+	// sampled at 10 Hz and interpolated to a frame's time then agrees
+	// with the frame's pose).
+	m_heading.assign(m_points.size(), 0.0);
+	for (size_t k = 0; k < m_points.size(); k++)
+	{
+		size_t a = k, b = k;
+		while (a > 0 && m_cumulative[k] - m_cumulative[a] < 1e-6) a--;
+		while (b + 1 < m_points.size() && m_cumulative[b] - m_cumulative[k] < 1e-6) b++;
+		const double yaw = std::atan2(m_points[b][1] - m_points[a][1], m_points[b][0] - m_points[a][0]);
+		m_heading[k] = k == 0 ? yaw : m_heading[k - 1] + std::remainder(yaw - m_heading[k - 1], 2 * M_PI);
+	}
 
 	speedProfile();
 
@@ -125,8 +194,9 @@ void Route::sample(double lane_offset_m, double corner_radius_m)
 void Route::speedProfile()
 {
 	// Curvature from the heading change over about 2 m of path; the speed
-	// that keeps the lateral acceleration under 2 m/s^2, then limited by
-	// 1.5 m/s^2 of braking and acceleration.
+	// that keeps the lateral acceleration under 2 m/s^2 (never under 1 m/s:
+	// a vehicle crawls round the sharpest turns), then limited by 1.5 m/s^2
+	// of braking and acceleration.
 	const size_t n = m_points.size();
 	std::vector<double> heading(n, 0.0), v(n, m_speed);
 	for (size_t k = 0; k + 1 < n; k++)
@@ -142,7 +212,7 @@ void Route::speedProfile()
 		const double ds = m_cumulative[b] - m_cumulative[a];
 		if (ds <= 0) continue;
 		const double curvature = std::abs(std::remainder(heading[b] - heading[a], 2 * M_PI)) / ds;
-		if (curvature > 1e-6) v[k] = std::clamp(std::sqrt(2.0 / curvature), 2.0, m_speed);
+		if (curvature > 1e-6) v[k] = std::clamp(std::sqrt(2.0 / curvature), 1.0, m_speed);
 	}
 	const double accel = 1.5;
 	for (size_t k = 1; k < n; k++)
@@ -196,18 +266,28 @@ size_t Route::sampleAfter(double s) const
 	return std::clamp<size_t>(k, 1, m_points.size() - 1);
 }
 
+std::array<double, 2> Route::pointAt(double s) const
+{
+	const size_t k = sampleAfter(s);
+	const double seg = m_cumulative[k] - m_cumulative[k - 1];
+	const double f = seg > 0 ? std::clamp((s - m_cumulative[k - 1]) / seg, 0.0, 1.0) : 0;
+	return {m_points[k - 1][0] + f * (m_points[k][0] - m_points[k - 1][0]),
+			m_points[k - 1][1] + f * (m_points[k][1] - m_points[k - 1][1])};
+}
+
+double Route::headingAt(double s) const
+{
+	const size_t k = sampleAfter(s);
+	const double seg = m_cumulative[k] - m_cumulative[k - 1];
+	const double f = seg > 0 ? std::clamp((s - m_cumulative[k - 1]) / seg, 0.0, 1.0) : 0;
+	return std::remainder(m_heading[k - 1] + f * (m_heading[k] - m_heading[k - 1]), 2 * M_PI);
+}
+
 mrpt::math::TPose3D Route::poseAt(double t_s) const
 {
 	const double s = arcLengthAt(t_s);
-	const size_t k = sampleAfter(s);
-	const double seg = m_cumulative[k] - m_cumulative[k - 1];
-	const double f = seg > 0 ? (s - m_cumulative[k - 1]) / seg : 0;
-	const double x = m_points[k - 1][0] + f * (m_points[k][0] - m_points[k - 1][0]);
-	const double y = m_points[k - 1][1] + f * (m_points[k][1] - m_points[k - 1][1]);
-	// Heading from a chord 2 m long centred here: smooth through corners.
-	const auto& ahead = m_points[sampleAfter(s + 1.0)];
-	const auto& behind = m_points[sampleAfter(s - 1.0)];
-	const double yaw = std::atan2(ahead[1] - behind[1], ahead[0] - behind[0]);
+	const auto [x, y] = pointAt(s);
+	const double yaw = headingAt(s);
 	const auto g = m_world.terrain.gradient(x, y);
 	const double forward = g[0] * std::cos(yaw) + g[1] * std::sin(yaw);
 	const double left = -g[0] * std::sin(yaw) + g[1] * std::cos(yaw);

@@ -7,6 +7,7 @@
 #include <placerec/verify/ProjectionVerifier.h>
 
 #include "MatchesAtPose.h"
+#include "SlideRival.h"
 #include "TwoWayAgreement.h"
 #include "VerificationGates.h"
 
@@ -197,6 +198,7 @@ VerificationResult GeometricVerifier::verify(const LocatedFeatures& query, const
 	std::vector<std::pair<size_t, size_t>> used;
 	VerificationResult projected = verifyGuided(query, match, pairs, used);
 	if (projected.accepted) confirmTheOtherWay(projected, query, match, used);
+	if (projected.accepted) rejectIfASlideExplainsAsMuch(projected, query, match);
 	if (m_opts.stereo_verification == StereoVerification::Projection || projected.accepted) return projected;
 	return verifyPoints(query, match, pairs);
 }
@@ -220,6 +222,33 @@ VerificationResult GeometricVerifier::verifyGuided(
 	again.reason += " (guided: " + std::to_string(guided.size()) + " matches at the first pose's " +
 					std::to_string(first.inliers) + " inliers)";
 	return again;
+}
+
+void GeometricVerifier::rejectIfASlideExplainsAsMuch(
+	VerificationResult& res, const LocatedFeatures& query, const LocatedFeatures& match) const
+{
+	const ImageSlideRival rival = strongestSlideRival(query, match, toIsometry(res.T_match_query), m_opts);
+	if (rival.slide_m == 0) return;
+	char why[160];
+	std::snprintf(why, sizeof why, "%zu guided matches at the pose, %zu slid %+.0f m", rival.at_pose, rival.at_rival,
+				  rival.slide_m);
+	// Too few of the pose's matches move with a slide: the features do not
+	// place the query along the road to metres (far points, and near ones
+	// whose depth is uncertain along the line a slide moves them on), and
+	// a look-alike one period along fits them as well.
+	if (rival.at_pose < size_t(std::max(0, m_opts.image_rival_min_matches)))
+	{
+		res.accepted = false;
+		res.reason = std::string("undetermined along the road (") + why + ")";
+		return;
+	}
+	if (double(rival.at_rival) >= (1 - m_opts.image_rival_margin) * double(rival.at_pose))
+	{
+		res.accepted = false;
+		res.reason = std::string("ambiguous along the road (") + why + ")";
+		return;
+	}
+	res.reason += std::string("; ") + why;
 }
 
 void GeometricVerifier::confirmTheOtherWay(VerificationResult& forward, const LocatedFeatures& query,

@@ -5,6 +5,7 @@
 #include <placerec/sim/RoutePlan.h>
 #include <placerec/sim/World.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,12 @@ class Route
 	double arcLengthAt(double t_s) const;
 	/** The first dense sample beyond arc length s, within [1, samples). */
 	size_t sampleAfter(double s) const;
+	/** The path's point at arc length s, between the dense samples around
+	 * it (the end points beyond either end). */
+	std::array<double, 2> pointAt(double s) const;
+	/** The path's tangent at arc length s, interpolated between the
+	 * samples' tangents. */
+	double headingAt(double s) const;
 
 	const World& m_world;
 	double m_speed;
@@ -78,6 +85,9 @@ class Route
 	// Dense path: position, cumulative length, time at each sample.
 	std::vector<std::array<double, 2>> m_points;
 	std::vector<double> m_cumulative, m_time;
+	/** Tangent at each sample, unwrapped (radians, continuous along the
+	 * path). */
+	std::vector<double> m_heading;
 };
 
 }  // namespace placerec::sim

@@ -78,7 +78,12 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * throughout (a rural frame's points put its loop at twice the true
 	 * 1.8 m; the other way was 5 mm off). 0 m: one way only. */
 	double two_way_tolerance_m = 0.5;
-	double two_way_tolerance_deg = 2.0;
+	/** A depth error scales a way's translation, but its rotation rests on
+	 * the bearings: two ways a degree or more apart (2D-3D rotation sigmas
+	 * are 0.1 - 0.5 degrees) mean one of them is wrong. 2 degrees kept a
+	 * rural loop of like bushes a metre from the camera whose ways were
+	 * 1.8 degrees apart and both 6.8 degrees off. */
+	double two_way_tolerance_deg = 1.0;
 	/** Beyond that tolerance and up to these, the loop keeps the pose
 	 * half way between the two ways, its information widened by the gap
 	 * (src/verify/TwoWayAgreement.h): neither way is then the better
@@ -87,7 +92,7 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * caps stay under the 1 m / 5 degrees a loop's transform is judged by.
 	 * At or under the tolerance: the tolerance alone. */
 	double two_way_max_m = 1.0;
-	double two_way_max_deg = 2.0;
+	double two_way_max_deg = 1.0;
 	/** A stereo loop verified by projection that found a pose with at
 	 * least `guided_min_inliers` inliers but fewer than `min_inliers` is
 	 * verified again with the matches guided matching finds at that pose
@@ -114,6 +119,18 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * degree of freedom. 0 m: off. */
 	double translation_profile_m = 1.0;
 	double translation_profile_chi2 = 10.83;
+	/** A stereo loop accepted by projection is rejected when its pose slid
+	 * along the road (every quarter metre from `rival_distance_m` to this, each
+	 * way) finds, by guided matching, at least `1 - image_rival_margin` as
+	 * many matches as the pose among the points the slide moves in the
+	 * image (strongestSlideRival, src/verify/SlideRival.h): a row of like
+	 * bushes or posts lets the features pair with the next ones along; and
+	 * when fewer than `image_rival_min_matches` of the pose's matches are
+	 * among those points (nothing places the query along the road to
+	 * metres). 0 m: off. */
+	double image_rival_search_m = 6.0;
+	double image_rival_margin = 0.2;
+	int image_rival_min_matches = 4;
 	/** Seed of RANSAC's sampling (results are reproducible). */
 	int seed = 1;
 	/** Where both frames have a lidar scan, an accepted loop's transform is
@@ -240,6 +257,9 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
 		v.real("scan_sensor_bound_m", scan_sensor_bound_m, 0.0, 100.0, "metres, 0: off");
 		v.real("scan_min_constraint", scan_min_constraint, 0.0, 1.0, "mean squared normal component");
+		v.real("image_rival_search_m", image_rival_search_m, 0.0, 100.0, "metres each way, 0: off");
+		v.real("image_rival_margin", image_rival_margin, -1.0, 1.0, "share of the pose's guided matches");
+		v.integer("image_rival_min_matches", image_rival_min_matches, 0, 1000000, "guided matches");
 		v.real("scan_rival_search_m", scan_rival_search_m, 0.0, 100.0, "metres each way, 0: off");
 		v.real("scan_rival_margin", scan_rival_margin, -1.0, 1.0, "structure overlap");
 	}
