@@ -227,9 +227,7 @@ double Route::timeAt(double s) const
 {
 	if (s <= 0) return 0;
 	if (s >= length()) return duration();
-	const size_t k = sampleAfter(s);
-	const double seg = m_cumulative[k] - m_cumulative[k - 1];
-	const double f = seg > 0 ? (s - m_cumulative[k - 1]) / seg : 0;
+	const auto [k, f] = between(s);
 	return m_time[k - 1] + f * (m_time[k] - m_time[k - 1]);
 }
 
@@ -266,20 +264,23 @@ size_t Route::sampleAfter(double s) const
 	return std::clamp<size_t>(k, 1, m_points.size() - 1);
 }
 
-std::array<double, 2> Route::pointAt(double s) const
+std::pair<size_t, double> Route::between(double s) const
 {
 	const size_t k = sampleAfter(s);
 	const double seg = m_cumulative[k] - m_cumulative[k - 1];
-	const double f = seg > 0 ? std::clamp((s - m_cumulative[k - 1]) / seg, 0.0, 1.0) : 0;
+	return {k, seg > 0 ? std::clamp((s - m_cumulative[k - 1]) / seg, 0.0, 1.0) : 0};
+}
+
+std::array<double, 2> Route::pointAt(double s) const
+{
+	const auto [k, f] = between(s);
 	return {m_points[k - 1][0] + f * (m_points[k][0] - m_points[k - 1][0]),
 			m_points[k - 1][1] + f * (m_points[k][1] - m_points[k - 1][1])};
 }
 
 double Route::headingAt(double s) const
 {
-	const size_t k = sampleAfter(s);
-	const double seg = m_cumulative[k] - m_cumulative[k - 1];
-	const double f = seg > 0 ? std::clamp((s - m_cumulative[k - 1]) / seg, 0.0, 1.0) : 0;
+	const auto [k, f] = between(s);
 	return std::remainder(m_heading[k - 1] + f * (m_heading[k] - m_heading[k - 1]), 2 * M_PI);
 }
 

@@ -17,35 +17,44 @@ namespace
  * guided matches at 2 m, 8 at the pose). */
 constexpr double kSlideStepM = 0.25;
 
-/** Where the query camera sees a match point at a pose, and the
- * covariance of that pixel guided matching searches by (the keypoint's
- * error, its window, and the point's own stereo error as seen). */
-struct Seen
+/** Where the query camera sees each match point at a pose (NaN behind it). */
+std::vector<Eigen::Vector2d> pixelsAt(
+	const LocatedFeatures& query, const LocatedFeatures& match, const Eigen::Isometry3d& T_match_query)
 {
-	Eigen::Vector2d pixel = Eigen::Vector2d::Constant(std::nan(""));
-	Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
-};
+	const PinholeCamera& cam = *query.camera;
+	const Eigen::Isometry3d T_camera_match = (T_match_query * Eigen::Isometry3d(cam.T_vehicle_camera)).inverse();
+	std::vector<Eigen::Vector2d> out(match.size(), Eigen::Vector2d::Constant(std::nan("")));
+	for (size_t j = 0; j < match.size(); j++)
+	{
+		const Eigen::Vector3d c = T_camera_match * match.positions[j].cast<double>();
+		if (c.z() > 0.1) out[j] = pixelOf(cam, c);
+	}
+	return out;
+}
 
-std::vector<Seen> projections(const LocatedFeatures& query, const LocatedFeatures& match,
-							  const Eigen::Isometry3d& T_match_query, const VerificationOptions& o)
+/** The inverse of each pixel's covariance at the pose, as guided matching
+ * searches by it (the keypoint's error, its window, and the point's own
+ * stereo error as seen); identity behind the camera. */
+std::vector<Eigen::Matrix2d> gateInformations(const LocatedFeatures& query, const LocatedFeatures& match,
+											  const Eigen::Isometry3d& T_match_query, const VerificationOptions& o)
 {
 	const PinholeCamera& cam = *query.camera;
 	const Eigen::Isometry3d T_camera_match = (T_match_query * Eigen::Isometry3d(cam.T_vehicle_camera)).inverse();
 	const bool uncertain = match.covariances.size() == match.size();
 	const double base = cam.pixel_sigma_px * cam.pixel_sigma_px + o.guided_window_px * o.guided_window_px / 9.21;
-	std::vector<Seen> out(match.size());
+	std::vector<Eigen::Matrix2d> out(match.size(), Eigen::Matrix2d::Identity());
 	for (size_t j = 0; j < match.size(); j++)
 	{
 		const Eigen::Vector3d c = T_camera_match * match.positions[j].cast<double>();
 		if (c.z() <= 0.1) continue;
-		out[j].pixel = pixelOf(cam, c);
-		out[j].covariance = base * Eigen::Matrix2d::Identity();
+		Eigen::Matrix2d S = base * Eigen::Matrix2d::Identity();
 		if (uncertain)
 		{
 			const Eigen::Matrix<double, 2, 3> Jp = projectionJacobian(cam, c);
 			const Eigen::Matrix3d R = T_camera_match.linear();
-			out[j].covariance += Jp * R * match.covariances[j].cast<double>() * R.transpose() * Jp.transpose();
+			S += Jp * R * match.covariances[j].cast<double>() * R.transpose() * Jp.transpose();
 		}
+		out[j] = S.inverse();
 	}
 	return out;
 }
@@ -65,14 +74,15 @@ ImageSlideRival strongestSlideRival(
 	ImageSlideRival best;
 	if (!query.camera || o.image_rival_search_m <= 0) return best;
 	const auto at_pose = matchesAtPose(query, match, T_match_query, o);
-	const auto here = projections(query, match, T_match_query, o);
+	const auto here = pixelsAt(query, match, T_match_query);
+	const auto gate = gateInformations(query, match, T_match_query, o);
 	const double first = std::max(1.0, o.rival_distance_m);
 	for (double d = first; d <= o.image_rival_search_m + 1e-9; d += kSlideStepM)
 		for (double slide : {-d, d})
 		{
 			Eigen::Isometry3d T = T_match_query;
 			T.pretranslate(Eigen::Vector3d(slide, 0, 0));
-			const auto there = projections(query, match, T, o);
+			const auto there = pixelsAt(query, match, T);
 			// Moved: out of twice its search gate at the pose (chi-square 2
 			// dof 99%, 9.21, doubled: 4 x 9.21). A far point's depth error
 			// spreads its gate along the very direction a slide along the
@@ -80,9 +90,9 @@ ImageSlideRival strongestSlideRival(
 			std::vector<bool> moved(match.size(), false);
 			for (size_t j = 0; j < match.size(); j++)
 			{
-				if (!here[j].pixel.allFinite() || !there[j].pixel.allFinite()) continue;
-				const Eigen::Vector2d d = there[j].pixel - here[j].pixel;
-				moved[j] = d.dot(here[j].covariance.inverse() * d) > 4 * 9.21;
+				if (!here[j].allFinite() || !there[j].allFinite()) continue;
+				const Eigen::Vector2d d = there[j] - here[j];
+				moved[j] = d.dot(gate[j] * d) > 4 * 9.21;
 			}
 			const size_t own = countMoved(at_pose, moved);
 			const size_t rival = countMoved(matchesAtPose(query, match, T, o), moved);

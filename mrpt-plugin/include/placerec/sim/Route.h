@@ -7,6 +7,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace placerec::sim
@@ -66,6 +67,9 @@ class Route
 	double arcLengthAt(double t_s) const;
 	/** The first dense sample beyond arc length s, within [1, samples). */
 	size_t sampleAfter(double s) const;
+	/** sampleAfter(s), and where s lies between the sample before it (0)
+	 * and it (1). */
+	std::pair<size_t, double> between(double s) const;
 	/** The path's point at arc length s, between the dense samples around
 	 * it (the end points beyond either end). */
 	std::array<double, 2> pointAt(double s) const;

@@ -102,14 +102,14 @@ class GeometricVerifier
 	VerificationResult verifyGuided(
 		const LocatedFeatures& query, const LocatedFeatures& match, const std::vector<std::pair<size_t, size_t>>& pairs,
 		std::vector<std::pair<size_t, size_t>>& used) const;
-	/** 2D-3D the other way (two_way_tolerance_m): rejects `forward` when the
-	 * match's features do not verify against the query's points, or put
-	 * the pose elsewhere. */
 	/** A stereo loop's pose against the same pose slid along the road
 	 * (strongestSlideRival): rejected when the slide explains about as
 	 * much of the scene. */
 	void rejectIfASlideExplainsAsMuch(
 		VerificationResult& res, const LocatedFeatures& query, const LocatedFeatures& match) const;
+	/** 2D-3D the other way (two_way_tolerance_m): rejects `forward` when the
+	 * match's features do not verify against the query's points, or put
+	 * the pose elsewhere. */
 	void confirmTheOtherWay(VerificationResult& forward, const LocatedFeatures& query, const LocatedFeatures& match,
 							const std::vector<std::pair<size_t, size_t>>& pairs) const;
 
