@@ -49,6 +49,7 @@ add_executable(placerec_unittests
   unit/SiftStereo_unittest.cpp
   unit/Simulator_unittest.cpp
   unit/SlideRival_unittest.cpp
+  unit/StereoDepthTruth_unittest.cpp
   unit/StreetNetwork_unittest.cpp
   unit/StereoAdaptor_unittest.cpp
   unit/TranslationProfile_unittest.cpp

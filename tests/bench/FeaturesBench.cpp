@@ -124,10 +124,12 @@ static void BM_SiftKittiImage(benchmark::State& state)
 }
 BENCHMARK(BM_SiftKittiImage)->Unit(benchmark::kMillisecond);
 
+// Argument: 1 mutual matches (the default), 0 one way (before 2026-12-24).
 static void BM_StereoCorrespondenceKitti(benchmark::State& state)
 {
 	const auto [left, right] = kittiSizePair();
-	const SiftOptions o;
+	SiftOptions o;
+	o.stereo_mutual = state.range(0) != 0;
 	const SiftExtractor x(o);
 	const auto lf = x.extract(left), rf = x.extract(right);
 	StereoPair pair;
@@ -139,6 +141,6 @@ static void BM_StereoCorrespondenceKitti(benchmark::State& state)
 	for (auto _ : state) n = matchStereo(pair, lf, rf, o).size();
 	state.counters["matches"] = double(n);
 }
-BENCHMARK(BM_StereoCorrespondenceKitti)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StereoCorrespondenceKitti)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

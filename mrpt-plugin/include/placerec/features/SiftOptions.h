@@ -31,6 +31,15 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 	double max_disparity_px = 200.0;
 	/** Lowe's ratio test: best / second-best descriptor distance below this. */
 	double stereo_ratio = 0.8;
+	/** Mutual stereo matches only: the right feature's best candidate on
+	 * its own row, by the same disparity range and ratio test, must be the
+	 * left feature that chose it. One-way matching lets a right feature
+	 * serve several left ones, and a look-alike anywhere on the row (leaves,
+	 * gravel, a cloud's edge) becomes a point at a wrong depth: against the
+	 * simulator's ray-cast depths (test StereoDepthTruth) 15% of rural and
+	 * 26% of urban points within 20 m were wrong one way, 5% and 12%
+	 * mutual. */
+	bool stereo_mutual = true;
 	/** A keypoint's position error (pixels, one sigma, each axis): what a
 	 * triangulated point's covariance is propagated from. */
 	double keypoint_sigma_px = 0.5;
@@ -58,6 +67,7 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 		v.real("min_disparity_px", min_disparity_px, 0.0, 10000.0, "pixels");
 		v.real("max_disparity_px", max_disparity_px, 0.0, 10000.0, "pixels");
 		v.real("stereo_ratio", stereo_ratio, 0.0, 1.0, "best / second best");
+		v.flag("stereo_mutual", stereo_mutual, "the right feature's best left one is the left feature");
 		v.real("keypoint_sigma_px", keypoint_sigma_px, 0.0, 100.0, "pixels, one sigma");
 		v.real("max_depth_sigma_m", max_depth_sigma_m, 0.0, 1e6, "metres, one sigma");
 	}

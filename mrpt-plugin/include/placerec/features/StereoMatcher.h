@@ -24,7 +24,8 @@ struct StereoPoint
 
 /** Left SIFT features matched to the right image of a rectified pair along
  * their epipolar line (the same row, within row_tolerance_px), with a
- * disparity in range and Lowe's ratio test, then triangulated:
+ * disparity in range and Lowe's ratio test, mutual when
+ * SiftOptions::stereo_mutual (the default), then triangulated:
  * Z = fx b / d, X = (u - cx) Z / fx, Y = (v - cy) Z / fy. */
 std::vector<StereoPoint> matchStereo(
 	const StereoPair& pair, const SiftFeatures& left, const SiftFeatures& right, const SiftOptions& options);
