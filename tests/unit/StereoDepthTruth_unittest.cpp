@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 using namespace placerec;
 using namespace placerec::sim;
@@ -24,21 +25,26 @@ struct DepthTally
 	size_t points = 0, wrong = 0, near_wrong = 0, near = 0;
 };
 
+double share(size_t part, size_t whole) { return whole ? double(part) / double(whole) : 0.0; }
+
 /** Stereo points along a route of `profile` `seed`, each checked against
- * the ray cast through its left pixel. Wrong: the triangulated depth is off
- * the true one by more than three of its own sigmas and a tenth of the
- * depth (or the ray meets nothing within 500 m and the point lies nearer
- * than 100 m). Near: true depth under 20 m, where verification draws its
- * translation from. */
-DepthTally tallyStereoDepths(Profile profile, uint64_t seed, int frames, const SiftOptions& o)
+ * the ray cast through its left pixel, one tally for each of `matchers`
+ * (options that differ in stereo matching only: the frames are rendered
+ * and their SIFT features extracted once, with the first). Wrong: the
+ * triangulated depth is off the true one by more than three of its own
+ * sigmas and a tenth of the depth (or the ray meets nothing within 500 m
+ * and the point lies nearer than 100 m). Near: true depth under 20 m, where
+ * verification draws its translation from. */
+std::vector<DepthTally> tallyStereoDepths(
+	Profile profile, uint64_t seed, int frames, const std::vector<SiftOptions>& matchers)
 {
 	const World w = generateWorld({profile, seed, 3000});
 	const Route route(w, 10.0);
 	StereoRenderer renderer(w, daylightAt(12), StereoRigOptions{});
 	const RayCaster caster(w);
 	const mrpt::img::TCamera K = renderer.intrinsics();
-	const SiftExtractor sift(o);
-	DepthTally t;
+	const SiftExtractor sift(matchers.front());
+	std::vector<DepthTally> tallies(matchers.size());
 	for (int k = 0; k < frames; k++)
 	{
 		const mrpt::math::TPose3D vehicle = route.poseAt(10.0 + 17.0 * k);
@@ -57,40 +63,43 @@ DepthTally tallyStereoDepths(Profile profile, uint64_t seed, int frames, const S
 		const mrpt::poses::CPose3D camera =
 			mrpt::poses::CPose3D(vehicle) + mrpt::poses::CPose3D(pair.left_camera_pose_on_vehicle);
 		const Eigen::Matrix3d Rwc = camera.getRotationMatrix().asEigen();
-		for (const StereoPoint& p : matchStereo(pair, left, right, o))
+		for (size_t v = 0; v < matchers.size(); v++)
 		{
-			const cv::Point2f px = left.keypoints[p.left_index].pt;
-			// Pixel centres: OpenGL samples at +0.5 (SimCamera's pinhole test).
-			const Eigen::Vector3d ray_camera((px.x - 0.5 - pair.cx) / pair.fx, (px.y - 0.5 - pair.cy) / pair.fy, 1.0);
-			const Eigen::Vector3d dir = (Rwc * ray_camera).normalized();
-			const double origin[3] = {camera.x(), camera.y(), camera.z()}, direction[3] = {dir.x(), dir.y(), dir.z()};
-			const auto hit = caster.cast(origin, direction, 500.0);
-			const double Z = p.point_camera.z();
-			// Depth sigma from the disparity's: Z^2 / (fx b) sqrt(2) sigma_px.
-			const double sigma = Z * Z / (pair.fx * pair.baseline_m) * std::sqrt(2.0) * o.keypoint_sigma_px;
-			t.points++;
-			bool wrong;
-			double true_z = 1e9;
-			if (hit)
+			const SiftOptions& o = matchers[v];
+			DepthTally& t = tallies[v];
+			for (const StereoPoint& p : matchStereo(pair, left, right, o))
 			{
-				true_z = hit->range_m / ray_camera.norm();
-				wrong = std::abs(Z - true_z) > std::max(3 * sigma, 0.1 * true_z);
-			}
-			else
-				wrong = Z < 100;
-			t.wrong += wrong;
-			if (true_z < 20)
-			{
-				t.near++;
-				t.near_wrong += wrong;
+				const cv::Point2f px = left.keypoints[p.left_index].pt;
+				// Pixel centres: OpenGL samples at +0.5 (SimCamera's pinhole test).
+				const Eigen::Vector3d ray_camera((px.x - 0.5 - pair.cx) / pair.fx, (px.y - 0.5 - pair.cy) / pair.fy, 1.0);
+				const Eigen::Vector3d dir = (Rwc * ray_camera).normalized();
+				const double origin[3] = {camera.x(), camera.y(), camera.z()}, direction[3] = {dir.x(), dir.y(), dir.z()};
+				const auto hit = caster.cast(origin, direction, 500.0);
+				const double Z = p.point_camera.z();
+				// Depth sigma from the disparity's: Z^2 / (fx b) sqrt(2) sigma_px.
+				const double sigma = Z * Z / (pair.fx * pair.baseline_m) * std::sqrt(2.0) * o.keypoint_sigma_px;
+				t.points++;
+				bool wrong;
+				double true_z = 1e9;
+				if (hit)
+				{
+					true_z = hit->range_m / ray_camera.norm();
+					wrong = std::abs(Z - true_z) > std::max(3 * sigma, 0.1 * true_z);
+				}
+				else
+					wrong = Z < 100;
+				t.wrong += wrong;
+				if (true_z < 20)
+				{
+					t.near++;
+					t.near_wrong += wrong;
+				}
 			}
 		}
 	}
-	return t;
+	return tallies;
 }
 }  // namespace
-
-double share(size_t part, size_t whole) { return whole ? double(part) / double(whole) : 0.0; }
 
 // The default stereo matcher (mutual matches) against one-way matching, on
 // eight frames of a rural and an urban route (seed 7, 17 s apart). Within 20
@@ -106,7 +115,8 @@ TEST(StereoDepthTruth, MutualMatchesPutNearPointsWhereTheWorldIs)
 		SiftOptions one_way;
 		one_way.stereo_mutual = false;
 		ASSERT_TRUE(mutual.stereo_mutual) << "the default";
-		const DepthTally m = tallyStereoDepths(profile, 7, 8, mutual), o = tallyStereoDepths(profile, 7, 8, one_way);
+		const std::vector<DepthTally> tallies = tallyStereoDepths(profile, 7, 8, {mutual, one_way});
+		const DepthTally &m = tallies[0], &o = tallies[1];
 		for (const auto& [name, t] : {std::pair{"mutual", m}, std::pair{"one way", o}})
 			std::printf("%s, %s: %zu stereo points, %.1f%% wrong; %zu under 20 m, %.1f%% wrong\n", profileName(profile),
 						name, t.points, 100 * share(t.wrong, t.points), t.near, 100 * share(t.near_wrong, t.near));
@@ -114,7 +124,7 @@ TEST(StereoDepthTruth, MutualMatchesPutNearPointsWhereTheWorldIs)
 		EXPECT_LT(share(m.near_wrong, m.near), rural ? 0.08 : 0.16) << profileName(profile);
 		EXPECT_LT(share(m.near_wrong, m.near), 0.6 * share(o.near_wrong, o.near)) << profileName(profile);
 		// Most of what mutual matching drops was wrong.
-		EXPECT_GT(double(o.wrong - m.wrong), 0.6 * double(o.points - m.points)) << profileName(profile);
+		EXPECT_GT(double(o.wrong) - double(m.wrong), 0.6 * (double(o.points) - double(m.points))) << profileName(profile);
 		EXPECT_GT(m.near, rural ? 500u : 150u) << profileName(profile);
 	}
 }
