@@ -30,6 +30,7 @@ add_executable(placerec_unittests
   unit/FabMapModel_unittest.cpp
   unit/FrameGrouper_unittest.cpp
   unit/GeometricVerifier_unittest.cpp
+  unit/InlierTruth_unittest.cpp
   unit/KittiFiles_unittest.cpp
   unit/LoopFusion_unittest.cpp
   unit/LidarAdaptor_unittest.cpp

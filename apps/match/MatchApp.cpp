@@ -1,6 +1,10 @@
 /* Multi-sensor place recognition (placerec). */
 #include "MatchApp.h"
 
+#include "InlierDrawing.h"
+#include "InlierTruth.h"
+#include "TrajectoryPlot.h"
+
 #include <mrpt/poses/CPose3D.h>
 #include <placerec/app/CommandLine.h>
 #include <placerec/app/ShareDirectory.h>
@@ -9,7 +13,11 @@
 #include <placerec/verify/ScanRefinement.h>
 #include <placerec/io/CloudFiles.h>
 #include <placerec/io/InputError.h>
+#include <placerec/io/TumFile.h>
 
+#include <opencv2/core/mat.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -19,10 +27,14 @@ namespace placerec
 namespace
 {
 const char* kUsage =
-	"usage: placerec-match (--clouds QUERY MATCH | --rawlog DRIVE.rawlog --frames Q,M) [--config FILE.ini]\n"
+	"usage: placerec-match (--clouds QUERY MATCH | --rawlog DRIVE.rawlog --frames Q,M [--truth GT.txt]\n"
+	"                       [--draw FILE.png]) [--config FILE.ini]\n"
 	"  verifies one pair of frames geometrically and says why they match or not\n"
 	"  --clouds   two point-cloud files (KITTI .bin, .pcd, .ply): the lidar stream\n"
 	"  --rawlog   a drive, with --frames the two frame indices (as placerec-detect numbers them)\n"
+	"  --truth    the drive's ground truth (TUM): the true T_match_query, each stream's error from\n"
+	"             it, and which video inliers are the same scene point\n"
+	"  --draw     the two left images with the video inliers (PNG; coloured by --truth)\n"
 	"  --config   INI configuration (default: share/placerec/config-ini/placerec.ini)\n";
 
 size_t parseIndex(const std::string& s)
@@ -45,7 +57,7 @@ size_t parseIndex(const std::string& s)
 bool MatchApp::initialize(const std::vector<std::string>& args, std::ostream& out)
 {
 	*this = MatchApp();
-	const CommandLine cl(args, {"rawlog", "frames", "config"}, {"help", "clouds"});
+	const CommandLine cl(args, {"rawlog", "frames", "config", "truth", "draw"}, {"help", "clouds"});
 	if (cl.has("help"))
 	{
 		out << kUsage;
@@ -56,6 +68,7 @@ bool MatchApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 		m_clouds = cl.positional();
 		if (m_clouds.size() != 2) throw UsageError("--clouds takes two point-cloud files");
 		if (cl.has("rawlog")) throw UsageError("give --clouds or --rawlog, not both");
+		if (cl.has("truth") || cl.has("draw")) throw UsageError("--truth and --draw need --rawlog");
 	}
 	else
 	{
@@ -65,6 +78,10 @@ bool MatchApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 		if (frames.size() != 2) throw UsageError("--frames takes two indices, QUERY,MATCH");
 		m_query = parseIndex(frames[0]);
 		m_match = parseIndex(frames[1]);
+		m_truth = cl.get("truth", "");
+		m_draw = cl.get("draw", "");
+		// Read before the rawlog, so that a bad file fails at once.
+		if (!m_truth.empty()) m_ground_truth = readTumTrajectory(m_truth);
 	}
 	m_config = cl.get("config", defaultConfigPath());
 	const auto cfg = openAppConfig(m_config);
@@ -105,7 +122,7 @@ int MatchApp::run(std::ostream& out)
 	// accepted loop between two scans refined by registering them.
 	auto verifyPair = [&](const std::string& stream, const SensorFrame& query, const SensorFrame& match)
 	{
-		const LocatedFeatures q = located(stream, query), m = located(stream, match);
+		LocatedFeatures q = located(stream, query), m = located(stream, match);
 		VerificationResult r = GeometricVerifier(m_verification.forStream(stream)).verify(q, m);
 		if (r.accepted && m_verification.scan_refinement && query.lidar && match.lidar)
 			refineWithScanRegistration(
@@ -113,6 +130,7 @@ int MatchApp::run(std::ostream& out)
 				registrationScan(*match.lidar, m_verification.scan_voxel_m, m_verification.scan_local_map), m_verification);
 		m_results.push_back({stream, q.size(), m.size(), r});
 		report(out, m_results.back());
+		return std::pair{std::move(q), std::move(m)};
 	};
 	if (!m_clouds.empty())
 	{
@@ -137,22 +155,70 @@ int MatchApp::run(std::ostream& out)
 		if (!*frame)
 			throw InputError(m_rawlog, "has no frame " + std::to_string(index) + " (it has " +
 										   std::to_string(summary.frames) + " frames)");
+	if (!m_draw.empty() && !(query->stereo && match->stereo))
+		throw InputError(m_rawlog, "--draw: frames " + std::to_string(m_query) + " and " + std::to_string(m_match) +
+									   " are not both stereo frames");
+	const std::optional<mrpt::poses::CPose3D> truth = trueMatchQuery(query->timestamp_s, match->timestamp_s);
 	out << "query frame " << m_query << " (t " << std::to_string(query->timestamp_s) << "), match frame " << m_match
 		<< " (t " << std::to_string(match->timestamp_s) << ") of " << m_rawlog << "\n";
+	if (truth)
+		out << mrpt::format("true T_match_query (%s): x %.3f y %.3f z %.3f m, yaw %.2f deg\n", m_truth.c_str(),
+							truth->x(), truth->y(), truth->z(), truth->yaw() * 180 / M_PI);
+	auto against = [&](const VerificationResult& r)
+	{
+		if (!truth || r.inliers < 3) return;
+		const mrpt::poses::CPose3D error = *truth - mrpt::poses::CPose3D(r.T_match_query);
+		const auto R = error.getRotationMatrix();
+		const double angle = std::acos(std::clamp((R(0, 0) + R(1, 1) + R(2, 2) - 1) / 2, -1.0, 1.0));
+		out << mrpt::format("  error from the truth: %.3f m, %.2f deg\n", error.norm(), angle * 180 / M_PI);
+	};
 	bool any = false;
 	if (query->lidar && match->lidar)
 	{
 		verifyPair("lidar", *query, *match);
+		against(m_results.back().result);
 		any = true;
 	}
 	if (query->stereo && match->stereo)
 	{
-		verifyPair("video", *query, *match);
+		const auto [q, m] = verifyPair("video", *query, *match);
+		const VerificationResult& r = m_results.back().result;
+		against(r);
+		std::vector<InlierTruth> classes;
+		if (truth) classes = classifyAgainstTruth(q, m, r.inlier_pairs, Eigen::Isometry3d(Eigen::Matrix4d(truth->getHomogeneousMatrixVal<mrpt::math::CMatrixDouble44>().asEigen())));
+		if (truth && !r.inlier_pairs.empty())
+		{
+			size_t n[3] = {0, 0, 0};
+			for (InlierTruth c : classes) n[size_t(c)]++;
+			out << mrpt::format(
+				"  inliers against the truth: %zu the same point, %zu on its epipolar line only, %zu wrong (%.0f px)\n",
+				n[0], n[1], n[2], kInlierTruthTolerancePx);
+		}
+		if (!m_draw.empty())
+		{
+			cv::Mat picture;
+			drawInliers(query->stereo->left, match->stereo->left, q, m, r.inlier_pairs, classes,
+						mrpt::format("video %zu -> %zu: %s, %zu inliers", m_query, m_match,
+									 r.accepted ? "accepted" : "rejected", r.inliers),
+						picture);
+			writePng(m_draw, picture);
+			out << "wrote " << m_draw << "\n";
+		}
 		any = true;
 	}
 	if (!any) throw InputError(m_rawlog, "frames " + std::to_string(m_query) + " and " + std::to_string(m_match) +
 											 " share no sensor stream");
 	return 0;
+}
+
+std::optional<mrpt::poses::CPose3D> MatchApp::trueMatchQuery(double query_s, double match_s) const
+{
+	if (m_truth.empty()) return std::nullopt;
+	const auto q = m_ground_truth.interpolate(query_s), m = m_ground_truth.interpolate(match_s);
+	if (!q || !m)
+		throw InputError(m_truth, "has no pose at frame " + std::to_string(q ? m_match : m_query) + "'s time " +
+									  std::to_string(q ? match_s : query_s) + " s");
+	return mrpt::poses::CPose3D(*q) - mrpt::poses::CPose3D(*m);
 }
 
 }  // namespace placerec

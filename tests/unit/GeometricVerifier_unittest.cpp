@@ -12,7 +12,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
 #include <algorithm>
+#include <cstdio>
 #include <random>
 #include <sstream>
 
@@ -484,6 +486,41 @@ TEST(MatchApp, RejectsKittiScansOfDifferentPlaces)
 {
 	const auto r = matchKitti("000094", "000198").result;
 	EXPECT_FALSE(r.accepted) << r.inliers << " inliers";
+}
+
+// The simulated sample drive's ground truth: the true transform, each
+// stream's error from it, and the video inliers' classes, drawn.
+TEST(MatchApp, SaysHowALoopStandsAgainstTheGroundTruthAndDrawsItsInliers)
+{
+	const std::string rawlog = PLACEREC_SIM_SAMPLE_RAWLOG;
+	const std::string truth = rawlog.substr(0, rawlog.rfind('/')) + "/ground_truth.txt";
+	test::TempDir dir;
+	MatchApp app;
+	std::ostringstream out;
+	ASSERT_TRUE(app.initialize(
+		{"--rawlog", rawlog, "--frames", "62,25", "--truth", truth, "--draw", dir.file("inliers.png")}, out));
+	ASSERT_EQ(app.run(out), 0);
+	std::cout << out.str();
+	const std::string said = out.str();
+	EXPECT_NE(said.find("true T_match_query"), std::string::npos);
+	EXPECT_NE(said.find("error from the truth"), std::string::npos);
+	EXPECT_NE(said.find("inliers against the truth"), std::string::npos);
+	const cv::Mat picture = cv::imread(dir.file("inliers.png"));
+	ASSERT_FALSE(picture.empty());
+	EXPECT_EQ(picture.cols, 640);
+	EXPECT_EQ(picture.rows, 24 + 2 * 480);
+	// An accepted loop of a simulated drive: most inliers are the scene
+	// point they claim to be.
+	const auto& video = app.results().back();
+	ASSERT_EQ(video.stream, "video");
+	ASSERT_TRUE(video.result.accepted) << video.result.reason;
+	unsigned same = 0;
+	EXPECT_EQ(std::sscanf(said.c_str() + said.find("inliers against the truth: "), "inliers against the truth: %u", &same), 1);
+	EXPECT_GE(same, video.result.inliers * 2 / 3) << video.result.inliers << " inliers";
+
+	EXPECT_THROW(app.initialize({"--clouds", "a.bin", "b.bin", "--truth", truth}, out), UsageError);
+	EXPECT_THROW(app.initialize({"--rawlog", rawlog, "--frames", "62,25", "--truth", dir.file("none.txt")}, out),
+				 InputError);
 }
 
 TEST(MatchApp, BadArgumentsAreUsageErrors)

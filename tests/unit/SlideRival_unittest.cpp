@@ -8,29 +8,18 @@
 #include <cstdio>
 #include <random>
 
+#include "ForwardCamera.h"
 #include "verify/SlideRival.h"
 
 using namespace placerec;
 
 namespace
 {
-PinholeCamera forwardCamera()
-{
-	PinholeCamera cam;
-	cam.fx = cam.fy = 772;
-	cam.cx = 320;
-	cam.cy = 240;
-	cam.pixel_sigma_px = 0.5;
-	// Camera z along the vehicle's x (forward), camera x to its right.
-	cam.T_vehicle_camera << 0, 0, 1, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 1;
-	return cam;
-}
-
 /** Keypoints where the camera at the vehicle origin sees `points` (vehicle
  * frame), with their stereo covariance (24 cm baseline, 0.5 px). */
 void observe(const std::vector<Eigen::Vector3d>& points, const Eigen::MatrixXf& descriptors, LocatedFeatures& f)
 {
-	const PinholeCamera cam = forwardCamera();
+	const PinholeCamera cam = test::forwardCamera();
 	f.camera = cam;
 	f.descriptors = descriptors;
 	for (const auto& p : points)

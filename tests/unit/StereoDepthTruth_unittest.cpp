@@ -103,10 +103,13 @@ std::vector<DepthTally> tallyStereoDepths(
 
 // The default stereo matcher (mutual matches) against one-way matching, on
 // eight frames of a rural and an urban route (seed 7, 17 s apart). Within 20
-// m, where verification's translation comes from, one way put 15% (rural)
-// and 26% (urban) of its points at wrong depths: leaves, gravel and cloud
-// edges that have a look-alike on the row. The rest of the wrong points are
-// mostly far (the sky, the horizon), where their covariance says so.
+// m, where verification's translation comes from, one way put 14.4% (rural)
+// and 19.9% (urban) of its points at wrong depths, mutual matching 5.5% and
+// 16.1%: leaves, gravel and cloud edges that have a look-alike on the row.
+// The rest of the wrong points are mostly far (the sky, the horizon), where
+// their covariance says so. (Before the renderer kept the camera near the
+// origin, the figures were 15.0 / 26.1% and 5.3 / 12.0%, on pairs rendered
+// with a wrong baseline; see the next test.)
 TEST(StereoDepthTruth, MutualMatchesPutNearPointsWhereTheWorldIs)
 {
 	for (const Profile profile : {Profile::Rural, Profile::Urban})
@@ -121,10 +124,50 @@ TEST(StereoDepthTruth, MutualMatchesPutNearPointsWhereTheWorldIs)
 			std::printf("%s, %s: %zu stereo points, %.1f%% wrong; %zu under 20 m, %.1f%% wrong\n", profileName(profile),
 						name, t.points, 100 * share(t.wrong, t.points), t.near, 100 * share(t.near_wrong, t.near));
 		const bool rural = profile == Profile::Rural;
-		EXPECT_LT(share(m.near_wrong, m.near), rural ? 0.08 : 0.16) << profileName(profile);
-		EXPECT_LT(share(m.near_wrong, m.near), 0.6 * share(o.near_wrong, o.near)) << profileName(profile);
+		EXPECT_LT(share(m.near_wrong, m.near), rural ? 0.07 : 0.18) << profileName(profile);
+		EXPECT_LT(share(m.near_wrong, m.near), (rural ? 0.5 : 0.9) * share(o.near_wrong, o.near)) << profileName(profile);
 		// Most of what mutual matching drops was wrong.
 		EXPECT_GT(double(o.wrong) - double(m.wrong), 0.6 * (double(o.points) - double(m.points))) << profileName(profile);
 		EXPECT_GT(m.near, rural ? 500u : 150u) << profileName(profile);
+	}
+}
+
+// MRPT 2.5's shaders compute at mediump, 16-bit floats on Mesa: with the
+// world drawn at its own coordinates, a camera 128 - 256 m from the origin
+// moved in 0.125 m jumps, and the stereo pair 0.24 m apart was rendered one
+// or two jumps apart (depths 0.93 or 1.86 times the truth, frame by frame).
+// Every 2 cm step sideways and forward must change the image.
+TEST(StereoDepthTruth, TheCameraMovesSmoothlyFarFromTheOrigin)
+{
+	const World w = generateWorld({Profile::Rural, 7, 3000});
+	const Route route(w, 10.0);
+	// The route's pose farthest from the origin.
+	mrpt::math::TPose3D far;
+	for (double t = 0; t < route.duration(); t += 5)
+	{
+		const auto p = route.poseAt(t);
+		if (std::hypot(p.x, p.y) > std::hypot(far.x, far.y)) far = p;
+	}
+	ASSERT_GT(std::hypot(far.x, far.y), 256.0) << "a pose where a 16-bit float's step is 0.25 m";
+	StereoRenderer renderer(w, daylightAt(12), StereoRigOptions{});
+	const mrpt::poses::CPose3D camera =
+		mrpt::poses::CPose3D(far) + mrpt::poses::CPose3D(renderer.leftCameraOnVehicle());
+	for (const auto& axis : {mrpt::math::TPoint3D(1, 0, 0), mrpt::math::TPoint3D(0, 0, 1)})
+	{
+		cv::Mat previous;
+		for (int k = 0; k <= 10; k++)
+		{
+			const double d = 0.02 * k;
+			const mrpt::poses::CPose3D moved = camera + mrpt::poses::CPose3D(axis.x * d, 0, axis.z * d, 0, 0, 0);
+			cv::Mat image;
+			renderer.renderRadiance(moved.asTPose(), image);
+			if (!previous.empty())
+			{
+				cv::Mat diff;
+				cv::absdiff(image, previous, diff);
+				EXPECT_GT(cv::mean(diff)[0], 0.5) << (axis.x ? "sideways " : "forward ") << d << " m";
+			}
+			previous = image;
+		}
 	}
 }

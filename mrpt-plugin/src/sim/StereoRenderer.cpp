@@ -2,6 +2,7 @@
 #include <mrpt/img/CImage.h>
 #include <mrpt/opengl/CFBORender.h>
 #include <mrpt/opengl/COpenGLScene.h>
+#include <mrpt/opengl/CSetOfObjects.h>
 #include <mrpt/opengl/CSetOfTexturedTriangles.h>
 #include <mrpt/opengl/CSetOfTriangles.h>
 #include <mrpt/poses/CPose3D.h>
@@ -212,6 +213,9 @@ struct StereoRenderer::Impl
 	Daylight light;
 	StereoRigOptions rig;
 	mrpt::opengl::COpenGLScene scene;
+	/** Everything drawn, moved each frame so that the camera is within a
+	 * metre of the origin (renderAt). */
+	mrpt::opengl::CSetOfObjects::Ptr world_root = mrpt::opengl::CSetOfObjects::Create();
 	std::unique_ptr<mrpt::opengl::CFBORender> fbo;
 	mrpt::img::TCamera camera;
 	/** The camera as the frame buffer renders it: wider, when the width is not a multiple of 4. */
@@ -244,9 +248,10 @@ struct StereoRenderer::Impl
 		buildings();
 		props();
 		sky();
-		scene.insert(solids.mesh);
+		world_root->insert(solids.mesh);
 		unlit.mesh->enableLight(false);
-		scene.insert(unlit.mesh);
+		world_root->insert(unlit.mesh);
+		scene.insert(world_root);
 	}
 
 	void ground()
@@ -299,7 +304,7 @@ struct StereoRenderer::Impl
 				texturedQuadUV(atlas[size_t(cover)].set(place), P(x, y), P(x + cell, y), P(x + cell, y + cell), P(x, y + cell), uv);
 			}
 		for (auto& a : atlas)
-			for (auto& set : a.finishedSets()) scene.insert(set);
+			for (auto& set : a.finishedSets()) world_root->insert(set);
 	}
 
 	/** A street's centre line cut into pieces of at most `piece` metres,
@@ -326,45 +331,17 @@ struct StereoRenderer::Impl
 		}
 	}
 
+	/** Every piece of road (6 m of gravel, 18 m of asphalt) and of the
+	 * rural 5 m verges beside it (its field's cover) is a texture of its
+	 * own. Tiled ground repeats exactly, and a camera that sees the same
+	 * stones or the same asphalt at two places sees a consistent pose
+	 * between them: a false loop no real road offers. The verges lie below
+	 * the road, so a junction's road covers its neighbours' verges. */
 	void roads()
 	{
-		if (world.profile != Profile::Urban)
-		{
-			gravelRoadsAndVerges();
-			return;
-		}
-		const double piece = 18.0, lift = 0.02;
-		auto set = mrpt::opengl::CSetOfTexturedTriangles::Create();
-		set->assignImage(toImage(roadTexture(false, world.road_width_m, piece, world.seed)));
-		std::vector<std::array<double, 2>> line, normal;
-		for (const Street& r : world.network.streets)
-		{
-			cutStreet(r, piece, line, normal);
-			const double hw = r.width_m / 2;
-			auto P = [&](size_t k, double side)
-			{
-				const double x = line[k][0] + normal[k][0] * side, y = line[k][1] + normal[k][1] * side;
-				return TPoint3Df(float(x), float(y), float(world.terrain.height(x, y) + lift));
-			};
-			for (size_t k = 1; k < line.size(); k++)
-			{
-				const double len = std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]);
-				// Across the road: v from the right edge (v=1) to the left (0).
-				texturedQuad(*set, P(k - 1, -hw), P(k, -hw), P(k, hw), P(k - 1, hw), 0, float(len / piece), 0, 1);
-			}
-		}
-		scene.insert(set);
-	}
-
-	/** Rural roads: every 6 m piece of gravel and of the 5 m verges beside
-	 * it (its field's cover) is a texture of its own. Tiled ground repeats
-	 * exactly, and a camera that sees the same stones at two places sees a
-	 * consistent pose between them: a false loop no real road offers. The
-	 * verges lie below the gravel, so a junction's road covers its
-	 * neighbours' verges. */
-	void gravelRoadsAndVerges()
-	{
-		const double piece = 6.0, verge = 5.0, road_lift = 0.05, verge_lift = 0.03, ppm = 24;
+		const bool rural = world.profile != Profile::Urban;
+		const double piece = rural ? 6.0 : 18.0, verge = 5.0, road_lift = rural ? 0.05 : 0.02, verge_lift = 0.03,
+					 ppm = 24;
 		struct Piece
 		{
 			TextureAtlases::Place place;
@@ -388,9 +365,10 @@ struct StereoRenderer::Impl
 			{
 				const float along = float(std::hypot(line[k][0] - line[k - 1][0], line[k][1] - line[k - 1][1]) / piece);
 				const uint64_t seed = world.seed * 1000003 + n++;
-				pieces.push_back({atlas.add(roadTexture(true, r.width_m, piece, seed)),
+				pieces.push_back({atlas.add(roadTexture(rural, r.width_m, piece, seed)),
 								  {P(k - 1, -hw, road_lift), P(k, -hw, road_lift), P(k, hw, road_lift), P(k - 1, hw, road_lift)},
 								  along});
+				if (!rural) continue;
 				for (int side : {-1, 1})
 				{
 					const double mx = (line[k - 1][0] + line[k][0]) / 2 + (normal[k - 1][0] + normal[k][0]) / 2 * side * (hw + verge / 2);
@@ -414,7 +392,7 @@ struct StereoRenderer::Impl
 			texturedQuadUV(atlas.set(p.place), p.corners[0], p.corners[1], p.corners[2], p.corners[3],
 						   {{{a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}, {d[0], d[1]}}});
 		}
-		for (auto& set : atlas.finishedSets()) scene.insert(set);
+		for (auto& set : atlas.finishedSets()) world_root->insert(set);
 	}
 
 	/** Facades go into atlas textures, each building's four walls side by
@@ -463,7 +441,7 @@ struct StereoRenderer::Impl
 			solids.quad(P(-box.half_x, -box.half_y, top), P(box.half_x, -box.half_y, top),
 						P(box.half_x, box.half_y, top), P(-box.half_x, box.half_y, top), colourOf(box.colour, 0.45));
 		}
-		for (auto& set : atlas.finishedSets()) scene.insert(set);
+		for (auto& set : atlas.finishedSets()) world_root->insert(set);
 	}
 
 	void props()
@@ -513,7 +491,7 @@ struct StereoRenderer::Impl
 							set.insertTriangle(t);
 						});
 		}
-		for (auto& set : leaves) scene.insert(set);
+		for (auto& set : leaves) world_root->insert(set);
 	}
 
 	void sky()
@@ -538,7 +516,7 @@ struct StereoRenderer::Impl
 			texturedQuad(*set, p1, p0, TPoint3Df(p0.x, p0.y, float(top)), TPoint3Df(p1.x, p1.y, float(top)),
 						 float((k % (n / copies)) + 1) / (n / copies), float(k % (n / copies)) / (n / copies), 0, 1);
 		}
-		scene.insert(set);
+		world_root->insert(set);
 	}
 
 	void renderAt(const mrpt::poses::CPose3D& camera_pose, cv::Mat& out)
@@ -546,7 +524,22 @@ struct StereoRenderer::Impl
 		auto& cam = fbo->getCamera(scene);
 		cam.setProjectiveFromPinhole(render_camera);
 		cam.set6DOFMode(true);
-		cam.setPose(camera_pose);
+		// MRPT 2.5's shaders hold the model and view matrices, and the
+		// world position of each vertex, at mediump: 16-bit floats on Mesa,
+		// a step of 0.125 m at 128 - 256 m from the origin. The camera then
+		// moved in 0.125 m jumps, and a left and right camera 0.24 m apart
+		// were rendered one or two steps apart (stereo depths 0.93 or 1.86
+		// times the truth). The world is drawn shifted by a whole number of
+		// 2 m steps (exact in 16 bits up to 4 km) so that the camera stays
+		// within a metre of the origin, where the step is under a millimetre.
+		const double ox = 2 * std::round(camera_pose.x() / 2), oy = 2 * std::round(camera_pose.y() / 2),
+					 oz = 2 * std::round(camera_pose.z() / 2);
+		world_root->setPose(mrpt::poses::CPose3D(-ox, -oy, -oz, 0, 0, 0));
+		mrpt::poses::CPose3D shifted = camera_pose;
+		shifted.x(camera_pose.x() - ox);
+		shifted.y(camera_pose.y() - oy);
+		shifted.z(camera_pose.z() - oz);
+		cam.setPose(shifted);
 		mrpt::img::CImage img;
 		fbo->render_RGB(scene, img);
 		out = img.asCvMatRef()(cv::Rect(0, 0, int(camera.ncols), int(camera.nrows))).clone();
@@ -605,7 +598,7 @@ void StereoRenderer::addMarker(const mrpt::math::TPoint3D& c, double size_m, con
 	marker.quad({float(c.x - h), float(c.y + h), float(c.z - h)}, {float(c.x + h), float(c.y + h), float(c.z - h)},
 				{float(c.x + h), float(c.y - h), float(c.z - h)}, {float(c.x - h), float(c.y - h), float(c.z - h)}, colourOf(colour));
 	marker.mesh->enableLight(false);
-	m_impl->scene.insert(marker.mesh);
+	m_impl->world_root->insert(marker.mesh);
 }
 
 void StereoRenderer::render(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, cv::Mat& left, cv::Mat& right)

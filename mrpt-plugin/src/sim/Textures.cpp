@@ -276,7 +276,7 @@ cv::Mat roadTexture(bool gravel, double width_m, double length_m, uint64_t seed)
 {
 	const double ppm = gravel ? 24 : 16;
 	const int W = int(length_m * ppm), H = int(width_m * ppm);
-	cv::RNG rng = gravel ? textureRng(seed) : cv::RNG(seed | 1);
+	cv::RNG rng = textureRng(seed);
 	cv::Mat img(H, W, CV_8UC3, gravel ? cv::Scalar(120, 140, 150) : cv::Scalar(72, 72, 75));
 	weather(img, rng, gravel ? 10.0 : 5.0, gravel ? 14.0 : 6.0);
 	if (gravel)
