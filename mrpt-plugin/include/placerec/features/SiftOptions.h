@@ -13,7 +13,11 @@ struct SiftOptions : public OptionsBase<SiftOptions>
 
 	/** At most this many features an image (the strongest). */
 	int max_features = 2000;
-	double contrast_threshold = 0.04;
+	/** OpenCV's default is 0.04. At 0.02 the simulated rural scenes give
+	 * about twice the features, and revisits a few metres off the earlier
+	 * pose keep enough inliers (share/doc/recall-at-full-precision.md,
+	 * "Contrast 0.02 on pairs at their true baseline"). */
+	double contrast_threshold = 0.02;
 	double edge_threshold = 10.0;
 	/** Features smaller than this (keypoint diameter, pixels) are ignored:
 	 * the paper drops the smallest scales, which gravel on the ground gives. */
