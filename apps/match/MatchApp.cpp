@@ -9,15 +9,16 @@
 #include <placerec/app/CommandLine.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/core/RigidTransform.h>
 #include <placerec/bow/StreamWords.h>
 #include <placerec/verify/ScanRefinement.h>
 #include <placerec/io/CloudFiles.h>
 #include <placerec/io/InputError.h>
 #include <placerec/io/TumFile.h>
+#include <placerec/pipeline/TrajectoryError.h>
 
 #include <opencv2/core/mat.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -167,10 +168,8 @@ int MatchApp::run(std::ostream& out)
 	auto against = [&](const VerificationResult& r)
 	{
 		if (!truth || r.inliers < 3) return;
-		const mrpt::poses::CPose3D error = *truth - mrpt::poses::CPose3D(r.T_match_query);
-		const auto R = error.getRotationMatrix();
-		const double angle = std::acos(std::clamp((R(0, 0) + R(1, 1) + R(2, 2) - 1) / 2, -1.0, 1.0));
-		out << mrpt::format("  error from the truth: %.3f m, %.2f deg\n", error.norm(), angle * 180 / M_PI);
+		const LoopTruth t = loopAgainstGroundTruth(m_ground_truth, query->timestamp_s, match->timestamp_s, r.T_match_query);
+		out << mrpt::format("  error from the truth: %.3f m, %.2f deg\n", t.translation_error_m, t.rotation_error_deg);
 	};
 	bool any = false;
 	if (query->lidar && match->lidar)
@@ -185,7 +184,7 @@ int MatchApp::run(std::ostream& out)
 		const VerificationResult& r = m_results.back().result;
 		against(r);
 		std::vector<InlierTruth> classes;
-		if (truth) classes = classifyAgainstTruth(q, m, r.inlier_pairs, Eigen::Isometry3d(Eigen::Matrix4d(truth->getHomogeneousMatrixVal<mrpt::math::CMatrixDouble44>().asEigen())));
+		if (truth) classes = classifyAgainstTruth(q, m, r.inlier_pairs, toIsometry(truth->asTPose()));
 		if (truth && !r.inlier_pairs.empty())
 		{
 			size_t n[3] = {0, 0, 0};
