@@ -6,6 +6,7 @@
 #include <placerec/app/ProgressBar.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/io/AtomicFile.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/io/TumFile.h>
@@ -40,8 +41,10 @@ const char* kUsage =
 	"The paper's trials on simulated drives (seeds 41 urban, 42 rural, 43 lighting by\n"
 	"default; the default model is trained on seeds 2 and 3):\n"
 	"  urban, rural  simulate the drive (DIR/drive), run placerec-detect at FAB-MAP\n"
-	"                threshold --sweep-from (0.5; DIR/run), evaluate at [evaluation]\n"
-	"                loop_threshold (0.5) and across a sweep of thresholds (DIR/eval)\n"
+	"                threshold --sweep-from (default: the configuration's [fabmap]\n"
+	"                loop_probability_threshold, 0; DIR/run), evaluate at [evaluation]\n"
+	"                loop_threshold (0; --sweep-from if higher) and at --sweep-from and\n"
+	"                0.5, 0.9, ..., 0.999999 above it (DIR/eval/threshold_sweep.md)\n"
 	"  lighting      simulate the loop once an hour (--hours, 9..21; DIR/drives), then\n"
 	"                for each hour detect over the map run (its own drive at 11:59) followed by that\n"
 	"                hour's run: DIR/lighting.md, lighting.json, lighting.png\n";
@@ -118,12 +121,16 @@ bool TrialApp::initialize(const std::vector<std::string>& args, std::ostream& ou
 	for (double h : lightingHours())
 		if (std::lround(h * 60) == std::lround(m_map_hour * 60))
 			throw UsageError("--hours: " + clock(h) + " is the map's time; the map must be a drive of its own");
-	m_sweep_from = cl.getDouble("sweep-from", 0.5);
-	if (!(m_sweep_from > 0 && m_sweep_from < 1)) throw UsageError("--sweep-from must be a probability in (0, 1)");
 	m_config = cl.get("config", defaultConfigPath());
 	m_model = cl.get("model", defaultModelPath());
 	m_quiet = cl.has("quiet");
-	openAppConfig(m_config);  // a bad configuration fails before any work
+	const auto cfg = openAppConfig(m_config);  // a bad configuration fails before any work
+	// By default the trial runs the detector as a user would, at the
+	// configuration's own threshold.
+	FabMapOptions fabmap;
+	fabmap.load(*cfg);
+	m_sweep_from = cl.getDouble("sweep-from", fabmap.loop_probability_threshold);
+	if (!(m_sweep_from >= 0 && m_sweep_from < 1)) throw UsageError("--sweep-from must be a probability in [0, 1)");
 	return true;
 }
 
@@ -168,12 +175,16 @@ int TrialApp::runDriveTrial(std::ostream& out)
 
 	// The run is made at the sweep's lowest threshold so that every point of
 	// the sweep has its verification; FAB-MAP's posterior does not depend
-	// on the threshold (merging of revisits has its own).
+	// on the threshold (merging of revisits has its own). A run cannot be
+	// judged below the threshold it was made at.
 	const std::string ini = m_out_dir + "/trial.ini";
 	fs::copy_file(m_config, ini, fs::copy_options::overwrite_existing);
 	{
 		mrpt::config::CConfigFile c(ini);
 		c.write("fabmap", "loop_probability_threshold", number(m_sweep_from));
+		EvaluationOptions judged;
+		judged.load(c);
+		c.write("evaluation", "loop_threshold", number(std::max(judged.loop_threshold, m_sweep_from)));
 	}
 	DetectApp detect;
 	std::vector<std::string> detect_args = {"--config",		  ini, "--rawlog", drive + "/drive.rawlog", "--out",
@@ -184,9 +195,9 @@ int TrialApp::runDriveTrial(std::ostream& out)
 	std::ostringstream warnings;
 	if (detect.run(log, warnings) != 0) throw std::runtime_error("placerec-detect failed: " + warnings.str());
 
-	std::string sweep;
+	std::string sweep = number(m_sweep_from);
 	for (double t : kSweep)
-		if (t >= m_sweep_from) sweep += (sweep.empty() ? "" : ",") + number(t);
+		if (t > m_sweep_from) sweep += "," + number(t);
 	EvalApp eval;
 	eval.initialize({"--run", m_out_dir + "/run", "--out", m_out_dir + "/eval", "--config", ini, "--thresholds", sweep},
 					out);

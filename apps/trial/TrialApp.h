@@ -30,9 +30,11 @@ struct LightingHour
 /** placerec-trial urban|rural|lighting --out DIR: the paper's trials on
  * simulated drives, one command each, with the default (or a given)
  * model, which is trained on other drives.
- * - urban, rural: simulates the drive, runs placerec-detect at the sweep's
- *   lowest FAB-MAP threshold, then placerec-eval at the default threshold
- *   and across the sweep (DIR/eval/: table.md, threshold_sweep.md, plots);
+ * - urban, rural: simulates the drive, runs placerec-detect at FAB-MAP
+ *   threshold --sweep-from (by default the configuration's own, as a user
+ *   runs it), then placerec-eval at the evaluation's threshold and across
+ *   a sweep from --sweep-from up (DIR/eval/: table.md, threshold_sweep.md,
+ *   plots);
  * - lighting: simulates the loop once an hour and once more at the map's
  *   time (11:59: its own drive, with its own sensor noise, so that the 12:00
  *   run is not a copy of the map), then for each hour runs the loop
@@ -60,7 +62,7 @@ class TrialApp
 
 	std::string m_trial, m_out_dir, m_config, m_model;
 	unsigned long m_seed = 0;
-	double m_length_m = 0, m_sweep_from = 0.5, m_map_hour = 12;
+	double m_length_m = 0, m_sweep_from = 0, m_map_hour = 12;
 	std::string m_hours, m_max_frames;
 	bool m_quiet = false;
 	Evaluation m_evaluation;

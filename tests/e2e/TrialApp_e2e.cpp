@@ -1,12 +1,17 @@
 /* Multi-sensor place recognition (placerec). */
-// The lighting trial, shortened to two hours of the shortest loop: the
-// lidar stream recognises the 11:59 map at 21:00 as well as at 12:00, the
-// video stream does not, and no hour has a false loop.
+// The trials, shortened. The lighting trial on two hours of the shortest
+// loop: the lidar stream recognises the 11:59 map at 21:00 as well as at
+// 12:00, the video stream does not, and no hour has a false loop.
 #include <gtest/gtest.h>
 #include <placerec/app/CommandLine.h>
 
+#include <mrpt/config/CConfigFile.h>
+
 #include <filesystem>
+#include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "TestData.h"
 #include "TrialApp.h"
@@ -43,6 +48,48 @@ TEST(TrialApp, LidarRecognisesTheNoonMapAtNightAndVideoDoesNot)
 	EXPECT_NE(readFile(dir.file("t/lighting.md")).find("| 21:00 | "), std::string::npos);
 }
 
+// The urban trial, shortened to 80 frames: it runs the detector as a user
+// would, at the configuration's threshold (0: every frame's hypotheses
+// verified), judges the run there, and sweeps from there up.
+TEST(TrialApp, RunsTheDetectorAtTheConfigurationsThresholdAndSweepsFromIt)
+{
+	const TempDir dir;
+	TrialApp app;
+	std::ostringstream out;
+	ASSERT_TRUE(app.initialize({"urban", "--out", dir.file("t"), "--max-frames", "80", "--quiet"}, out));
+	ASSERT_EQ(app.run(out), 0);
+	const Evaluation& e = app.evaluation();
+	EXPECT_EQ(e.options.loop_threshold, 0.0);
+	mrpt::config::CConfigFile ini(dir.file("t/trial.ini"));
+	EXPECT_EQ(ini.read_double("fabmap", "loop_probability_threshold", -1), 0.0);
+
+	// Every loop the detector accepted is counted, stream by stream.
+	std::map<std::string, size_t> accepted;
+	std::istringstream loops(readFile(dir.file("t/run/loops.csv")));
+	std::string line;
+	std::getline(loops, line);
+	while (std::getline(loops, line))
+	{
+		std::vector<std::string> f;
+		std::istringstream fields(line);
+		for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+		ASSERT_GE(f.size(), 8u) << line;
+		accepted[f[4]] += f[7] == "1";
+	}
+	for (const char* stream : {"video", "lidar"})
+	{
+		const auto* c = e.column(stream);
+		ASSERT_NE(c, nullptr) << stream;
+		EXPECT_EQ(c->true_positives + c->false_positives + c->unknown, accepted[stream]) << stream;
+		EXPECT_EQ(c->false_positives, 0u) << stream;
+	}
+	EXPECT_GT(e.column("lidar")->reverse_true_positives, 10u) << "the trial's own drive revisits its streets both ways";
+	const std::string sweep = readFile(dir.file("t/eval/threshold_sweep.md"));
+	EXPECT_NE(sweep.find("\n| 0 | "), std::string::npos) << sweep;
+	EXPECT_LT(sweep.find("\n| 0 | "), sweep.find("\n| 0.5 | ")) << sweep;
+	EXPECT_NE(out.str().find("at FAB-MAP threshold 0:"), std::string::npos) << out.str();
+}
+
 TEST(TrialApp, BadOptionsAreRefusedBeforeAnyWork)
 {
 	const TempDir dir;
@@ -65,5 +112,6 @@ TEST(TrialApp, BadOptionsAreRefusedBeforeAnyWork)
 			  std::string::npos);
 	EXPECT_NE(refused({"lighting", "--out", dir.file("t"), "--hours", "25"}).find("not an hour"), std::string::npos);
 	EXPECT_NE(refused({"rural", "--out", dir.file("t"), "--sweep-from", "1"}).find("--sweep-from"), std::string::npos);
+	EXPECT_NE(refused({"rural", "--out", dir.file("t"), "--sweep-from", "-0.1"}).find("--sweep-from"), std::string::npos);
 	EXPECT_FALSE(fs::exists(dir.file("t"))) << "nothing was created";
 }
