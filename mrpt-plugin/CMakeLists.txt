@@ -106,6 +106,7 @@ add_library(placerec_sim SHARED
   src/sim/Daylight.cpp
   src/sim/DriveSimulator.cpp
   src/sim/LidarSimulator.cpp
+  src/sim/OutsideRegion.cpp
   src/sim/RayCaster.cpp
   src/sim/RoadMap.cpp
   src/sim/Route.cpp

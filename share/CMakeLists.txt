@@ -30,17 +30,17 @@ add_custom_command(
 
 # The simulated sample: seed 1's urban network and a route of about 1.3 km
 # planned over it (block loops, one driven again the other way, crossings),
-# 0.8 frames a second, HDL-64E at 0.5 degrees, JPEG stereo pairs; under
-# 30 MB.
+# 0.78 frames a second, HDL-64E at 0.5 degrees, JPEG stereo pairs; under
+# 30 MB (29.5: at 0.8 frames a second the town's outskirts took it over).
 set(SIM_SAMPLE_DIR ${PLACEREC_SHARE_OUT}/sample/urban)
 add_custom_command(
   OUTPUT ${SIM_SAMPLE_DIR}/drive.rawlog
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_SAMPLE_DIR}
   COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile urban --seed 1
-          --length 1360 --rate 0.8 --speed 10 --azimuth-resolution 0.5
+          --length 1360 --rate 0.78 --speed 10 --azimuth-resolution 0.5
           --image-format jpg --out ${SIM_SAMPLE_DIR}
   DEPENDS placerec-rawlog
-  COMMENT "Simulating the sample drive (urban, about 160 frames)")
+  COMMENT "Simulating the sample drive (urban, about 155 frames)")
 
 # The default model placerec-detect loads: both streams' vocabularies and
 # FAB-MAP models, trained at build time on two simulated drives of seeds

@@ -35,10 +35,10 @@ TEST(DetectApp, RunsOnTheSimulatedSampleByDefault)
 	std::string out;
 	ASSERT_EQ(runCommand(binPath("placerec-detect") + " --out " + dir.file("run"), out), 0) << out;
 	EXPECT_EQ(defaultSampleRawlog(), std::string(PLACEREC_SIM_SAMPLE_RAWLOG));
-	EXPECT_NE(out.find("frames            159 (lidar+stereo 159, lidar only 0"), std::string::npos) << out;
-	EXPECT_NE(out.find("ground truth for 159 frames"), std::string::npos) << out;
+	EXPECT_NE(out.find("frames            155 (lidar+stereo 155, lidar only 0"), std::string::npos) << out;
+	EXPECT_NE(out.find("ground truth for 155 frames"), std::string::npos) << out;
 	const std::string csv = readFile(dir.file("run/frames.csv"));
-	EXPECT_EQ(lines(csv), 160u);
+	EXPECT_EQ(lines(csv), 156u);
 	EXPECT_NE(csv.find("\n0,1782043200.000000,"), std::string::npos) << csv.substr(0, 300);
 	const std::string report = readFile(dir.file("run/report.json"));
 	EXPECT_NE(report.find("sample/urban/drive.rawlog"), std::string::npos);
@@ -232,7 +232,7 @@ TEST(DetectApp, ASignalEndsTheDriveThereAndItsResultsAreWritten)
 	const std::string frames = readFile(run + "/frames.csv");
 	const size_t rows = lines(frames) - 1;
 	EXPECT_GT(rows, 0u);
-	EXPECT_LT(rows, 159u) << "stopped before the drive's end";
+	EXPECT_LT(rows, 155u) << "stopped before the drive's end";
 	EXPECT_NE(json.find("\"frames\": " + std::to_string(rows) + ","), std::string::npos) << json;
 	EXPECT_GT(lines(readFile(run + "/loops.csv")), 5u);
 	for (const auto& e : fs::directory_iterator(run))

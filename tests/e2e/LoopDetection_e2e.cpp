@@ -163,27 +163,28 @@ INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
 		// Measured 2026-12-24 on drives whose stereo pairs are rendered at
-		// their true baseline and whose urban asphalt is a texture of its
-		// own per piece (every world's drive changed with them), SIFT at
-		// contrast 0.02 and the video model trained on it, every frame
-		// verifying FAB-MAP's 15 best lidar candidates and 5 best video ones
-		// (FAB-MAP threshold and hypothesis floor 0), the lidar local maps,
-		// the free-space check, slide rivals and mutual stereo matches (OR
-		// recall, lidar same-direction and reverse accepted, of the
-		// revisits): urban 0.946 1.000 0.838, 0.858 0.947 0.735, 0.900 0.960
-		// 0.803, 0.856 0.944 0.720, 0.935 0.974 0.885; rural 0.708 0.754
-		// 0.568, 0.847 0.948 0.667, 0.886 0.966 0.697, 0.850 0.984 0.556,
-		// 0.902 0.985 0.835. Video acceptance (of the same-direction
-		// revisits whose tentative loop was at a true place): urban 0.972
-		// 0.941 0.889 0.922 0.877, rural 0.980 0.978 1.000 1.000 0.983. Each
-		// floor is 0.03 under its figure (the model is deterministic;
-		// retraining on slightly different descriptors once moved single
-		// worlds by up to 0.08 with the ten together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.91, 0.97, 0.80, 0.94}, HeldOutWorld{"urban", 102, 1360, 0.82, 0.91, 0.70, 0.91},
-		HeldOutWorld{"urban", 103, 1360, 0.87, 0.92, 0.77, 0.85}, HeldOutWorld{"urban", 104, 1360, 0.82, 0.91, 0.69, 0.89},
-		HeldOutWorld{"urban", 105, 1360, 0.90, 0.94, 0.85, 0.84}, HeldOutWorld{"rural", 201, 2400, 0.67, 0.72, 0.53, 0.95},
-		HeldOutWorld{"rural", 202, 2400, 0.81, 0.91, 0.63, 0.94}, HeldOutWorld{"rural", 203, 2400, 0.85, 0.93, 0.66, 0.97},
-		HeldOutWorld{"rural", 204, 2400, 0.82, 0.95, 0.52, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.87, 0.95, 0.80, 0.95}),
+		// their true baseline, whose urban asphalt is a texture of its own
+		// per piece and whose towns go on beyond their outermost streets
+		// (outskirts; the default model trained again on its drives with
+		// them), SIFT at contrast 0.02, every frame verifying FAB-MAP's 15
+		// best lidar candidates and 5 best video ones (FAB-MAP threshold
+		// and hypothesis floor 0), the lidar local maps, the free-space
+		// check, slide rivals and mutual stereo matches (OR recall, lidar
+		// same-direction and reverse accepted, of the revisits): urban
+		// 0.946 0.987 0.865, 0.840 0.877 0.755, 0.929 0.970 0.845, 0.865
+		// 0.926 0.760, 0.942 0.974 0.885; rural 0.690 0.772 0.532, 0.837
+		// 0.948 0.677, 0.870 0.975 0.652, 0.834 1.000 0.508, 0.902 0.970
+		// 0.814. Video acceptance (of the same-direction revisits whose
+		// tentative loop was at a true place): urban 0.986 0.962 0.946
+		// 0.920 0.931, rural 0.960 0.956 0.991 1.000 0.984. Each floor is
+		// 0.03 under its figure (the model is deterministic; retraining on
+		// slightly different drives moved single worlds by up to 0.08 with
+		// the ten together unchanged).
+		HeldOutWorld{"urban", 101, 1360, 0.91, 0.95, 0.83, 0.95}, HeldOutWorld{"urban", 102, 1360, 0.80, 0.84, 0.72, 0.93},
+		HeldOutWorld{"urban", 103, 1360, 0.89, 0.93, 0.81, 0.91}, HeldOutWorld{"urban", 104, 1360, 0.83, 0.89, 0.73, 0.89},
+		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.85, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.66, 0.74, 0.50, 0.93},
+		HeldOutWorld{"rural", 202, 2400, 0.80, 0.91, 0.64, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.84, 0.94, 0.62, 0.96},
+		HeldOutWorld{"rural", 204, 2400, 0.80, 0.97, 0.47, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.87, 0.93, 0.78, 0.95}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

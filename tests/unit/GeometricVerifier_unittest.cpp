@@ -498,7 +498,7 @@ TEST(MatchApp, SaysHowALoopStandsAgainstTheGroundTruthAndDrawsItsInliers)
 	MatchApp app;
 	std::ostringstream out;
 	ASSERT_TRUE(app.initialize(
-		{"--rawlog", rawlog, "--frames", "62,25", "--truth", truth, "--draw", dir.file("inliers.png")}, out));
+		{"--rawlog", rawlog, "--frames", "60,24", "--truth", truth, "--draw", dir.file("inliers.png")}, out));
 	ASSERT_EQ(app.run(out), 0);
 	std::cout << out.str();
 	const std::string said = out.str();
@@ -519,7 +519,7 @@ TEST(MatchApp, SaysHowALoopStandsAgainstTheGroundTruthAndDrawsItsInliers)
 	EXPECT_GE(same, video.result.inliers * 2 / 3) << video.result.inliers << " inliers";
 
 	EXPECT_THROW(app.initialize({"--clouds", "a.bin", "b.bin", "--truth", truth}, out), UsageError);
-	EXPECT_THROW(app.initialize({"--rawlog", rawlog, "--frames", "62,25", "--truth", dir.file("none.txt")}, out),
+	EXPECT_THROW(app.initialize({"--rawlog", rawlog, "--frames", "60,24", "--truth", dir.file("none.txt")}, out),
 				 InputError);
 }
 

@@ -2,6 +2,7 @@
 // The simulator's street networks and route plans: varied per seed, planar,
 // drivable, and with every kind of revisit in their ground truth.
 #include <gtest/gtest.h>
+#include <placerec/sim/RayCaster.h>
 #include <placerec/sim/RoadMap.h>
 #include <placerec/sim/Route.h>
 #include <placerec/sim/RoutePlan.h>
@@ -187,16 +188,18 @@ TEST(SimNetwork, NothingStandsInsideABuilding)
 {
 	// Buildings do not overlap, and no trunk, silo, bale or post stands in
 	// one: every rectangle and cylinder claims its ground before the next
-	// is placed (five rural seeds: farmsteads put barns beside houses).
+	// is placed (five rural seeds: farmsteads put barns beside houses; one
+	// urban: the outskirts are placed after the street fronts).
 	auto inside = [](const Box& b, double x, double y, double grow)
 	{
 		const double c = std::cos(b.yaw), s = std::sin(b.yaw);
 		const double u = c * (x - b.cx) + s * (y - b.cy), v = -s * (x - b.cx) + c * (y - b.cy);
 		return std::abs(u) < b.half_x + grow && std::abs(v) < b.half_y + grow;
 	};
-	for (uint64_t seed = 1; seed <= 5; seed++)
+	for (uint64_t seed = 1; seed <= 6; seed++)
 	{
-		const World w = generateWorld({Profile::Rural, seed, 3000});
+		// Seed 6: an urban world, its street fronts and outskirts.
+		const World w = generateWorld({seed == 6 ? Profile::Urban : Profile::Rural, seed, 3000});
 		ASSERT_GT(w.buildings.size(), 4u);
 		for (size_t i = 0; i < w.buildings.size(); i++)
 		{
@@ -217,5 +220,43 @@ TEST(SimNetwork, NothingStandsInsideABuilding)
 					<< "seed " << seed << ": a " << materialName(cyl.material) << " at " << cyl.cx << ", " << cyl.cy
 					<< " stands in building " << i;
 		}
+	}
+}
+
+// A city does not end at its last street: looking out of it (down a dead
+// end, out of a corner, between two houses of the outer streets) the
+// camera meets more city, not bare ground up to the horizon. Every route
+// pose of five urban seeds casts a fan of level rays over the camera's
+// field of view (90 degrees, at its height); hardly any escapes the city
+// (0.2 - 1.4% of them; 11 - 14% when the city stopped at its streets).
+TEST(SimNetwork, TheCityGoesOnBeyondItsOutermostStreets)
+{
+	for (uint64_t seed = 1; seed <= 5; seed++)
+	{
+		const World w = generateWorld({Profile::Urban, seed, 1360});
+		const RayCaster caster(w);
+		const Route route(w, 10.0);
+		size_t rays = 0, escaped = 0;
+		for (double t = 0; t <= route.duration(); t += 1.0)
+		{
+			const auto pose = route.poseAt(t);
+			for (int k = -9; k <= 9; k++)
+			{
+				const double a = pose.yaw + k * 5 * M_PI / 180;
+				const double o[3] = {pose.x, pose.y, pose.z + 1.65}, d[3] = {std::cos(a), std::sin(a), 0};
+				rays++;
+				escaped += !caster.cast(o, d, 400.0, true).has_value();
+			}
+		}
+		ASSERT_GT(rays, 1000u);
+		EXPECT_LT(double(escaped) / double(rays), 0.02) << "seed " << seed << ": " << escaped << " of " << rays;
+	}
+	// The outskirts are built behind the street fronts, off every road.
+	const World w = generateWorld({Profile::Urban, 12, 3000});
+	for (const Building& b : w.buildings)
+	{
+		const Box& x = w.boxes[b.box];
+		EXPECT_GT(exactClearance(w.network, x.cx, x.cy), 1.5) << x.cx << ", " << x.cy;
+		EXPECT_TRUE(x.cx >= w.min_x && x.cx <= w.max_x && x.cy >= w.min_y && x.cy <= w.max_y);
 	}
 }

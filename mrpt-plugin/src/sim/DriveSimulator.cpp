@@ -243,7 +243,10 @@ DriveRun driveOnce(const World& world, const Route& route, const LidarSimulator*
 	const double end_t = (frames - 1) / o.rate_hz;
 	const double t0 = kDriveDay + hour * 3600.0;
 
-	RawlogWriter writer(run.rawlog);
+	// Deflate at its best: a drive's scans are most of its rawlog, and the
+	// best level costs about a second per 20 MB, a few percent of the
+	// simulation (the sample drive ships within 30 MB).
+	RawlogWriter writer(run.rawlog, 9);
 	const std::string images_dir = o.with_camera ? writer.imagesDirectory() : "";
 	Trajectory truth;
 	// Three clocks (frames, odometry, GPS) merged in time order; at equal

@@ -7,6 +7,8 @@
 #include <placerec/sim/SimRandom.h>
 #include <placerec/sim/World.h>
 
+#include "OutsideRegion.h"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -222,8 +224,9 @@ class WorldBuilder
 		const bool urban = m_opts.profile == Profile::Urban;
 		w.road_width_m = urban ? 12.0 : 6.0;
 		w.network = generateStreetNetwork(m_opts.profile, m_opts.seed, m_opts.route_length_m);
-		// Built up to this far beyond the outermost streets.
-		const double margin = urban ? 45 : 70;
+		// Built up to this far beyond the outermost streets (urban: the
+		// street fronts and three rows of outskirts behind them).
+		const double margin = 70;
 		const auto b = w.network.bounds();
 		w.min_x = b[0] - margin;
 		w.min_y = b[1] - margin;
@@ -238,6 +241,7 @@ class WorldBuilder
 		else
 			buildRural();
 		makeTwins();
+		if (urban) outskirts();
 		return std::move(m_world);
 	}
 
@@ -387,6 +391,74 @@ class WorldBuilder
 				streetProps(s, side, kerb);
 			}
 		parkedCars();
+	}
+
+	/** The city goes on beyond its outermost streets: town houses on lots
+	 * of the ground outside the network (OutsideRegion) out to the world's
+	 * bounds, at least `kBehind` m off every carriageway, so behind the
+	 * street fronts, each squared to its nearest street. A view out of the
+	 * city (down a dead end, out of a corner that opens outwards, through a
+	 * gap between two houses) meets more city, as in a real one, instead of
+	 * bare ground up to the horizon. They take a random stream of their
+	 * own, so the streets' own buildings and props are those of a world
+	 * without them. */
+	void outskirts()
+	{
+		constexpr double kPitch = 20, kBehind = 10;
+		World& w = m_world;
+		const OutsideRegion outside(w.road_map, {w.min_x, w.min_y, w.max_x, w.max_y});
+		SimRandom rng = SimRandom::stream(m_opts.seed, "world-outskirts");
+		auto inside_the_outskirts = [&](double cx, double cy, double hx, double hy, double yaw)
+		{
+			const double c = std::cos(yaw), s = std::sin(yaw);
+			for (double u : {-hx, 0.0, hx})
+				for (double v : {-hy, 0.0, hy})
+				{
+					const double x = cx + c * u - s * v, y = cy + s * u + c * v;
+					if (x < w.min_x || y < w.min_y || x > w.max_x || y > w.max_y || !outside.contains(x, y)) return false;
+				}
+			return true;
+		};
+		for (double x = w.min_x + kPitch / 2; x < w.max_x; x += kPitch)
+			for (double y = w.min_y + kPitch / 2; y < w.max_y; y += kPitch)
+			{
+				const double cx = x + rng.uniform(-4, 4), cy = y + rng.uniform(-4, 4);
+				const double width = rng.uniform(10, 20), depth = rng.uniform(8, 16), height = rng.uniform(6, 24);
+				if (!outside.contains(cx, cy) || clearance(cx, cy) < kBehind) continue;
+				const double yaw = nearestStreetYaw(cx, cy);
+				// A lot too tight for the house takes a smaller one.
+				for (double scale : {1.0, 0.6})
+				{
+					const double hx = scale * width / 2, hy = scale * depth / 2;
+					if (!inside_the_outskirts(cx, cy, hx, hy, yaw) || !offTheRoads(cx, cy, hx, hy, yaw, kBehind) ||
+						!m_taken->isFree(cx, cy, hx, hy, yaw, 1.0))
+						continue;
+					m_taken->take(cx, cy, hx, hy, yaw, 1.0);
+					addBuilding(cx, cy, 0, hx, hy, height, yaw, urbanStyle());
+					break;
+				}
+			}
+	}
+
+	/** The direction of the street segment nearest to (x, y), radians. */
+	double nearestStreetYaw(double x, double y) const
+	{
+		double best = 1e300, yaw = 0;
+		for (const Street& s : m_world.network.streets)
+			for (size_t k = 0; k + 1 < s.points.size(); k++)
+			{
+				const Point2 &a = s.points[k], &b = s.points[k + 1];
+				const double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy;
+				if (len2 <= 0) continue;
+				const double t = std::clamp(((x - a[0]) * dx + (y - a[1]) * dy) / len2, 0.0, 1.0);
+				const double ex = a[0] + t * dx - x, ey = a[1] + t * dy - y, d2 = ex * ex + ey * ey;
+				if (d2 < best)
+				{
+					best = d2;
+					yaw = std::atan2(dy, dx);
+				}
+			}
+		return yaw;
 	}
 
 	/** Lamp posts, signs and street trees along one side's kerb. */
