@@ -12,7 +12,7 @@ function(placerec_add_app name class)
 endfunction()
 
 # The pictures the apps write (OpenCV drawing, PNG).
-add_library(placerec_plots STATIC plots/TrajectoryPlot.cpp plots/ChartPlot.cpp)
+add_library(placerec_plots STATIC plots/TrajectoryPlot.cpp plots/ChartPlot.cpp plots/BgrImage.cpp)
 target_include_directories(placerec_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plots)
 target_link_libraries(placerec_plots PUBLIC placerec PRIVATE opencv_imgproc opencv_imgcodecs)
 target_compile_options(placerec_plots PRIVATE -Wall -Wextra)

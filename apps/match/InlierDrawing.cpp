@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #include "InlierDrawing.h"
 
+#include "BgrImage.h"
 #include "PlotColour.h"
 
 #include <opencv2/imgproc.hpp>
@@ -9,16 +10,6 @@ namespace placerec
 {
 namespace
 {
-cv::Mat asBgr(const cv::Mat& img)
-{
-	cv::Mat bgr;
-	if (img.channels() == 1)
-		cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
-	else
-		bgr = img;
-	return bgr;
-}
-
 cv::Scalar colourOf(InlierTruth t)
 {
 	switch (t)

@@ -11,6 +11,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "BgrImage.h"
 #include "PlotColour.h"
 
 #include <algorithm>
@@ -33,11 +34,7 @@ void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.5, 
 /** A grey or colour image as BGR, scaled into `box`; the scale used. */
 double paste(const cv::Mat& src, cv::Mat& dst, const cv::Rect& box)
 {
-	cv::Mat colour;
-	if (src.channels() == 1)
-		cv::cvtColor(src, colour, cv::COLOR_GRAY2BGR);
-	else
-		colour = src;
+	const cv::Mat colour = asBgr(src);
 	const double s = std::min(double(box.width) / colour.cols, double(box.height) / colour.rows);
 	cv::Mat scaled;
 	cv::resize(colour, scaled, cv::Size(std::max(1, int(colour.cols * s)), std::max(1, int(colour.rows * s))), 0, 0,
