@@ -4,6 +4,7 @@
 // 12:00, the video stream does not, and no hour has a false loop.
 #include <gtest/gtest.h>
 #include <placerec/app/CommandLine.h>
+#include <placerec/eval/RunFolder.h>
 
 #include <mrpt/config/CConfigFile.h>
 
@@ -11,7 +12,6 @@
 #include <map>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include "TestData.h"
 #include "TrialApp.h"
@@ -65,17 +65,7 @@ TEST(TrialApp, RunsTheDetectorAtTheConfigurationsThresholdAndSweepsFromIt)
 
 	// Every loop the detector accepted is counted, stream by stream.
 	std::map<std::string, size_t> accepted;
-	std::istringstream loops(readFile(dir.file("t/run/loops.csv")));
-	std::string line;
-	std::getline(loops, line);
-	while (std::getline(loops, line))
-	{
-		std::vector<std::string> f;
-		std::istringstream fields(line);
-		for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
-		ASSERT_GE(f.size(), 8u) << line;
-		accepted[f[4]] += f[7] == "1";
-	}
+	for (const RunLoop& loop : readRunFolder(dir.file("t/run")).loops) accepted[loop.stream] += loop.accepted;
 	for (const char* stream : {"video", "lidar"})
 	{
 		const auto* c = e.column(stream);
