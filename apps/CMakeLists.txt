@@ -22,7 +22,7 @@ target_link_libraries(placerec_detect_app PUBLIC placerec_slam PRIVATE placerec_
 placerec_add_app(eval EvalApp eval/EvalReport.cpp)
 target_link_libraries(placerec_eval_app PRIVATE placerec_plots)
 placerec_add_app(train TrainApp)
-placerec_add_app(match MatchApp match/InlierTruth.cpp match/InlierDrawing.cpp)
+placerec_add_app(match MatchApp match/InlierTruth.cpp match/InlierDrawing.cpp match/KeypointRepeatability.cpp)
 target_link_libraries(placerec_match_app PRIVATE placerec_plots opencv_imgproc)
 placerec_add_app(graphslam GraphSlamApp)
 target_link_libraries(placerec_graphslam_app PUBLIC placerec_slam)

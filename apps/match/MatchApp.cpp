@@ -3,6 +3,7 @@
 
 #include "InlierDrawing.h"
 #include "InlierTruth.h"
+#include "KeypointRepeatability.h"
 #include "TrajectoryPlot.h"
 
 #include <mrpt/poses/CPose3D.h>
@@ -174,8 +175,21 @@ int MatchApp::run(std::ostream& out)
 	bool any = false;
 	if (query->lidar && match->lidar)
 	{
-		verifyPair("lidar", *query, *match);
+		const auto [q, m] = verifyPair("lidar", *query, *match);
 		against(m_results.back().result);
+		// Why a pair at a true place verifies or not: its keypoints, or its
+		// descriptors (a video pair's inliers are classified below).
+		if (truth)
+		{
+			const KeypointRepeatability k = keypointRepeatability(
+				q, m, matchDescriptors(q, m, m_verification.ratio, m_verification.mutual),
+				toIsometry(truth->asTPose()), m_verification.inlier_threshold_m);
+			out << mrpt::format(
+				"  keypoints against the truth: %zu of %zu repeated within %.2f m, %zu of them nearest in "
+				"descriptor, %zu matched; %zu of %zu matches the same point\n",
+				k.repeated, q.size(), m_verification.inlier_threshold_m, k.nearest_is_same, k.matched,
+				k.matches_true, k.matches);
+		}
 		any = true;
 	}
 	if (query->stereo && match->stereo)

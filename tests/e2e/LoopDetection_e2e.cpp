@@ -169,22 +169,23 @@ INSTANTIATE_TEST_SUITE_P(
 		// them), SIFT at contrast 0.02, every frame verifying FAB-MAP's 15
 		// best lidar candidates and 5 best video ones (FAB-MAP threshold
 		// and hypothesis floor 0), the lidar local maps, the free-space
-		// check, slide rivals and mutual stereo matches (OR recall, lidar
+		// check, slide rivals, mutual stereo matches and the lidar stream's
+		// matches by both VD-LSD descriptors (OR recall, lidar
 		// same-direction and reverse accepted, of the revisits): urban
-		// 0.946 0.987 0.865, 0.840 0.877 0.755, 0.929 0.970 0.845, 0.865
-		// 0.926 0.760, 0.942 0.974 0.885; rural 0.690 0.772 0.532, 0.837
-		// 0.948 0.677, 0.870 0.975 0.652, 0.834 1.000 0.508, 0.902 0.970
-		// 0.814. Video acceptance (of the same-direction revisits whose
+		// 0.955 1.000 0.865, 0.849 0.912 0.735, 0.947 0.980 0.873, 0.894
+		// 0.963 0.800, 0.957 0.974 0.918; rural 0.780 0.860 0.667, 0.872
+		// 0.959 0.758, 0.919 0.992 0.773, 0.888 1.000 0.667, 0.951 0.985
+		// 0.907. Video acceptance (of the same-direction revisits whose
 		// tentative loop was at a true place): urban 0.986 0.962 0.946
 		// 0.920 0.931, rural 0.960 0.956 0.991 1.000 0.984. Each floor is
 		// 0.03 under its figure (the model is deterministic; retraining on
 		// slightly different drives moved single worlds by up to 0.08 with
 		// the ten together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.91, 0.95, 0.83, 0.95}, HeldOutWorld{"urban", 102, 1360, 0.80, 0.84, 0.72, 0.93},
-		HeldOutWorld{"urban", 103, 1360, 0.89, 0.93, 0.81, 0.91}, HeldOutWorld{"urban", 104, 1360, 0.83, 0.89, 0.73, 0.89},
-		HeldOutWorld{"urban", 105, 1360, 0.91, 0.94, 0.85, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.66, 0.74, 0.50, 0.93},
-		HeldOutWorld{"rural", 202, 2400, 0.80, 0.91, 0.64, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.84, 0.94, 0.62, 0.96},
-		HeldOutWorld{"rural", 204, 2400, 0.80, 0.97, 0.47, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.87, 0.93, 0.78, 0.95}),
+		HeldOutWorld{"urban", 101, 1360, 0.92, 0.97, 0.83, 0.95}, HeldOutWorld{"urban", 102, 1360, 0.81, 0.88, 0.70, 0.93},
+		HeldOutWorld{"urban", 103, 1360, 0.91, 0.94, 0.84, 0.91}, HeldOutWorld{"urban", 104, 1360, 0.86, 0.93, 0.77, 0.89},
+		HeldOutWorld{"urban", 105, 1360, 0.92, 0.94, 0.88, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.74, 0.82, 0.63, 0.93},
+		HeldOutWorld{"rural", 202, 2400, 0.84, 0.92, 0.72, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.88, 0.96, 0.74, 0.96},
+		HeldOutWorld{"rural", 204, 2400, 0.85, 0.97, 0.63, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.92, 0.95, 0.87, 0.95}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

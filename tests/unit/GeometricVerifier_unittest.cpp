@@ -437,6 +437,29 @@ TEST(GeometricVerifier, RatioTestDropsAmbiguousMatches)
 	EXPECT_EQ(pairs.size(), 18u);  // query 1 loses its own too: its best is ambiguous
 }
 
+TEST(GeometricVerifier, MatchesAreThoseOfEitherDescriptor)
+{
+	LocatedFeatures q, m;
+	makePair({1, 0, 0, 0, 0, 0}, 20, 0, 0.0, q, m);
+	// Features 0 and 1 look alike to the first descriptor; a second one
+	// tells them apart, and has lost feature 5 instead.
+	m.descriptors.row(1) = m.descriptors.row(0);
+	q.second_descriptors = q.descriptors;
+	m.second_descriptors = q.descriptors;
+	m.second_descriptors.row(5).setConstant(10.f);
+	LocatedFeatures q_first_only = q;
+	q_first_only.second_descriptors.resize(0, 0);
+	const auto first = matchDescriptors(q_first_only, m, 0.9, true);
+	const auto both = matchDescriptors(q, m, 0.9, true);
+	EXPECT_EQ(first.size(), 18u);
+	EXPECT_TRUE(std::is_sorted(both.begin(), both.end()));
+	EXPECT_EQ(both.size(), 20u) << "0 and 1 by the second descriptor, 5 by the first; no pair twice";
+	for (const auto& [i, j] : both) EXPECT_EQ(i, j);
+	// A second descriptor only one frame has is not compared.
+	m.second_descriptors.resize(0, 0);
+	EXPECT_EQ(matchDescriptors(q, m, 0.9, true).size(), 18u);
+}
+
 namespace
 {
 /** Runs placerec-match on two of the shared KITTI scans. */
@@ -517,6 +540,28 @@ TEST(MatchApp, SaysHowALoopStandsAgainstTheGroundTruthAndDrawsItsInliers)
 	unsigned same = 0;
 	EXPECT_EQ(std::sscanf(said.c_str() + said.find("inliers against the truth: "), "inliers against the truth: %u", &same), 1);
 	EXPECT_GE(same, video.result.inliers * 2 / 3) << video.result.inliers << " inliers";
+	// The lidar pair's keypoints: many repeated, and the matches that pair
+	// the same point at least as many as the loop's inliers. (Its 12 true
+	// matches of 188 are too few a share for 2,000 RANSAC samples of three
+	// to find reliably: the pair is rejected, "no consistent rigid
+	// transform"; the drive's loop detector finds the place anyway.)
+	const auto& lidar = app.results().front();
+	ASSERT_EQ(lidar.stream, "lidar");
+	const size_t at = said.find("keypoints against the truth: ");
+	ASSERT_NE(at, std::string::npos);
+	unsigned repeated = 0, of = 0, nearest = 0, matched = 0, same_point = 0, matches = 0;
+	ASSERT_EQ(std::sscanf(said.c_str() + at,
+						  "keypoints against the truth: %u of %u repeated within 0.50 m, %u of them nearest in "
+						  "descriptor, %u matched; %u of %u matches the same point",
+						  &repeated, &of, &nearest, &matched, &same_point, &matches),
+			  6);
+	EXPECT_EQ(of, lidar.query_features);
+	EXPECT_GT(repeated, of / 4);
+	EXPECT_LE(nearest, repeated);
+	EXPECT_LE(matched, repeated);
+	EXPECT_EQ(matches, lidar.result.matches);
+	EXPECT_GT(same_point, 5u);
+	if (lidar.result.accepted) EXPECT_GE(same_point, lidar.result.inliers);
 
 	EXPECT_THROW(app.initialize({"--clouds", "a.bin", "b.bin", "--truth", truth}, out), UsageError);
 	EXPECT_THROW(app.initialize({"--rawlog", rawlog, "--frames", "60,24", "--truth", dir.file("none.txt")}, out),

@@ -1,12 +1,17 @@
 /* Multi-sensor place recognition (placerec). */
 #include <gtest/gtest.h>
 #include <placerec/features/VdLsdExtractor.h>
+#include <mrpt/poses/CPose3D.h>
+#include <placerec/core/RigidTransform.h>
+#include <placerec/core/Trajectory.h>
 #include <placerec/io/KittiFiles.h>
+#include <placerec/io/TumFile.h>
 
 #include <Eigen/Geometry>
 #include <random>
 
 #include "TestData.h"
+#include "KeypointRepeatability.h"
 
 using namespace placerec;
 using placerec::test::dataPath;
@@ -77,11 +82,43 @@ TEST(VdLsdExtractor, DefaultDescriptorIsThePapersSixPropertiesTwoBinsLength64)
 	EXPECT_THROW(VdLsdExtractor{o}, std::invalid_argument);
 }
 
+TEST(VdLsdExtractor, VerificationDescriptorIsItsOwnHistogramOfTheSamePoints)
+{
+	const VdLsdExtractor x{VdLsdOptions{}};
+	EXPECT_EQ(x.verificationDescriptorLength(), 243u) << "five properties, three bins each";
+	const auto scene = syntheticScene(3);
+	const VdLsdFeatures words = x.extract(scene);
+	const VdLsdFeatures both = x.extract(scene, VdLsdDescriptors::WordsAndVerification);
+	ASSERT_GT(both.size(), 5u);
+	EXPECT_EQ(words.verification_descriptors.rows(), 0) << "not asked for";
+	EXPECT_EQ(both.descriptors, words.descriptors) << "the words' descriptors do not change";
+	ASSERT_EQ(both.verification_descriptors.rows(), Eigen::Index(both.size()));
+	ASSERT_EQ(both.verification_descriptors.cols(), 243);
+	for (Eigen::Index i = 0; i < both.verification_descriptors.rows(); i++)
+	{
+		EXPECT_NEAR(both.verification_descriptors.row(i).sum(), 1.f, 1e-5f);
+		EXPECT_GE(both.verification_descriptors.row(i).minCoeff(), 0.f);
+	}
+	// None, or the words' own layout: the words' descriptor verifies.
+	for (const std::string& same : {std::string(), VdLsdOptions{}.properties})
+	{
+		VdLsdOptions o;
+		o.verification_properties = same;
+		o.verification_bins = o.bins;
+		const VdLsdExtractor y(o);
+		EXPECT_EQ(y.verificationDescriptorLength(), 64u);
+		EXPECT_EQ(y.extract(scene, VdLsdDescriptors::WordsAndVerification).verification_descriptors.rows(), 0);
+	}
+	VdLsdOptions bad;
+	bad.verification_properties = "pos_q";
+	EXPECT_THROW(VdLsdExtractor{bad}, std::invalid_argument);
+}
+
 TEST(VdLsdExtractor, RigidMotionIncludingAHalfTurnLeavesDescriptorsUnchanged)
 {
 	const auto scene = syntheticScene(1);
 	const VdLsdExtractor x(unthinned());
-	const VdLsdFeatures a = x.extract(scene);
+	const VdLsdFeatures a = x.extract(scene, VdLsdDescriptors::WordsAndVerification);
 	ASSERT_GT(a.size(), 5u);
 
 	for (const double yaw : {M_PI, 0.7})
@@ -90,7 +127,7 @@ TEST(VdLsdExtractor, RigidMotionIncludingAHalfTurnLeavesDescriptorsUnchanged)
 			Eigen::AngleAxisf(float(yaw), Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(0.05f, Eigen::Vector3f::UnitX());
 		std::vector<Eigen::Vector3f> moved;
 		for (const auto& p : scene) moved.push_back(T * p);
-		const VdLsdFeatures b = x.extract(moved);
+		const VdLsdFeatures b = x.extract(moved, VdLsdDescriptors::WordsAndVerification);
 		ASSERT_EQ(b.size(), a.size()) << "the same salient points";
 		// Corresponding points: the same positions after the motion; then the
 		// same descriptors (tolerance: float rounding of the neighbourhoods).
@@ -102,6 +139,9 @@ TEST(VdLsdExtractor, RigidMotionIncludingAHalfTurnLeavesDescriptorsUnchanged)
 			ASSERT_LT((b.positions[best] - T * a.positions[i]).norm(), 1e-3f);
 			EXPECT_LT((b.descriptors.row(Eigen::Index(best)) - a.descriptors.row(Eigen::Index(i))).norm(), 1e-4f)
 				<< "salient point " << i << " yaw " << yaw;
+			EXPECT_LT((b.verification_descriptors.row(Eigen::Index(best)) -
+					   a.verification_descriptors.row(Eigen::Index(i))).norm(), 1e-4f)
+				<< "salient point " << i << " yaw " << yaw << ", verification descriptor";
 		}
 	}
 }
@@ -143,6 +183,55 @@ TEST(VdLsdExtractor, KittiSamePlaceDescriptorsAreCloserThanOtherPlaces)
 	EXPECT_LT(d94_95, d94_199);
 	EXPECT_LT(d198_199, d198_94);
 	EXPECT_LT(d198_199, d198_95);
+}
+
+namespace
+{
+/** Of the query's salient points that the match has within 0.5 m under the
+ * true motion, the share whose nearest descriptor (rows of qd, md) is such a
+ * point. */
+double nearestIsTheSamePoint(
+	const VdLsdFeatures& q, const Eigen::MatrixXf& qd, const VdLsdFeatures& m, const Eigen::MatrixXf& md,
+	const Eigen::Isometry3d& T_match_query)
+{
+	auto located = [](const VdLsdFeatures& f, const Eigen::MatrixXf& d)
+	{
+		LocatedFeatures l;
+		l.positions = f.positions;
+		l.descriptors = d;
+		return l;
+	};
+	const KeypointRepeatability r = keypointRepeatability(located(q, qd), located(m, md), {}, T_match_query, 0.5);
+	EXPECT_GT(r.repeated, 50u);
+	return double(r.nearest_is_same) / double(std::max<size_t>(r.repeated, 1));
+}
+}  // namespace
+
+// Matching two views' points needs a descriptor that tells a point from
+// its neighbours; the words' coarse one quantises robustly but does not.
+TEST(VdLsdExtractor, VerificationDescriptorsFindTheSamePointOfARealSceneMoreOften)
+{
+	const VdLsdExtractor x{VdLsdOptions{}};
+	const Trajectory gt = readTumTrajectory(
+		std::string(PLACEREC_BIN_DIR) + "/../share/placerec/sample/kitti00_4frames_ground_truth.txt");
+	const char* names[] = {"000094", "000095", "000198", "000199"};
+	for (const auto& [a, b] : {std::pair{0, 1}, std::pair{2, 3}})
+	{
+		auto features = [&](int k)
+		{
+			return x.extract(readKittiBin(dataPath(std::string("kitti00/velodyne/") + names[k] + ".bin")).points_sensor,
+							 VdLsdDescriptors::WordsAndVerification);
+		};
+		const VdLsdFeatures q = features(a), m = features(b);
+		const mrpt::poses::CPose3D pq(gt.poses().at(size_t(a)).pose), pm(gt.poses().at(size_t(b)).pose);
+		const Eigen::Isometry3d T = toIsometry((pq - pm).asTPose());
+		const double words = nearestIsTheSamePoint(q, q.descriptors, m, m.descriptors, T);
+		const double verification =
+			nearestIsTheSamePoint(q, q.verification_descriptors, m, m.verification_descriptors, T);
+		std::printf("%s -> %s: nearest descriptor the same point, words %.3f, verification %.3f\n", names[a],
+					names[b], words, verification);
+		EXPECT_GT(verification, 1.2 * words) << names[a];
+	}
 }
 
 TEST(VdLsdExtractor, EmptyAndNonFiniteScansGiveNoFeatures)

@@ -13,14 +13,14 @@ namespace placerec
 namespace
 {
 /** VD-LSD of the sweep and its local map (LidarCloud::neighbour_points_sensor). */
-VdLsdFeatures describe(const VdLsdExtractor& x, const LidarCloud& cloud)
+VdLsdFeatures describe(const VdLsdExtractor& x, const LidarCloud& cloud, VdLsdDescriptors wanted)
 {
-	if (cloud.neighbour_points_sensor.empty()) return x.extract(cloud.points_sensor);
+	if (cloud.neighbour_points_sensor.empty()) return x.extract(cloud.points_sensor, wanted);
 	std::vector<Eigen::Vector3f> map;
 	map.reserve(cloud.points_sensor.size() + cloud.neighbour_points_sensor.size());
 	map.insert(map.end(), cloud.points_sensor.begin(), cloud.points_sensor.end());
 	map.insert(map.end(), cloud.neighbour_points_sensor.begin(), cloud.neighbour_points_sensor.end());
-	return x.extract(map);
+	return x.extract(map, wanted);
 }
 
 class LidarFeatures : public StreamFeatures
@@ -33,14 +33,18 @@ class LidarFeatures : public StreamFeatures
 	std::optional<DescriptorMatrix> descriptors(const SensorFrame& f) const override
 	{
 		if (!f.lidar) return std::nullopt;
-		return describe(m_x, *f.lidar).descriptors;
+		return describe(m_x, *f.lidar, VdLsdDescriptors::Words).descriptors;
 	}
 	std::optional<StreamFrameFeatures> extract(const SensorFrame& f) const override
 	{
 		if (!f.lidar) return std::nullopt;
-		VdLsdFeatures v = describe(m_x, *f.lidar);
+		VdLsdFeatures v = describe(m_x, *f.lidar, VdLsdDescriptors::WordsAndVerification);
 		StreamFrameFeatures out;
+		// Verification matches the points by the words' descriptor and by
+		// its own finer one (VdLsdOptions::verification_properties).
 		out.located.descriptors = v.descriptors;
+		if (v.verification_descriptors.rows() == v.descriptors.rows() && v.verification_descriptors.cols() > 0)
+			out.located.second_descriptors = std::move(v.verification_descriptors);
 		out.descriptors = std::move(v.descriptors);
 		// Salient points into the vehicle frame, where T_match_query lives.
 		const mrpt::poses::CPose3D sensor(f.lidar->sensor_pose_on_vehicle);

@@ -81,10 +81,12 @@ const std::vector<std::string>& VdLsdExtractor::propertyNames()
 	return names;
 }
 
-VdLsdExtractor::VdLsdExtractor(const VdLsdOptions& options) : m_options(options)
+VdLsdExtractor::HistogramLayout VdLsdExtractor::layoutOf(const std::string& properties, int bins)
 {
+	HistogramLayout layout;
+	layout.bins = bins;
 	const auto& names = propertyNames();
-	for (const auto& p : splitList(options.properties))
+	for (const auto& p : splitList(properties))
 	{
 		const auto it = std::find(names.begin(), names.end(), p);
 		if (it == names.end())
@@ -93,12 +95,34 @@ VdLsdExtractor::VdLsdExtractor(const VdLsdOptions& options) : m_options(options)
 			for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
 			throw std::invalid_argument("unknown VD-LSD property '" + p + "'; valid properties: " + valid);
 		}
-		m_properties.push_back(int(it - names.begin()));
+		layout.properties.push_back(int(it - names.begin()));
 	}
-	if (m_properties.empty()) throw std::invalid_argument("VD-LSD needs at least one property");
-	const double length = std::pow(double(options.bins), double(m_properties.size()));
+	if (layout.properties.empty()) throw std::invalid_argument("VD-LSD needs at least one property");
+	const double length = std::pow(double(bins), double(layout.properties.size()));
 	if (length > double(1 << 20)) throw std::invalid_argument("VD-LSD descriptor longer than 2^20 bins");
-	m_length = size_t(length);
+	layout.length = size_t(length);
+	return layout;
+}
+
+size_t VdLsdExtractor::HistogramLayout::binOf(const float props[22]) const
+{
+	size_t bin = 0;
+	for (size_t m = properties.size(); m-- > 0;)
+	{
+		const int b = std::min(bins - 1, int(props[properties[m]] * float(bins)));
+		bin = bin * size_t(bins) + size_t(std::max(0, b));
+	}
+	return bin;
+}
+
+VdLsdExtractor::VdLsdExtractor(const VdLsdOptions& options)
+	: m_options(options), m_words(layoutOf(options.properties, options.bins))
+{
+	if (!splitList(options.verification_properties).empty())
+	{
+		HistogramLayout v = layoutOf(options.verification_properties, options.verification_bins);
+		if (v.properties != m_words.properties || v.bins != m_words.bins) m_verification = std::move(v);
+	}
 }
 
 std::vector<Eigen::Vector3f> voxelThin(const std::vector<Eigen::Vector3f>& points, double voxel_size_m)
@@ -129,7 +153,7 @@ std::vector<Eigen::Vector3f> voxelThin(const std::vector<Eigen::Vector3f>& point
 	return out;
 }
 
-VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input) const
+VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input, VdLsdDescriptors wanted) const
 {
 	VdLsdFeatures f;
 	std::vector<Eigen::Vector3f> finite;
@@ -137,7 +161,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	for (const auto& p : input)
 		if (p.allFinite()) finite.push_back(p);
 	const std::vector<Eigen::Vector3f> pts = voxelThin(finite, m_options.voxel_size_m);
-	f.descriptors.resize(0, Eigen::Index(m_length));
+	f.descriptors.resize(0, Eigen::Index(m_words.length));
 	if (pts.empty()) return f;
 
 	const CloudView view{pts};
@@ -203,15 +227,25 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 	});
 	if (kept.size() > size_t(m_options.max_points)) kept.resize(size_t(m_options.max_points));
 
-	// Descriptors: the joint histogram of the chosen properties.
-	const int bins = m_options.bins;
-	f.descriptors.setZero(Eigen::Index(kept.size()), Eigen::Index(m_length));
+	// Descriptors: the joint histograms of the chosen properties, both
+	// from one pass over each point's support.
+	const HistogramLayout* verification =
+		wanted == VdLsdDescriptors::WordsAndVerification && m_verification ? &*m_verification : nullptr;
+	f.descriptors.setZero(Eigen::Index(kept.size()), Eigen::Index(m_words.length));
+	if (verification) f.verification_descriptors.setZero(Eigen::Index(kept.size()), Eigen::Index(verification->length));
 	// The saliency ranking above used the shape radius; the descriptor's own
 	// frame comes from its support, oriented by the sign rule.
 	const bool support_is_shape = keep_lists && m_options.support_radius_m == m_options.shape_radius_m;
 	f.positions.resize(kept.size());
 	f.shapes.resize(kept.size());
 	f.saliency.resize(kept.size());
+	auto normalise = [](auto&& row, float total, size_t length)
+	{
+		if (total > 0)
+			row /= total;
+		else
+			row.setConstant(1.f / float(length));
+	};
 #pragma omp parallel
 	{
 		std::vector<uint32_t> nb_t;
@@ -232,19 +266,14 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input)
 		{
 			if (j == i || !shapes[j].valid) continue;
 			properties(pts[i], own, pts[j], shapes[j], radius, props);
-			size_t bin = 0;
-			for (size_t m = m_properties.size(); m-- > 0;)
-			{
-				const int b = std::min(bins - 1, int(props[m_properties[m]] * bins));
-				bin = bin * size_t(bins) + size_t(std::max(0, b));
-			}
-			f.descriptors(Eigen::Index(k), Eigen::Index(bin)) += 1.f;
+			f.descriptors(Eigen::Index(k), Eigen::Index(m_words.binOf(props))) += 1.f;
+			if (verification)
+				f.verification_descriptors(Eigen::Index(k), Eigen::Index(verification->binOf(props))) += 1.f;
 			total += 1.f;
 		}
-		if (total > 0)
-			f.descriptors.row(Eigen::Index(k)) /= total;
-		else
-			f.descriptors.row(Eigen::Index(k)).setConstant(1.f / float(m_length));
+		normalise(f.descriptors.row(Eigen::Index(k)), total, m_words.length);
+		if (verification)
+			normalise(f.verification_descriptors.row(Eigen::Index(k)), total, verification->length);
 	}
 	}
 	return f;

@@ -19,35 +19,72 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <tuple>
 
 namespace placerec
 {
-std::vector<std::pair<size_t, size_t>> matchDescriptors(
-	const LocatedFeatures& q, const LocatedFeatures& m, double ratio, bool mutual)
+namespace
 {
-	std::vector<std::pair<size_t, size_t>> out;
-	const Eigen::Index nq = q.descriptors.rows(), nm = m.descriptors.rows();
-	if (nq == 0 || nm < 2) return out;
+using DescriptorRows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+void appendRatioTestMatches(
+	const DescriptorRows& qd, const DescriptorRows& md, double ratio, bool mutual,
+	std::vector<std::pair<size_t, size_t>>& out)
+{
+	const Eigen::Index nq = qd.rows(), nm = md.rows();
+	if (nq == 0 || nm < 2) return;
 	// Squared distances through one product: |a|^2 + |b|^2 - 2 a.b.
-	const Eigen::VectorXf qn = q.descriptors.rowwise().squaredNorm();
-	const Eigen::VectorXf mn = m.descriptors.rowwise().squaredNorm();
-	Eigen::MatrixXf d = -2.0f * (q.descriptors * m.descriptors.transpose());
+	const Eigen::VectorXf qn = qd.rowwise().squaredNorm();
+	const Eigen::VectorXf mn = md.rowwise().squaredNorm();
+	// Row-major: both scans below run along rows, in memory order (the
+	// column-major matrix's row scans were half the matching's time).
+	DescriptorRows d = -2.0f * (qd * md.transpose());
 	d.colwise() += qn;
 	d.rowwise() += mn.transpose();
+	// Each match feature's nearest query feature (the first of equals).
 	std::vector<Eigen::Index> best_of_match(size_t(nm), -1);
 	if (mutual)
-		for (Eigen::Index j = 0; j < nm; j++) d.col(j).minCoeff(&best_of_match[size_t(j)]);
+	{
+		std::vector<float> nearest_of_match(size_t(nm), std::numeric_limits<float>::infinity());
+		for (Eigen::Index i = 0; i < nq; i++)
+		{
+			const float* row = d.data() + i * nm;
+			for (Eigen::Index j = 0; j < nm; j++)
+				if (row[j] < nearest_of_match[size_t(j)])
+				{
+					nearest_of_match[size_t(j)] = row[j];
+					best_of_match[size_t(j)] = i;
+				}
+		}
+	}
 	const float r2 = float(ratio * ratio);
 	for (Eigen::Index i = 0; i < nq; i++)
 	{
 		NearestTwo nearest;
-		for (Eigen::Index j = 0; j < nm; j++) nearest.offer(std::max(0.0f, d(i, j)), size_t(j));
+		const float* row = d.data() + i * nm;
+		for (Eigen::Index j = 0; j < nm; j++) nearest.offer(std::max(0.0f, row[j]), size_t(j));
 		if (!nearest.found() || !(nearest.best < r2 * nearest.second)) continue;
 		const Eigen::Index arg = Eigen::Index(nearest.arg);
 		if (mutual && best_of_match[size_t(arg)] != i) continue;
 		out.emplace_back(size_t(i), size_t(arg));
 	}
+}
+}  // namespace
+
+std::vector<std::pair<size_t, size_t>> matchDescriptors(
+	const LocatedFeatures& q, const LocatedFeatures& m, double ratio, bool mutual)
+{
+	std::vector<std::pair<size_t, size_t>> out;
+	appendRatioTestMatches(q.descriptors, m.descriptors, ratio, mutual, out);
+	const bool both_have_second = q.second_descriptors.rows() == q.descriptors.rows() &&
+								  m.second_descriptors.rows() == m.descriptors.rows() &&
+								  q.second_descriptors.cols() > 0 &&
+								  q.second_descriptors.cols() == m.second_descriptors.cols();
+	if (!both_have_second) return out;
+	appendRatioTestMatches(q.second_descriptors, m.second_descriptors, ratio, mutual, out);
+	std::sort(out.begin(), out.end());
+	out.erase(std::unique(out.begin(), out.end()), out.end());
 	return out;
 }
 

@@ -26,6 +26,12 @@ struct PinholeCamera
 struct LocatedFeatures
 {
 	Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> descriptors;
+	/** A second descriptor of the same features, one row each, or empty.
+	 * Lidar points: VD-LSD's finer verification descriptor
+	 * (VdLsdOptions::verification_properties). Putative matches are those of
+	 * either descriptor (matchDescriptors): each finds true partners the
+	 * other misses. */
+	Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> second_descriptors;
 	std::vector<Eigen::Vector3f> positions;
 	/** Each position's covariance (m^2, vehicle frame), or empty when the
 	 * positions are good to [verification] inlier_threshold_m everywhere

@@ -5,6 +5,7 @@
 #include <placerec/features/VdLsdOptions.h>
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ struct VdLsdFeatures
 	std::vector<float> saliency;
 	/** One descriptor a row, L1-normalised histograms. */
 	Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> descriptors;
+	/** The same points' verification descriptors (VdLsdOptions::
+	 * verification_properties), rows as above; empty when they are the
+	 * words' own or were not asked for (VdLsdDescriptors). */
+	Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> verification_descriptors;
 
 	size_t size() const { return positions.size(); }
 };
@@ -50,6 +55,14 @@ struct VdLsdFeatures
  * angular structure has to visit every cell a ball can reach, asin(r /
  * range) each way, and was measured 1.3 - 2x slower at VD-LSD's radii
  * (tests/bench/NeighbourhoodBench.cpp). */
+/** Which descriptors an extraction makes: the words' alone (vocabulary
+ * training, appearance vectors) or the verification's besides. */
+enum class VdLsdDescriptors
+{
+	Words,
+	WordsAndVerification,
+};
+
 class VdLsdExtractor
 {
    public:
@@ -58,16 +71,32 @@ class VdLsdExtractor
 	explicit VdLsdExtractor(const VdLsdOptions& options);
 
 	/** Non-finite points are ignored; an empty scan gives no features. */
-	VdLsdFeatures extract(const std::vector<Eigen::Vector3f>& points) const;
+	VdLsdFeatures extract(
+		const std::vector<Eigen::Vector3f>& points, VdLsdDescriptors wanted = VdLsdDescriptors::Words) const;
 
-	size_t descriptorLength() const { return m_length; }
+	size_t descriptorLength() const { return m_words.length; }
+	/** The verification descriptor's length (the words' when it is theirs). */
+	size_t verificationDescriptorLength() const
+	{
+		return m_verification ? m_verification->length : m_words.length;
+	}
 	const VdLsdOptions& options() const { return m_options; }
 	static const std::vector<std::string>& propertyNames();
 
    private:
+	/** A joint histogram: which properties, how many bins each. */
+	struct HistogramLayout
+	{
+		std::vector<int> properties;  ///< indices into propertyNames()
+		int bins = 0;
+		size_t length = 0;
+		size_t binOf(const float props[22]) const;
+	};
+	static HistogramLayout layoutOf(const std::string& properties, int bins);
+
 	VdLsdOptions m_options;
-	std::vector<int> m_properties;	///< indices into propertyNames()
-	size_t m_length = 0;
+	HistogramLayout m_words;
+	std::optional<HistogramLayout> m_verification;
 };
 
 /** The scan thinned to the centroid of the points in each voxel. */

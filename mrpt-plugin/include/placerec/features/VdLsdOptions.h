@@ -33,6 +33,16 @@ struct VdLsdOptions : public OptionsBase<VdLsdOptions>
 	std::string properties = "pos_x,pos_y,pos_z,disp_l2_l1,disp_l3_l1,disp_l3_l2";
 	/** Bins per property: the descriptor has bins^properties entries. */
 	int bins = 2;
+	/** Verification's second descriptor of the same salient points,
+	 * histogrammed from the same neighbours (empty: none). A bag of words
+	 * wants a coarse descriptor that quantises to the same word from any
+	 * viewpoint; matching two scans' points wants one that tells a point
+	 * from its neighbours. Verification's putative matches are those of
+	 * either descriptor (matchDescriptors): on rural revisits driven the
+	 * other way the words' 64 bins paired too few true points, and in
+	 * urban streets these 243 alone lost some the 64 found. */
+	std::string verification_properties = "pos_xy,pos_z,disp_l2_l1,disp_l3_l1,disp_l3_l2";
+	int verification_bins = 3;
 	/** Saliency: a point is salient when its neighbourhood is not planar,
 	 * lambda3 / lambda2 >= this (planes and the ground give ~0). */
 	double min_saliency = 0.08;
@@ -51,6 +61,9 @@ struct VdLsdOptions : public OptionsBase<VdLsdOptions>
 		v.integer("min_neighbours", min_neighbours, 3, 100000, "points");
 		v.text("properties", properties, "comma-separated property names");
 		v.integer("bins", bins, 1, 16, "bins per property");
+		v.text("verification_properties", verification_properties,
+			   "comma-separated property names (empty: the words' descriptor)");
+		v.integer("verification_bins", verification_bins, 1, 16, "bins per property");
 		v.real("min_saliency", min_saliency, 0.0, 1.0, "lambda3 / lambda2");
 		v.real("nms_radius_m", nms_radius_m, 0.0, 20.0, "metres");
 		v.integer("max_points", max_points, 1, 1000000, "salient points a scan");

@@ -55,7 +55,9 @@ struct VerificationResult
 std::pair<double, double> largestSigmas(const Eigen::Matrix<double, 6, 6>& information);
 
 /** Feature matches between two frames: mutual nearest neighbours in
- * descriptor space passing Lowe's ratio test. Pairs (query, match). */
+ * descriptor space passing Lowe's ratio test, by each descriptor the two
+ * frames both have (LocatedFeatures::second_descriptors), without repeats.
+ * Pairs (query, match), sorted. */
 std::vector<std::pair<size_t, size_t>> matchDescriptors(
 	const LocatedFeatures& query, const LocatedFeatures& match, double ratio, bool mutual);
 
