@@ -43,8 +43,7 @@ class LidarFeatures : public StreamFeatures
 		// Verification matches the points by the words' descriptor and by
 		// its own finer one (VdLsdOptions::verification_properties).
 		out.located.descriptors = v.descriptors;
-		if (v.verification_descriptors.rows() == v.descriptors.rows() && v.verification_descriptors.cols() > 0)
-			out.located.second_descriptors = std::move(v.verification_descriptors);
+		out.located.second_descriptors = std::move(v.verification_descriptors);
 		out.descriptors = std::move(v.descriptors);
 		// Salient points into the vehicle frame, where T_match_query lives.
 		const mrpt::poses::CPose3D sensor(f.lidar->sensor_pose_on_vehicle);

@@ -27,6 +27,14 @@ struct VdLsdFeatures
 	size_t size() const { return positions.size(); }
 };
 
+/** Which descriptors an extraction makes: the words' alone (vocabulary
+ * training, appearance vectors) or the verification's besides. */
+enum class VdLsdDescriptors
+{
+	Words,
+	WordsAndVerification,
+};
+
 /** Variable-Dimensional Local Shape Descriptors (Taati, Bondy, Jasiobedzki
  * and Greenspan; the paper's section III-A).
  *
@@ -44,6 +52,8 @@ struct VdLsdFeatures
  * neighbourhood gives the uniform histogram). Absolute values make every
  * property independent of the axes' signs, and the local coordinates of a
  * rigid motion of the scan are the same: the descriptors are invariant.
+ * On request (VdLsdDescriptors), a second joint histogram of other
+ * properties (verification_properties) from the same neighbours.
  *
  * Salient points: valid shapes with lambda3 / lambda2 >= min_saliency (not
  * planar: the ground and flat walls drop out, as in the paper), kept when
@@ -55,14 +65,6 @@ struct VdLsdFeatures
  * angular structure has to visit every cell a ball can reach, asin(r /
  * range) each way, and was measured 1.3 - 2x slower at VD-LSD's radii
  * (tests/bench/NeighbourhoodBench.cpp). */
-/** Which descriptors an extraction makes: the words' alone (vocabulary
- * training, appearance vectors) or the verification's besides. */
-enum class VdLsdDescriptors
-{
-	Words,
-	WordsAndVerification,
-};
-
 class VdLsdExtractor
 {
    public:
