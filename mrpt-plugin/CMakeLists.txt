@@ -52,6 +52,7 @@ set(PLACEREC_SOURCES
   src/pipeline/LoopDetector.cpp
   src/pipeline/ModelFiles.cpp
   src/pipeline/TrajectoryError.cpp
+  src/verify/DescriptorDistances.cpp
   src/verify/FreeSpace.cpp
   src/verify/GeometricVerifier.cpp
   src/verify/MatchesAtPose.cpp

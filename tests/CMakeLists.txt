@@ -25,6 +25,7 @@ add_executable(placerec_unittests
   unit/CloudFiles_unittest.cpp
   unit/CommandLine_unittest.cpp
   unit/Evaluation_unittest.cpp
+  unit/DescriptorDistances_unittest.cpp
   unit/DriveReader_unittest.cpp
   unit/FabMap_unittest.cpp
   unit/FabMapModel_unittest.cpp

@@ -15,6 +15,7 @@
 
 #include "TestData.h"
 #include "bow/NearestCentre.h"
+#include "verify/DescriptorDistances.h"
 
 using namespace placerec;
 
@@ -64,6 +65,36 @@ static void BM_Quantise2000SiftTo10kWordsByKernel(benchmark::State& state)
 	for (auto _ : state) detail::nearestCentres(frame, words, norms, packed, out, nullptr, kernel);
 }
 BENCHMARK(BM_Quantise2000SiftTo10kWordsByKernel)->ArgName("kernel")->DenseRange(1, 3)->Unit(benchmark::kMillisecond);
+
+// The distance matrix of verification's descriptor matching, two lidar
+// frames of 1,200 salient points each: range(0) the kernel (1 portable, 2
+// AVX2, 3 AVX-512), range(1) the descriptor's length (VD-LSD's words' 64,
+// its verification descriptor's 243). One thread, as a stream verifies.
+static void BM_DescriptorDistances1200x1200ByKernel(benchmark::State& state)
+{
+	const auto kernel = detail::NearestKernel(state.range(0));
+	if (!detail::kernelAvailable(kernel))
+	{
+		state.SkipWithError("this CPU does not run that kernel");
+		return;
+	}
+	const int dim = int(state.range(1));
+	const DescriptorMatrix q = DescriptorMatrix::Random(1200, dim).cwiseAbs();
+	const DescriptorMatrix m = DescriptorMatrix::Random(1200, dim).cwiseAbs();
+	detail::DistanceRows d;
+	const int threads = Eigen::nbThreads();
+	Eigen::setNbThreads(1);
+	for (auto _ : state)
+	{
+		detail::squaredDistances(q, m, d, kernel);
+		benchmark::DoNotOptimize(d.row(0));
+	}
+	Eigen::setNbThreads(threads);
+}
+BENCHMARK(BM_DescriptorDistances1200x1200ByKernel)
+	->ArgNames({"kernel", "dim"})
+	->ArgsProduct({{1, 2, 3}, {64, 243}})
+	->Unit(benchmark::kMillisecond);
 
 // The same with the vocabulary tree, searching 1 to 8 leaves (approximate;
 // its agreement with the exact word is measured by VocabularyTree_unittest

@@ -6,6 +6,7 @@
 #include <placerec/verify/GeometricVerifier.h>
 #include <placerec/verify/ProjectionVerifier.h>
 
+#include "DescriptorDistances.h"
 #include "MatchesAtPose.h"
 #include "SlideRival.h"
 #include "TwoWayAgreement.h"
@@ -26,22 +27,15 @@ namespace placerec
 {
 namespace
 {
-using DescriptorRows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 void appendRatioTestMatches(
-	const DescriptorRows& qd, const DescriptorRows& md, double ratio, bool mutual,
+	const DescriptorMatrix& qd, const DescriptorMatrix& md, double ratio, bool mutual,
 	std::vector<std::pair<size_t, size_t>>& out)
 {
 	const Eigen::Index nq = qd.rows(), nm = md.rows();
 	if (nq == 0 || nm < 2) return;
-	// Squared distances through one product: |a|^2 + |b|^2 - 2 a.b.
-	const Eigen::VectorXf qn = qd.rowwise().squaredNorm();
-	const Eigen::VectorXf mn = md.rowwise().squaredNorm();
-	// Row-major: both scans below run along rows, in memory order (the
-	// column-major matrix's row scans were half the matching's time).
-	DescriptorRows d = -2.0f * (qd * md.transpose());
-	d.colwise() += qn;
-	d.rowwise() += mn.transpose();
+	// Row-major: both scans below run along rows, in memory order.
+	detail::DistanceRows d;
+	detail::squaredDistances(qd, md, d);
 	// Each match feature's nearest query feature (the first of equals).
 	std::vector<Eigen::Index> best_of_match(size_t(nm), -1);
 	if (mutual)
@@ -49,7 +43,7 @@ void appendRatioTestMatches(
 		std::vector<float> nearest_of_match(size_t(nm), std::numeric_limits<float>::infinity());
 		for (Eigen::Index i = 0; i < nq; i++)
 		{
-			const float* row = d.data() + i * nm;
+			const float* row = d.row(i);
 			for (Eigen::Index j = 0; j < nm; j++)
 				if (row[j] < nearest_of_match[size_t(j)])
 				{
@@ -62,8 +56,8 @@ void appendRatioTestMatches(
 	for (Eigen::Index i = 0; i < nq; i++)
 	{
 		NearestTwo nearest;
-		const float* row = d.data() + i * nm;
-		for (Eigen::Index j = 0; j < nm; j++) nearest.offer(std::max(0.0f, row[j]), size_t(j));
+		const float* row = d.row(i);
+		for (Eigen::Index j = 0; j < nm; j++) nearest.offer(row[j], size_t(j));
 		if (!nearest.found() || !(nearest.best < r2 * nearest.second)) continue;
 		const Eigen::Index arg = Eigen::Index(nearest.arg);
 		if (mutual && best_of_match[size_t(arg)] != i) continue;
