@@ -540,11 +540,14 @@ TEST(MatchApp, SaysHowALoopStandsAgainstTheGroundTruthAndDrawsItsInliers)
 	unsigned same = 0;
 	EXPECT_EQ(std::sscanf(said.c_str() + said.find("inliers against the truth: "), "inliers against the truth: %u", &same), 1);
 	EXPECT_GE(same, video.result.inliers * 2 / 3) << video.result.inliers << " inliers";
-	// The lidar pair's keypoints: many repeated, and the matches that pair
-	// the same point at least as many as the loop's inliers. (Its 12 true
-	// matches of 188 are too few a share for 2,000 RANSAC samples of three
-	// to find reliably: the pair is rejected, "no consistent rigid
-	// transform"; the drive's loop detector finds the place anyway.)
+	// The lidar pair's keypoints: many repeated, and, when the pair is
+	// accepted, most of its inliers pair the same point. (Its 12 true
+	// matches of about 190 are a share 2,000 RANSAC samples of three find
+	// only sometimes: a distance matrix summed in another order changes a
+	// match or two and the pair is accepted, 13 inliers, or rejected, "no
+	// consistent rigid transform"; the drive's loop detector finds the place
+	// either way.) An inlier may be a neighbouring salient point within the
+	// inlier distance: the same point is the truth's within 0.5 m.
 	const auto& lidar = app.results().front();
 	ASSERT_EQ(lidar.stream, "lidar");
 	const size_t at = said.find("keypoints against the truth: ");
@@ -561,7 +564,17 @@ TEST(MatchApp, SaysHowALoopStandsAgainstTheGroundTruthAndDrawsItsInliers)
 	EXPECT_LE(matched, repeated);
 	EXPECT_EQ(matches, lidar.result.matches);
 	EXPECT_GT(same_point, 5u);
-	if (lidar.result.accepted) EXPECT_GE(same_point, lidar.result.inliers);
+	if (lidar.result.accepted)
+	{
+		EXPECT_GE(same_point, lidar.result.inliers * 2 / 3);
+		// The lidar stream reports first: its error is the first one said.
+		double error_m = -1, error_deg = -1;
+		ASSERT_EQ(std::sscanf(said.c_str() + said.find("error from the truth: "),
+							  "error from the truth: %lf m, %lf deg", &error_m, &error_deg),
+				  2);
+		EXPECT_LT(error_m, 0.3);
+		EXPECT_LT(error_deg, 1.5);
+	}
 
 	EXPECT_THROW(app.initialize({"--clouds", "a.bin", "b.bin", "--truth", truth}, out), UsageError);
 	EXPECT_THROW(app.initialize({"--rawlog", rawlog, "--frames", "60,24", "--truth", dir.file("none.txt")}, out),
