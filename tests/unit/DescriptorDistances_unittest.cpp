@@ -102,3 +102,19 @@ TEST(DescriptorDistances, NoDescriptorsGiveAnEmptyMatrix)
 	EXPECT_EQ(d.rows(), 5);
 	EXPECT_EQ(d.cols(), 0);
 }
+
+// The AVX kernels sum each distance in the same order (one fused
+// multiply-add a dimension, then |q|^2 + |m|^2 - 2 q.m): a machine with
+// AVX2 alone matches the same features as one with AVX-512.
+TEST(DescriptorDistances, TheAvxKernelsAgreeBitForBit)
+{
+	if (!detail::kernelAvailable(NearestKernel::Avx2) || !detail::kernelAvailable(NearestKernel::Avx512))
+		GTEST_SKIP() << "this CPU lacks AVX2 or AVX-512";
+	std::mt19937_64 rng(11);
+	const DescriptorMatrix q = histograms(131, 243, rng), m = histograms(77, 243, rng);
+	detail::DistanceRows a, b;
+	detail::squaredDistances(q, m, a, NearestKernel::Avx2);
+	detail::squaredDistances(q, m, b, NearestKernel::Avx512);
+	for (int i = 0; i < q.rows(); i++)
+		for (int j = 0; j < m.rows(); j++) ASSERT_EQ(a.row(i)[j], b.row(i)[j]) << "query " << i << ", match " << j;
+}

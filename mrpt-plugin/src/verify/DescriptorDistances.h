@@ -33,12 +33,14 @@ class DistanceRows
 	std::vector<float, CacheLineAllocator<float>> m_values;
 };
 
-/** d(i, j) = |q_i - m_j|^2 for every row of q and of m, on the calling
- * thread (a stream's verification runs on its own). The AVX kernels tile
- * the product as nearestCentres() does, m packed as its centres; the
- * portable one is Eigen's product (the tests' oracle). The kernels differ
- * in summation order only. Throws std::invalid_argument when a kernel asked
- * for by name cannot run here. */
+/** d(i, j) = |q_i - m_j|^2 for every row of q and of m. The AVX kernels
+ * tile the product as nearestCentres() does, m packed as its centres, on
+ * the calling thread (a stream's verification runs on its own); the
+ * portable one is Eigen's product (the tests' oracle). The AVX kernels sum
+ * in the same order and agree bit for bit; Eigen's product sums in
+ * another, so a CPU without AVX2 may differ from them in the last bits
+ * (and in a ratio test those bits decide). Throws std::invalid_argument
+ * when a kernel asked for by name cannot run here. */
 void squaredDistances(
 	const DescriptorMatrix& q, const DescriptorMatrix& m, DistanceRows& out, NearestKernel kernel = NearestKernel::Best);
 
