@@ -114,6 +114,35 @@ TEST(Vocabulary, AvxKernelsFindTheNearestCentreAsEigenDoes)
 	if (kernels.size() < 3) GTEST_SKIP() << "this CPU lacks AVX2 or AVX-512: only " << kernels.size() << " kernels ran";
 }
 
+// The AVX kernels sum each score in the same order and keep the first of
+// equal centres: a machine with AVX2 alone quantises (and trains k-means)
+// to the same words and distances as one with AVX-512.
+TEST(Vocabulary, TheAvxKernelsAgreeBitForBit)
+{
+	using detail::NearestKernel;
+	if (!detail::kernelAvailable(NearestKernel::Avx2) || !detail::kernelAvailable(NearestKernel::Avx512))
+		GTEST_SKIP() << "this CPU lacks AVX2 or AVX-512";
+	std::mt19937_64 rng(9);
+	std::uniform_real_distribution<float> u(0.f, 1.f);
+	DescriptorMatrix data(777, 128), centres(1003, 128);
+	for (Eigen::Index i = 0; i < data.size(); i++) data.data()[i] = u(rng);
+	for (Eigen::Index i = 0; i < centres.size(); i++) centres.data()[i] = u(rng);
+	// Planted ties: copies of earlier centres, which must never win.
+	for (int c = 1000; c < 1003; c++) centres.row(c) = centres.row(c - 1000);
+	const Eigen::VectorXf norms = centres.rowwise().squaredNorm();
+	const auto packed = detail::packCentres(centres);
+	std::vector<uint32_t> w2, w512;
+	std::vector<float> d2, d512;
+	detail::nearestCentres(data, centres, norms, packed, w2, &d2, NearestKernel::Avx2);
+	detail::nearestCentres(data, centres, norms, packed, w512, &d512, NearestKernel::Avx512);
+	for (size_t i = 0; i < w2.size(); i++)
+	{
+		ASSERT_EQ(w2[i], w512[i]) << "descriptor " << i;
+		ASSERT_EQ(d2[i], d512[i]) << "descriptor " << i;
+		ASSERT_LT(w2[i], 1000u) << "descriptor " << i;
+	}
+}
+
 TEST(Vocabulary, FileRoundTripIsExactAndKeepsTheId)
 {
 	DescriptorMatrix truth;
