@@ -45,6 +45,7 @@ FabMapQuery FabMap::query(const WordIds& z) const
 	// Candidates: all places but the most recent ones.
 	const uint32_t excluded = std::min<uint32_t>(N, uint32_t(m_options.exclude_recent_places));
 	const uint32_t eligible = N - excluded;
+	out.eligible_places = eligible;
 
 	if (m_samples)
 	{

@@ -90,6 +90,36 @@ std::optional<FusedLoop> fuseStreamLoops(
 	return f;
 }
 
+namespace
+{
+/** The places up to `each_side` either side of the first hypothesis's, in
+ * the order the places were added, that are not hypotheses already and
+ * could be candidates (FabMapQuery::eligible_places), nearest first; each
+ * with its posterior where FAB-MAP reported it among its candidates, else
+ * 0. */
+std::vector<PlaceProbability> neighbourHypotheses(
+	const std::vector<PlaceProbability>& hypotheses, const FabMapQuery& query, int each_side)
+{
+	std::vector<PlaceProbability> out;
+	if (hypotheses.empty() || each_side <= 0) return out;
+	const int64_t best = hypotheses.front().place;
+	auto taken = [&](int64_t place) {
+		return std::any_of(hypotheses.begin(), hypotheses.end(), [&](const auto& h) { return h.place == place; });
+	};
+	for (int d = 1; d <= each_side; d++)
+		for (const int64_t place : {best - d, best + d})
+		{
+			if (place < 0 || place >= int64_t(query.eligible_places) || taken(place)) continue;
+			PlaceProbability n;
+			n.place = uint32_t(place);
+			for (const auto& c : query.candidates)
+				if (c.place == n.place) n = c;
+			out.push_back(n);
+		}
+	return out;
+}
+}  // namespace
+
 struct LoopDetector::StreamState
 {
 	StreamModel model;
@@ -97,6 +127,9 @@ struct LoopDetector::StreamState
 	FabMap fabmap;
 	/** Which of FAB-MAP's candidates the stream verifies. */
 	LoopHypothesisRule hypotheses;
+	/** Places each side of the best candidate verified when none of them
+	 * verifies (LoopDetectionOptions::neighbourHypotheses). */
+	int neighbour_hypotheses = 0;
 	/** The frame that created each place, and its located features. */
 	std::vector<size_t> place_frame;
 	std::vector<std::shared_ptr<const LocatedFeatures>> place_features;
@@ -114,6 +147,7 @@ struct LoopDetector::StreamState
 		: model(std::move(m)),
 		  fabmap(model.fabmap, loops.reportingHypotheses(o, model.stream()), FabMapVariant::InvertedIndex2),
 		  hypotheses(loops.hypothesisRule(o.loop_probability_threshold, model.stream())),
+		  neighbour_hypotheses(loops.neighbourHypotheses(model.stream())),
 		  verifier(v.forStream(model.stream())),
 		  decides_with_scans(model.stream() == "lidar")
 	{
@@ -181,14 +215,19 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 	StreamLoop loop;
 	loop.query_frame = frame.index;
 	loop.probability = LoopHypothesisRule::mass(hypotheses);
-	for (const auto& h : hypotheses)
-	{
+	bool verified = false;
+	auto verifyPlace = [&](uint32_t place, double probability) {
 		LoopHypothesis v;
-		v.match_frame = s.place_frame.at(h.place);
-		v.probability = h.probability;
-		v.verification = s.verifier.verify(*r.located, *s.place_features.at(h.place));
+		v.match_frame = s.place_frame.at(place);
+		v.probability = probability;
+		v.verification = s.verifier.verify(*r.located, *s.place_features.at(place));
+		verified = verified || v.verification.accepted;
 		loop.hypotheses.push_back(std::move(v));
-	}
+	};
+	for (const auto& h : hypotheses) verifyPlace(h.place, h.probability);
+	if (!verified)
+		for (const PlaceProbability& n : neighbourHypotheses(hypotheses, r.step.query, s.neighbour_hypotheses))
+			verifyPlace(n.place, n.probability);
 	// Until the scans have had their say (process()): the first.
 	const auto& first = loop.hypotheses.front();
 	loop.match_frame = first.match_frame;

@@ -22,6 +22,9 @@ struct FabMapQuery
 	double new_place_probability = 1;
 	double new_place_log_likelihood = 0;
 	uint32_t places_in_map = 0;
+	/** Places 0 .. eligible_places - 1 could be candidates; the most recent
+	 * ones ([fabmap] exclude_recent_places) could not. */
+	uint32_t eligible_places = 0;
 
 	/** The best candidate when its probability reaches `threshold`. */
 	std::optional<PlaceProbability> tentativeLoop(double threshold) const

@@ -47,6 +47,18 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	 * threshold 0): the best candidates of every frame, however the
 	 * posterior is spread; FAB-MAP ranks, verification decides. */
 	double hypothesis_floor = 0.0;
+	/** Neighbour hypotheses: when none of the video stream's hypotheses
+	 * verifies, it verifies also the places up to this many either side of
+	 * FAB-MAP's best candidate (in the order the places were added: the
+	 * frames before and after it), those not verified already and old
+	 * enough to be candidates. A revisit's posterior is often split between
+	 * neighbouring frames, and the most probable is not always the one
+	 * nearest the query: a few metres more cost a rural view most of the
+	 * features it shares. The lidar stream verifies its 15 best
+	 * candidates, which mostly hold the neighbours already: its own count
+	 * (0: none). */
+	int video_neighbour_hypotheses = 1;
+	int neighbour_hypotheses = 0;
 	/** Odometry gate, off by default (the verifier decides): where both
 	 * frames have an odometry pose, a loop is rejected when its transform
 	 * and the odometry's relative pose differ by more than odometry_gate_m
@@ -62,6 +74,12 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 	int maxHypotheses(const std::string& stream) const
 	{
 		return stream == "video" && video_max_hypotheses > 0 ? video_max_hypotheses : max_hypotheses;
+	}
+
+	/** The neighbour hypotheses `stream` adds on each side. */
+	int neighbourHypotheses(const std::string& stream) const
+	{
+		return stream == "video" ? video_neighbour_hypotheses : neighbour_hypotheses;
 	}
 
 	/** `fabmap` reporting at least `stream`'s hypotheses a query: they are
@@ -89,6 +107,8 @@ struct LoopDetectionOptions : public OptionsBase<LoopDetectionOptions>
 		v.integer("max_hypotheses", max_hypotheses, 1, 100, "candidates verified per stream and frame");
 		v.integer("video_max_hypotheses", video_max_hypotheses, 0, 100, "the video stream's (0: max_hypotheses)");
 		v.real("hypothesis_floor", hypothesis_floor, 0.0, 1.0, "FAB-MAP posterior");
+		v.integer("video_neighbour_hypotheses", video_neighbour_hypotheses, 0, 10, "places each side of the best");
+		v.integer("neighbour_hypotheses", neighbour_hypotheses, 0, 10, "the lidar stream's");
 		v.real("odometry_gate_m", odometry_gate_m, 0.0, 1e6, "metres");
 		v.real("odometry_gate_per_m", odometry_gate_per_m, 0.0, 10.0, "of the distance driven");
 		v.real("odometry_gate_deg", odometry_gate_deg, 0.0, 180.0, "degrees");
