@@ -111,7 +111,7 @@ void CandidatesCsv::add(const FrameResult& f)
 	for (const auto& s : f.streams)
 		if (s.has_sensor)
 			writeCandidateRows(
-				m_out, s.stream, f.frame, f.timestamp_s, s.step, s.candidate_frames, s.loop ? s.loop->hypotheses.size() : 0);
+				m_out, s.stream, f.frame, f.timestamp_s, s.step, s.candidate_frames, s.loop ? s.loop->fabmap_hypotheses : 0);
 	if (!m_out) throw std::runtime_error(m_tmp + ": write failed");
 }
 

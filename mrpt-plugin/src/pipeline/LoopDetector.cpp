@@ -225,6 +225,7 @@ StreamFrameResult LoopDetector::processStream(StreamState& s, const SensorFrame&
 		loop.hypotheses.push_back(std::move(v));
 	};
 	for (const auto& h : hypotheses) verifyPlace(h.place, h.probability);
+	loop.fabmap_hypotheses = loop.hypotheses.size();
 	if (!verified)
 		for (const PlaceProbability& n : neighbourHypotheses(hypotheses, r.step.query, s.neighbour_hypotheses))
 			verifyPlace(n.place, n.probability);

@@ -41,13 +41,17 @@ struct StreamLoop
 	size_t query_frame = 0, match_frame = 0;
 	/** The hypotheses' summed posterior (the loop threshold applies to it). */
 	double probability = 0;
-	/** The chosen hypothesis: its rank (1: FAB-MAP's best), posterior and
-	 * verification. After the scan refinement, when it succeeded, its
-	 * transform and information replace the features' ones. */
+	/** The chosen hypothesis: its rank among `hypotheses` (1: FAB-MAP's
+	 * best), posterior and verification. After the scan refinement, when it
+	 * succeeded, its transform and information replace the features' ones. */
 	size_t rank = 1;
 	VerificationResult verification;
-	/** Every hypothesis verified, best first. */
+	/** Every hypothesis verified: FAB-MAP's candidates, best first, then
+	 * the neighbour hypotheses (LoopDetectionOptions::neighbourHypotheses)
+	 * when none of those verified. */
 	std::vector<LoopHypothesis> hypotheses;
+	/** The first this many of `hypotheses` are FAB-MAP's candidates. */
+	size_t fabmap_hypotheses = 0;
 	/** What registering the scans said of the chosen hypothesis. The lidar
 	 * stream's decision includes it; the video stream's is its features'
 	 * alone (an accepted video loop keeps its own transform when the scans
