@@ -46,6 +46,8 @@ TEST(NeighbourHypotheses, AreVerifiedOnlyWhenNoHypothesisIsAndAreTheBestCandidat
 			// FAB-MAP's hypotheses are the same, verified the same.
 			const size_t fabmap_hypotheses = ly->hypotheses.size();
 			ASSERT_GE(lx->hypotheses.size(), fabmap_hypotheses) << "frame " << f.index;
+			EXPECT_EQ(lx->fabmap_hypotheses, fabmap_hypotheses) << "frame " << f.index;
+			EXPECT_EQ(ly->fabmap_hypotheses, fabmap_hypotheses) << "frame " << f.index;
 			bool any = false;
 			for (size_t h = 0; h < fabmap_hypotheses; h++)
 			{

@@ -25,7 +25,7 @@ namespace placerec::detail
 {
 namespace
 {
-constexpr int kLanes = 16;	// centres a panel
+constexpr int kLanes = PackedCentres::kPanelWidth;	 // centres a panel
 constexpr int kRows = 6;  // descriptors a micro-kernel
 constexpr int kRowChunk = 32 * kRows;  // descriptors a thread takes at a time
 constexpr size_t kPanelChunk = 64;	// panels swept before the next ones
@@ -255,6 +255,13 @@ bool kernelAvailable(NearestKernel kernel)
 	}
 }
 
+NearestKernel fastestKernel()
+{
+	return kernelAvailable(NearestKernel::Avx512) ? NearestKernel::Avx512
+		: kernelAvailable(NearestKernel::Avx2)	  ? NearestKernel::Avx2
+												  : NearestKernel::Portable;
+}
+
 void nearestCentres(
 	const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
 	const PackedCentres& packed, std::vector<uint32_t>& word, std::vector<float>* dist2, NearestKernel kernel)
@@ -263,11 +270,7 @@ void nearestCentres(
 	if (dist2) dist2->resize(size_t(data.rows()));
 	if (data.rows() == 0) return;
 	const bool packed_ok = packed.k == uint32_t(centres.rows()) && packed.d == centres.cols() && packed.k > 0;
-	if (kernel == NearestKernel::Best)
-		kernel = !packed_ok										  ? NearestKernel::Portable
-			: kernelAvailable(NearestKernel::Avx512) ? NearestKernel::Avx512
-			: kernelAvailable(NearestKernel::Avx2)	 ? NearestKernel::Avx2
-													 : NearestKernel::Portable;
+	if (kernel == NearestKernel::Best) kernel = packed_ok ? fastestKernel() : NearestKernel::Portable;
 	if (kernel != NearestKernel::Portable && (!packed_ok || !kernelAvailable(kernel)))
 		throw std::invalid_argument("nearest-centre kernel not available here, or centres not packed for it");
 	if (kernel == NearestKernel::Avx512)

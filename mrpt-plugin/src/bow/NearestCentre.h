@@ -32,6 +32,8 @@ struct CacheLineAllocator
  * ones padded with centres no descriptor can be nearest to. */
 struct PackedCentres
 {
+	/** Centres a panel. */
+	static constexpr int kPanelWidth = 16;
 	uint32_t k = 0;
 	int d = 0;
 	/** Panel p, dimension t, lane l at (p * d + t) * 16 + l. */
@@ -51,6 +53,8 @@ enum class NearestKernel
 };
 /** Whether this CPU runs `kernel` (checked once). */
 bool kernelAvailable(NearestKernel kernel);
+/** The fastest kernel this CPU runs: AVX-512, else AVX2, else Portable. */
+NearestKernel fastestKernel();
 
 /** word[i] = argmin_c |x_i - c|^2 and, when dist2 is given, that squared
  * distance, for every row of `data`, on all cores. The AVX kernels need

@@ -17,7 +17,7 @@ namespace placerec::detail
 {
 namespace
 {
-constexpr size_t kLanes = 16;  // match descriptors a panel
+constexpr size_t kLanes = PackedCentres::kPanelWidth;  // match descriptors a panel
 constexpr int kRowChunk = 192;	// query descriptors kept in cache while the panels pass
 
 __attribute__((target("avx2,fma"))) void tileAvx2(
@@ -73,13 +73,16 @@ __attribute__((target("avx512f"))) void tileAvx512(
 	}
 	const __m512 minus2 = _mm512_set1_ps(-2.0f), zero = _mm512_setzero_ps();
 	const __m512 n0 = _mm512_load_ps(match_norms), n1 = _mm512_load_ps(match_norms + kLanes);
+	// The zero-masked max of all lanes is the max: GCC 12's _mm512_max_ps
+	// passes an undefined vector through and warns of it (-Wuninitialized).
+	constexpr __mmask16 kAll = 0xFFFF;
 #pragma GCC unroll 12
 	for (int r = 0; r < kRows; r++)
 	{
 		const __m512 qn = _mm512_set1_ps(query_norms[r]);
 		float* o = out + size_t(r) * out_stride;
-		_mm512_store_ps(o, _mm512_max_ps(zero, _mm512_fmadd_ps(minus2, acc0[r], _mm512_add_ps(qn, n0))));
-		_mm512_store_ps(o + kLanes, _mm512_max_ps(zero, _mm512_fmadd_ps(minus2, acc1[r], _mm512_add_ps(qn, n1))));
+		_mm512_store_ps(o, _mm512_maskz_max_ps(kAll, zero, _mm512_fmadd_ps(minus2, acc0[r], _mm512_add_ps(qn, n0))));
+		_mm512_store_ps(o + kLanes, _mm512_maskz_max_ps(kAll, zero, _mm512_fmadd_ps(minus2, acc1[r], _mm512_add_ps(qn, n1))));
 	}
 }
 
@@ -142,11 +145,7 @@ void squaredDistances(const DescriptorMatrix& q, const DescriptorMatrix& m, Dist
 {
 	if (q.cols() != m.cols() && q.rows() > 0 && m.rows() > 0)
 		throw std::invalid_argument("squaredDistances: descriptors of different lengths");
-	if (kernel == NearestKernel::Best)
-		kernel = q.rows() == 0 || m.rows() == 0 ? NearestKernel::Portable
-			: kernelAvailable(NearestKernel::Avx512) ? NearestKernel::Avx512
-			: kernelAvailable(NearestKernel::Avx2)	 ? NearestKernel::Avx2
-													 : NearestKernel::Portable;
+	if (kernel == NearestKernel::Best) kernel = fastestKernel();
 	if (!kernelAvailable(kernel)) throw std::invalid_argument("squaredDistances: that kernel does not run on this CPU");
 	if (kernel == NearestKernel::Portable || q.rows() == 0 || m.rows() == 0)
 		portableDistances(q, m, out);
