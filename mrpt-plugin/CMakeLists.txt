@@ -12,6 +12,7 @@ set(PLACEREC_SOURCES
   src/core/BeamTable.cpp
   src/core/FrameGrouper.cpp
   src/core/LidarCloud.cpp
+  src/core/PointGrid.cpp
   src/core/PoseInformation.cpp
   src/core/RigidTransform.cpp
   src/core/Trajectory.cpp
@@ -56,6 +57,8 @@ set(PLACEREC_SOURCES
   src/verify/FreeSpace.cpp
   src/verify/GeometricVerifier.cpp
   src/verify/MatchesAtPose.cpp
+  src/verify/NearestInRows.cpp
+  src/verify/PreparedScanCache.cpp
   src/verify/ProjectionVerifier.cpp
   src/verify/ScanCheck.cpp
   src/verify/ScanRefinement.cpp

@@ -39,6 +39,7 @@ add_executable(placerec_unittests
   unit/NewPlaceLikelihood_unittest.cpp
   unit/NeighbourSweeps_unittest.cpp
   unit/FrameSelector_unittest.cpp
+  unit/NearestInRows_unittest.cpp
   unit/ObservationAppearance_unittest.cpp
   unit/Options_unittest.cpp
   unit/PoseGraph_unittest.cpp
@@ -57,6 +58,7 @@ add_executable(placerec_unittests
   unit/TranslationProfile_unittest.cpp
   unit/TumFile_unittest.cpp
   unit/TwoWayAgreement_unittest.cpp
+  unit/PointGrid_unittest.cpp
   unit/VdLsdExtractor_unittest.cpp
   unit/Vocabulary_unittest.cpp
   unit/ViewerModel_unittest.cpp

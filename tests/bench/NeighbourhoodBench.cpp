@@ -6,7 +6,9 @@
 // scan). A ball of radius r at range rho spans asin(r / rho) in every
 // direction, so the grid must visit a window of cells that is wide near the
 // sensor; it finds the same neighbours (checked) but visits several times
-// as many candidates.
+// as many candidates. A grid of cubic cells (core/PointGrid, VD-LSD's
+// since 2026-12-24) finds exactly the k-d tree's neighbours faster: its
+// cells are the ball's own scale wherever the point is.
 #include <benchmark/benchmark.h>
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/io/KittiFiles.h>
@@ -14,6 +16,7 @@
 #include <cmath>
 
 #include "TestData.h"
+#include "core/PointGrid.h"
 #include "core/PointKdTree.h"
 
 using namespace placerec;
@@ -169,4 +172,41 @@ BENCHMARK(BM_NeighbourhoodsAngularGrid)
 	->Args({10, 20})
 	->Args({30, 10})
 	->Args({30, 20})
+	->Unit(benchmark::kMillisecond);
+
+// Args: radius in decimetres, cell size in decimetres. Every point's
+// neighbours as VD-LSD finds them: by cell (visitNeighboursOfCell, the
+// shape pass) where the radius fits a cell, else point by point (within).
+static void BM_NeighbourhoodsCellGrid(benchmark::State& state)
+{
+	const auto& pts = thinnedKittiScan();
+	const float r = float(state.range(0)) / 10;
+	const double cell = double(state.range(1)) / 10 * (1 + 1e-6);
+	size_t found = 0;
+	std::vector<uint32_t> scratch;
+	for (auto _ : state)
+	{
+		const PointGrid grid(pts, cell);
+		found = 0;
+		if (double(r) <= cell)
+			for (size_t c = 0; c < grid.cells(); c++)
+				grid.visitNeighboursOfCell(
+					c, r, scratch, [&](uint32_t, const std::vector<uint32_t>& around) { found += around.size(); });
+		else
+			for (const auto& p : pts)
+			{
+				grid.within(p, r, scratch);
+				found += scratch.size();
+			}
+	}
+	const size_t by_tree = kdTreeCount(pts, r);
+	if (found != by_tree) state.SkipWithError("the cell grid found other neighbours than the k-d tree");
+	state.counters["neighbours"] = double(found);
+	state.counters["kd_tree_neighbours"] = double(by_tree);
+}
+BENCHMARK(BM_NeighbourhoodsCellGrid)
+	->ArgNames({"radius_dm", "cell_dm"})
+	->Args({10, 10})
+	->Args({30, 10})
+	->Args({30, 30})
 	->Unit(benchmark::kMillisecond);

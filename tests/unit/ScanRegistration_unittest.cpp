@@ -4,8 +4,12 @@
 // scans.
 #include <gtest/gtest.h>
 #include <placerec/core/SplitMix64.h>
+#include <placerec/core/RigidTransform.h>
+#include <placerec/verify/PreparedScanCache.h>
 #include <placerec/verify/ScanRefinement.h>
 #include <placerec/verify/ScanRegistration.h>
+
+#include <thread>
 
 using namespace placerec;
 
@@ -383,4 +387,66 @@ TEST(ScanRefinement, RegistrationCloudTakesTheLocalMapOnlyWhenAsked)
 	bool found = false;
 	for (const auto& p : mapped) found |= (p - Eigen::Vector3f(10.2f, 5, 1)).norm() < 0.15f;
 	EXPECT_TRUE(found);
+}
+
+// The loop detector refines against its places' cached prepared scans: a
+// cached one must register exactly as one prepared for the refinement.
+TEST(PreparedScanCache, ACachedScanRefinesExactlyAsAFreshOne)
+{
+	VerificationOptions o;
+	const auto match = std::make_shared<RegistrationScan>();
+	match->points = street(1);
+	const auto query = seenFrom(street(2), pose(2.3, -0.6, 0, 0.1, 0, 0));
+	VerificationResult fresh, cached;
+	fresh.accepted = cached.accepted = true;
+	fresh.T_match_query = cached.T_match_query = toTPose(pose(2.0, -0.4, 0, 0.08, 0, 0));
+	const ScanRefinementResult a = refineWithScanRegistration(fresh, query, *match, o);
+	PreparedScanCache cache(4, refinementParams(o));
+	const auto prepared = cache.get(5, match);
+	const ScanRefinementResult b = refineWithScanRegistration(cached, query, *match, *prepared, o);
+	ASSERT_EQ(a.check, ScanCheck::Refined) << fresh.reason;
+	EXPECT_EQ(b.check, a.check);
+	EXPECT_EQ(cached.reason, fresh.reason);
+	EXPECT_EQ(toIsometry(cached.T_match_query).matrix(), toIsometry(fresh.T_match_query).matrix());
+	EXPECT_EQ(cached.information, fresh.information);
+	EXPECT_EQ(b.overlap, a.overlap);
+	EXPECT_EQ(b.weakest_constraint, a.weakest_constraint);
+	// The same place again is the same prepared scan.
+	EXPECT_EQ(cache.get(5, match).get(), prepared.get());
+	EXPECT_EQ(cache.prepared(), 1u);
+}
+
+TEST(PreparedScanCache, KeepsTheMostRecentlyUsedPlacesAndPreparesEachOnceAcrossThreads)
+{
+	VerificationOptions o;
+	PreparedScanCache cache(2, refinementParams(o));
+	std::vector<std::shared_ptr<RegistrationScan>> scans;
+	for (uint64_t seed = 1; seed <= 3; seed++)
+	{
+		scans.push_back(std::make_shared<RegistrationScan>());
+		scans.back()->points = street(seed);
+	}
+	const PreparedScan* first = cache.get(1, scans[0]).get();
+	cache.get(2, scans[1]);
+	EXPECT_EQ(cache.get(1, scans[0]).get(), first);  // 1 used last: 2 leaves next
+	cache.get(3, scans[2]);
+	EXPECT_EQ(cache.size(), 2u);
+	EXPECT_EQ(cache.prepared(), 3u);
+	EXPECT_EQ(cache.get(1, scans[0]).get(), first);
+	EXPECT_EQ(cache.prepared(), 3u);
+	cache.get(2, scans[1]);
+	EXPECT_EQ(cache.prepared(), 4u) << "place 2 was the least recently used";
+	// Two streams asking for a new place at once prepare it once.
+	std::vector<std::thread> threads;
+	std::vector<const PreparedScan*> got(4);
+	for (size_t t = 0; t < got.size(); t++)
+		threads.emplace_back([&, t] { got[t] = cache.get(9, scans[2]).get(); });
+	for (auto& t : threads) t.join();
+	EXPECT_EQ(cache.prepared(), 5u);
+	for (const PreparedScan* p : got) EXPECT_EQ(p, got[0]);
+	// A prepared scan outlives its eviction while a refinement holds it.
+	const auto held = cache.get(1, scans[0]);
+	cache.get(2, scans[1]);
+	cache.get(3, scans[2]);
+	EXPECT_GT(held->overlapAt(scans[0]->points, Eigen::Isometry3d::Identity()).overlap, 0.99);
 }

@@ -1,74 +1,65 @@
 /* Multi-sensor place recognition (placerec). */
-#include "../core/PointKdTree.h"
+#include "../core/CellIds.h"
+#include "../core/PointGrid.h"
 
 #include <placerec/features/VdLsdExtractor.h>
 #include <placerec/app/CommandLine.h>
 
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace placerec
 {
 namespace
 {
-using CloudView = PointCloudView;
-using KdTree = PointKdTree;
+/** Property indices (propertyNames()) by the work they take: the three
+ * absolute offsets come with every pair, the rest only when a layout
+ * reads them. */
+constexpr uint32_t kOffsetNorms = 0xFu << 3;	   // pos_xy .. pos_xyz: square roots
+constexpr uint32_t kRotations = 0x1FFu << 7;	   // rot_11 .. rot_33: a 3x3 product
 
-/** nanoflann result set that keeps only the indices, as 32-bit ints. */
-struct IndexCollector
+/** Properties 16 - 21 of a neighbour depend on its own shape alone: made
+ * once a point, not once a pair. */
+std::array<float, 6> dispersionOf(const LocalShape& s)
 {
-	float radius_sq;
-	std::vector<uint32_t>& out;
-	void init() { out.clear(); }
-	size_t size() const { return out.size(); }
-	bool full() const { return true; }
-	bool addPoint(float dist_sq, size_t index)
-	{
-		if (dist_sq < radius_sq) out.push_back(uint32_t(index));
-		return true;
-	}
-	float worstDist() const { return radius_sq; }
-};
-
-/** Indices of the points within `radius` of `q`, in the tree's order:
- * the same scan always gives the same order (the tree is deterministic),
- * and a moved scan the same neighbours, whose sums differ by rounding only,
- * as their coordinates do (sorting them cost 14% of the extractor). */
-void radiusSearch(const KdTree& tree, const Eigen::Vector3f& q, float radius, std::vector<uint32_t>& out)
-{
-	IndexCollector collect{radius * radius, out};
-	collect.init();
-	tree.radiusSearchCustomCallback(q.data(), collect, nanoflann::SearchParams(32, 0, false));
+	const Eigen::Vector3f l = s.eigenvalues;
+	const float sum = l.sum();
+	return {l[0] / sum,
+			l[1] / sum,
+			l[2] / sum,
+			l[0] > 0 ? l[1] / l[0] : 0.f,
+			l[0] > 0 ? l[2] / l[0] : 0.f,
+			l[1] > 0 ? l[2] / l[1] : 0.f};
 }
 
-/** All 22 properties of neighbour n seen from point p (class comment). */
+/** The properties of neighbour n seen from point p (class comment) that
+ * `needed` asks for (bits by index); the others are left as they were. */
 void properties(const Eigen::Vector3f& xp, const LocalShape& sp, const Eigen::Vector3f& xn, const LocalShape& sn,
-				float radius, float out[22])
+				const std::array<float, 6>& dispersion_n, float radius, uint32_t needed, float out[22])
 {
 	const Eigen::Vector3f d = sp.axes.transpose() * (xn - xp) / radius;
 	const float u = std::abs(d.x()), v = std::abs(d.y()), w = std::abs(d.z());
 	out[0] = u;
 	out[1] = v;
 	out[2] = w;
-	out[3] = std::sqrt(u * u + v * v);
-	out[4] = std::sqrt(u * u + w * w);
-	out[5] = std::sqrt(v * v + w * w);
-	out[6] = std::sqrt(u * u + v * v + w * w);
-	const Eigen::Matrix3f r = sp.axes.transpose() * sn.axes;
-	for (int i = 0; i < 3; i++)
-		for (int j = 0; j < 3; j++) out[7 + 3 * i + j] = std::abs(r(i, j));
-	const Eigen::Vector3f l = sn.eigenvalues;
-	const float sum = l.sum();
-	out[16] = l[0] / sum;
-	out[17] = l[1] / sum;
-	out[18] = l[2] / sum;
-	out[19] = l[0] > 0 ? l[1] / l[0] : 0.f;
-	out[20] = l[0] > 0 ? l[2] / l[0] : 0.f;
-	out[21] = l[1] > 0 ? l[2] / l[1] : 0.f;
+	if (needed & kOffsetNorms)
+	{
+		out[3] = std::sqrt(u * u + v * v);
+		out[4] = std::sqrt(u * u + w * w);
+		out[5] = std::sqrt(v * v + w * w);
+		out[6] = std::sqrt(u * u + v * v + w * w);
+	}
+	if (needed & kRotations)
+	{
+		const Eigen::Matrix3f r = sp.axes.transpose() * sn.axes;
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++) out[7 + 3 * i + j] = std::abs(r(i, j));
+	}
+	std::copy(dispersion_n.begin(), dispersion_n.end(), out + 16);
 }
 }  // namespace
 
@@ -128,28 +119,25 @@ VdLsdExtractor::VdLsdExtractor(const VdLsdOptions& options)
 std::vector<Eigen::Vector3f> voxelThin(const std::vector<Eigen::Vector3f>& points, double voxel_size_m)
 {
 	if (voxel_size_m <= 0) return points;
-	struct Cell
-	{
-		Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-		uint32_t n = 0;
-		uint32_t order = 0;
-	};
-	std::unordered_map<uint64_t, Cell> cells;
-	cells.reserve(points.size());
+	// Cells numbered in order of first appearance, each point's sum in
+	// point order: the result is deterministic.
+	CellIds ids(points.size() / 2);
+	std::vector<Eigen::Vector3d> sums;
+	std::vector<uint32_t> counts;
 	const double inv = 1.0 / voxel_size_m;
 	for (const auto& p : points)
 	{
-		// 21 bits a coordinate: +-10 km at 1 cm voxels.
-		auto key = [&](float c) { return uint64_t(int64_t(std::floor(c * inv)) + (1 << 20)) & 0x1FFFFF; };
-		const uint64_t k = key(p.x()) | key(p.y()) << 21 | key(p.z()) << 42;
-		auto [it, fresh] = cells.try_emplace(k);
-		if (fresh) it->second.order = uint32_t(cells.size() - 1);
-		it->second.sum += p.cast<double>();
-		it->second.n++;
+		const uint32_t c = ids.insert(cellKey(cellCoordinate(p.x(), inv), cellCoordinate(p.y(), inv), cellCoordinate(p.z(), inv)));
+		if (c == sums.size())
+		{
+			sums.emplace_back(Eigen::Vector3d::Zero());
+			counts.push_back(0);
+		}
+		sums[c] += p.cast<double>();
+		counts[c]++;
 	}
-	// Output in order of first appearance, so the result is deterministic.
-	std::vector<Eigen::Vector3f> out(cells.size());
-	for (const auto& [k, c] : cells) out[c.order] = (c.sum / c.n).cast<float>();
+	std::vector<Eigen::Vector3f> out(sums.size());
+	for (size_t c = 0; c < sums.size(); c++) out[c] = (sums[c] / counts[c]).cast<float>();
 	return out;
 }
 
@@ -164,11 +152,11 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input,
 	f.descriptors.resize(0, Eigen::Index(m_words.length));
 	if (pts.empty()) return f;
 
-	const CloudView view{pts};
-	KdTree tree(3, view, nanoflann::KDTreeSingleIndexAdaptorParams(32));
-	tree.buildIndex();
 	const float shape_radius = float(m_options.shape_radius_m);
 	const float radius = float(m_options.support_radius_m);
+	// Cells a little larger than the shape radius: a cell's neighbours
+	// within it lie in the 27 cells around it, whatever the rounding.
+	const PointGrid grid(pts, double(shape_radius) * (1 + 1e-6));
 
 	// The local shape of every point (neighbours need theirs too), on all
 	// cores; unoriented: only salient points need the sign rule. When the
@@ -180,13 +168,12 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input,
 #pragma omp parallel
 	{
 		std::vector<uint32_t> nb_t;
-#pragma omp for schedule(dynamic, 256)
-		for (size_t i = 0; i < pts.size(); i++)
-		{
-			radiusSearch(tree, pts[i], shape_radius, nb_t);
-			shapes[i] = localShapeOf(pts, nb_t, size_t(m_options.min_neighbours), false);
-			if (keep_lists) lists[i] = nb_t;
-		}
+#pragma omp for schedule(dynamic, 32)
+		for (size_t c = 0; c < grid.cells(); c++)
+			grid.visitNeighboursOfCell(c, shape_radius, nb_t, [&](uint32_t i, const std::vector<uint32_t>& around) {
+				shapes[i] = localShapeOf(pts, around, size_t(m_options.min_neighbours), false);
+				if (keep_lists) lists[i] = around;
+			});
 	}
 	// Salient candidates, then non-maximum suppression (ties: lower index),
 	// on all cores.
@@ -202,7 +189,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input,
 			bool best = true;
 			if (nms_radius > 0)
 			{
-				if (!keep_lists) radiusSearch(tree, pts[i], nms_radius, nb_t);
+				if (!keep_lists) grid.within(pts[i], nms_radius, nb_t);
 				const std::vector<uint32_t>& around = keep_lists ? lists[i] : nb_t;
 				const float si = shapes[i].saliency();
 				for (uint32_t j : around)
@@ -246,15 +233,22 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input,
 		else
 			row.setConstant(1.f / float(length));
 	};
+	uint32_t needed = 0;
+	for (const HistogramLayout* layout : {&m_words, verification})
+		if (layout)
+			for (int p : layout->properties) needed |= 1u << p;
+	std::vector<std::array<float, 6>> dispersion(pts.size());
+	for (size_t i = 0; i < pts.size(); i++)
+		if (shapes[i].valid) dispersion[i] = dispersionOf(shapes[i]);
 #pragma omp parallel
 	{
 		std::vector<uint32_t> nb_t;
-		float props[22];
+		float props[22] = {};
 #pragma omp for schedule(dynamic, 8)
 	for (size_t k = 0; k < kept.size(); k++)
 	{
 		const uint32_t i = kept[k];
-		if (!support_is_shape) radiusSearch(tree, pts[i], radius, nb_t);
+		if (!support_is_shape) grid.within(pts[i], radius, nb_t);
 		const std::vector<uint32_t>& around = support_is_shape ? lists[i] : nb_t;
 		const float saliency = shapes[i].saliency();
 		const LocalShape own = localShapeOf(pts, around, size_t(m_options.min_neighbours), true);	// oriented
@@ -265,7 +259,7 @@ VdLsdFeatures VdLsdExtractor::extract(const std::vector<Eigen::Vector3f>& input,
 		for (uint32_t j : around)
 		{
 			if (j == i || !shapes[j].valid) continue;
-			properties(pts[i], own, pts[j], shapes[j], radius, props);
+			properties(pts[i], own, pts[j], shapes[j], dispersion[j], radius, needed, props);
 			f.descriptors(Eigen::Index(k), Eigen::Index(m_words.binOf(props))) += 1.f;
 			if (verification)
 				f.verification_descriptors(Eigen::Index(k), Eigen::Index(verification->binOf(props))) += 1.f;

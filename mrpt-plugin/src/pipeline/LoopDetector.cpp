@@ -15,6 +15,11 @@ namespace placerec
 {
 namespace
 {
+/** Places whose prepared scans are kept: a revisit's frames refine against
+ * the places of a few tens of metres of road, and both streams of a frame
+ * against the same ones. */
+constexpr size_t kPreparedScans = 32;
+
 double msSince(std::chrono::steady_clock::time_point t0)
 {
 	return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -157,7 +162,9 @@ struct LoopDetector::StreamState
 LoopDetector::LoopDetector(
 	std::vector<StreamModel> streams, const FabMapOptions& fabmap, const VerificationOptions& verification,
 	const LoopDetectionOptions& options)
-	: m_verification(verification), m_options(options)
+	: m_prepared_scans(std::make_unique<PreparedScanCache>(kPreparedScans, refinementParams(verification))),
+	  m_verification(verification),
+	  m_options(options)
 {
 	for (auto& m : streams)
 	{
@@ -268,7 +275,9 @@ void LoopDetector::chooseHypothesis(StreamLoop& loop, bool decides_with_scans, c
 			continue;
 		}
 		VerificationResult v = loop.hypotheses[k].verification;
-		const ScanRefinementResult r = refineWithScanRegistration(v, query->points, *it->second, m_verification);
+		const auto prepared = m_prepared_scans->get(it->first, it->second);
+		const ScanRefinementResult r =
+			refineWithScanRegistration(v, query->points, *it->second, *prepared, m_verification);
 		if (r.check == ScanCheck::Refined || !decides_with_scans)
 		{
 			if (r.check == ScanCheck::Refined)

@@ -8,6 +8,7 @@
 
 #include "DescriptorDistances.h"
 #include "MatchesAtPose.h"
+#include "NearestInRows.h"
 #include "SlideRival.h"
 #include "TwoWayAgreement.h"
 #include "VerificationGates.h"
@@ -37,29 +38,16 @@ void appendRatioTestMatches(
 	detail::DistanceRows d;
 	detail::squaredDistances(qd, md, d);
 	// Each match feature's nearest query feature (the first of equals).
-	std::vector<Eigen::Index> best_of_match(size_t(nm), -1);
-	if (mutual)
-	{
-		std::vector<float> nearest_of_match(size_t(nm), std::numeric_limits<float>::infinity());
-		for (Eigen::Index i = 0; i < nq; i++)
-		{
-			const float* row = d.row(i);
-			for (Eigen::Index j = 0; j < nm; j++)
-				if (row[j] < nearest_of_match[size_t(j)])
-				{
-					nearest_of_match[size_t(j)] = row[j];
-					best_of_match[size_t(j)] = i;
-				}
-		}
-	}
+	std::vector<Eigen::Index> best_of_match;
+	if (mutual) detail::nearestRowOfColumns(d, best_of_match);
+	std::vector<NearestTwo> nearest;
+	detail::nearestTwoOfRows(d, nearest);
 	const float r2 = float(ratio * ratio);
 	for (Eigen::Index i = 0; i < nq; i++)
 	{
-		NearestTwo nearest;
-		const float* row = d.row(i);
-		for (Eigen::Index j = 0; j < nm; j++) nearest.offer(row[j], size_t(j));
-		if (!nearest.found() || !(nearest.best < r2 * nearest.second)) continue;
-		const Eigen::Index arg = Eigen::Index(nearest.arg);
+		const NearestTwo& n = nearest[size_t(i)];
+		if (!n.found() || !(n.best < r2 * n.second)) continue;
+		const Eigen::Index arg = Eigen::Index(n.arg);
 		if (mutual && best_of_match[size_t(arg)] != i) continue;
 		out.emplace_back(size_t(i), size_t(arg));
 	}

@@ -135,15 +135,28 @@ ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const RegistrationScan& match_scan,
 	const VerificationOptions& o)
 {
-	const std::vector<Eigen::Vector3f>& match = match_scan.points;
-	ScanRefinementResult out;
-	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
+	const PreparedScan prepared(match_scan.points, refinementParams(o));
+	return refineWithScanRegistration(v, query, match_scan, prepared, o);
+}
+
+ScanRegistrationParams refinementParams(const VerificationOptions& o)
+{
 	ScanRegistrationParams params;
 	params.structure_spacing_rad = o.scan_sample_spacing_deg * M_PI / 180;
 	// Most refinements at sensor rate are of wrong candidates, each a whole
 	// ICP: a quarter of the query's points while the pose is found.
 	params.coarse_stride = 4;
-	const PreparedScan prepared(match, params);
+	return params;
+}
+
+ScanRefinementResult refineWithScanRegistration(
+	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const RegistrationScan& match_scan,
+	const PreparedScan& prepared, const VerificationOptions& o)
+{
+	const std::vector<Eigen::Vector3f>& match = match_scan.points;
+	const ScanRegistrationParams& params = prepared.params();
+	ScanRefinementResult out;
+	const Eigen::Isometry3d initial = toIsometry(v.T_match_query);
 	const ScanRegistrationResult reg = prepared.align(query, initial);
 	const Eigen::Isometry3d correction = initial.inverse() * reg.T_match_query;
 	const double moved_m = correction.translation().norm();

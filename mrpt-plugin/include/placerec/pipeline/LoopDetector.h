@@ -5,6 +5,7 @@
 #include <placerec/fabmap/FabMap.h>
 #include <placerec/pipeline/LoopDetectionOptions.h>
 #include <placerec/verify/GeometricVerifier.h>
+#include <placerec/verify/PreparedScanCache.h>
 #include <placerec/verify/ScanRefinement.h>
 
 #include <map>
@@ -172,6 +173,8 @@ class LoopDetector
 	std::vector<std::unique_ptr<StreamState>> m_streams;
 	/** Thinned scans (vehicle frame) of the frames that created a place. */
 	std::map<size_t, std::shared_ptr<const Cloud>> m_place_clouds;
+	/** Their prepared scans, for the places refined against most recently. */
+	std::unique_ptr<PreparedScanCache> m_prepared_scans;
 	/** Each stream verifies with its own options (StreamState); these are
 	 * the shared ones, for the scan refinement. */
 	VerificationOptions m_verification;

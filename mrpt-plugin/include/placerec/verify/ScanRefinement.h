@@ -97,6 +97,13 @@ std::pair<double, Eigen::Vector3d> weakestTranslationConstraint(
 ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const RegistrationScan& match,
 	const VerificationOptions& options);
+/** The same with `match` prepared already (refinementParams(options); a
+ * PreparedScanCache's), which it must be of. */
+ScanRefinementResult refineWithScanRegistration(
+	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const RegistrationScan& match,
+	const PreparedScan& prepared, const VerificationOptions& options);
+/** The registration parameters of the refinement. */
+ScanRegistrationParams refinementParams(const VerificationOptions& options);
 /** The same, `match` seen from its vehicle frame's origin. */
 ScanRefinementResult refineWithScanRegistration(
 	VerificationResult& v, const std::vector<Eigen::Vector3f>& query, const std::vector<Eigen::Vector3f>& match,
