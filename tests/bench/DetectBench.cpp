@@ -18,6 +18,8 @@
 #include <placerec/slam/DriveLoopCloser.h>
 #include <placerec/slam/PoseGraphOptions.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -217,6 +219,15 @@ const RevisitDrive& revisitDrive()
 	return d;
 }
 
+/** User and system CPU time of the whole process so far (every thread). */
+double processCpuMs()
+{
+	rusage u{};
+	getrusage(RUSAGE_SELF, &u);
+	auto ms = [](const timeval& t) { return 1e3 * double(t.tv_sec) + 1e-3 * double(t.tv_usec); };
+	return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
 /** The mean and the 95th percentile of a stage's milliseconds a frame. */
 void reportStage(benchmark::State& state, const std::string& name, std::vector<double> ms)
 {
@@ -238,9 +249,11 @@ static void BM_RealJobKittiSizeWithRevisits(benchmark::State& state)
 	const auto& d = revisitDrive();
 	std::map<std::string, std::vector<double>> stages;
 	size_t loops = 0, optimisations = 0;
+	double cpu_ms = 0;
 	for (auto _ : state)
 	{
 		stages.clear();
+		const double cpu0 = processCpuMs();
 		NeighbourSweeps local_maps(d.settings.reading.lidar);
 		DriveLoopCloser closer(
 			std::make_unique<LoopDetector>(d.models, d.settings.fabmap, d.settings.verification, d.settings.loops),
@@ -273,6 +286,7 @@ static void BM_RealJobKittiSizeWithRevisits(benchmark::State& state)
 		timed([&] { local_maps.flush(d.odometry, close); });
 		loops = closer.loops().size();
 		optimisations = closer.onlineOptimisations();
+		cpu_ms = processCpuMs() - cpu0;
 	}
 	// The flush hands on the last frame (the local map's lag): its time is
 	// the frame's, and the first push's the local map's alone.
@@ -280,6 +294,9 @@ static void BM_RealJobKittiSizeWithRevisits(benchmark::State& state)
 	state.counters["frames_per_s"] =
 		benchmark::Counter(double(d.sweeps.size()), benchmark::Counter::kIsIterationInvariantRate);
 	state.counters["frames"] = double(d.sweeps.size());
+	// CPU time a frame over both cores: what the rate could reach if the
+	// cores never waited (cpu_ms_per_frame / 2 ms a frame).
+	state.counters["cpu_ms_per_frame"] = cpu_ms / double(d.sweeps.size());
 	state.counters["revisits"] = double(d.revisits);
 	state.counters["loops"] = double(loops);
 	state.counters["optimisations"] = double(optimisations);

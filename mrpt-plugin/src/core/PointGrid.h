@@ -17,9 +17,11 @@ namespace placerec
  * suppression and support neighbours). It finds exactly the k-d tree's
  * neighbours, the points p with |q - p|^2 < r^2 summed in float over x,
  * y, z as nanoflann sums them, in another (deterministic) order: cell by
- * cell, by index within a cell. On the thinned KITTI scan it is 1.6x the
- * k-d tree's speed at the shape radius and 3.7x at the support radius, and
- * builds in a tenth of the time (tests/bench/NeighbourhoodBench.cpp). */
+ * cell, by index within a cell. On the thinned KITTI scan, every point's
+ * neighbours at the shape radius (1 m cells, cell by cell) took 19.8 ms
+ * against the k-d tree's 30.0, build included; at three cells' radius
+ * point by point 113 ms against 71.6, which VD-LSD pays for its 1,500
+ * salient points only (tests/bench/NeighbourhoodBench.cpp). */
 class PointGrid
 {
    public:
