@@ -12,13 +12,6 @@ using detail::NearestKernel;
 
 namespace
 {
-std::vector<NearestKernel> kernelsHere()
-{
-	std::vector<NearestKernel> kernels = {NearestKernel::Portable};
-	for (auto k : {NearestKernel::Avx2, NearestKernel::Avx512})
-		if (detail::kernelAvailable(k)) kernels.push_back(k);
-	return kernels;
-}
 
 DescriptorMatrix histograms(int rows, int dim, std::mt19937_64& rng)
 {
@@ -45,7 +38,7 @@ TEST(DescriptorDistances, EveryKernelGivesTheSquaredDistancesOfTheDefinition)
 	{
 		SCOPED_TRACE(std::to_string(nq) + " x " + std::to_string(nm) + " descriptors of " + std::to_string(dim));
 		const DescriptorMatrix q = histograms(nq, dim, rng), m = histograms(nm, dim, rng);
-		for (const NearestKernel kernel : kernelsHere())
+		for (const NearestKernel kernel : detail::availableKernels())
 		{
 			SCOPED_TRACE("kernel " + std::to_string(int(kernel)));
 			detail::DistanceRows d;
@@ -70,7 +63,7 @@ TEST(DescriptorDistances, TheSameDescriptorIsAtDistanceZero)
 {
 	std::mt19937_64 rng(3);
 	const DescriptorMatrix q = histograms(40, 243, rng);
-	for (const NearestKernel kernel : kernelsHere())
+	for (const NearestKernel kernel : detail::availableKernels())
 	{
 		SCOPED_TRACE("kernel " + std::to_string(int(kernel)));
 		detail::DistanceRows d;

@@ -25,13 +25,6 @@ detail::DistanceRows tiedDistances(Eigen::Index rows, Eigen::Index cols, std::mt
 	return d;
 }
 
-std::vector<NearestKernel> kernelsHere()
-{
-	std::vector<NearestKernel> kernels = {NearestKernel::Portable};
-	for (auto k : {NearestKernel::Avx2, NearestKernel::Avx512})
-		if (detail::kernelAvailable(k)) kernels.push_back(k);
-	return kernels;
-}
 }  // namespace
 
 // Every kernel against offering each value to NearestTwo in column order,
@@ -45,7 +38,7 @@ TEST(NearestInRows, EveryKernelGivesTheSequentialScansResults)
 	{
 		SCOPED_TRACE(std::to_string(rows) + " x " + std::to_string(cols));
 		const detail::DistanceRows d = tiedDistances(rows, cols, rng);
-		for (const NearestKernel kernel : kernelsHere())
+		for (const NearestKernel kernel : detail::availableKernels())
 		{
 			SCOPED_TRACE("kernel " + std::to_string(int(kernel)));
 			std::vector<NearestTwo> nearest;
@@ -81,7 +74,7 @@ TEST(NearestInRows, TheFirstOfEqualsIsTheNearestAndTheTieItsSecond)
 	for (int j = 0; j < 24; j++) m(j, 0) = 3.f;
 	m(3, 0) = m(19, 0) = 2.f;
 	m(20, 0) = std::sqrt(2.f);
-	for (const NearestKernel kernel : kernelsHere())
+	for (const NearestKernel kernel : detail::availableKernels())
 	{
 		detail::DistanceRows d;
 		detail::squaredDistances(q, m, d, NearestKernel::Portable);

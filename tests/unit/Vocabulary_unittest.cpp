@@ -79,9 +79,7 @@ TEST(Vocabulary, AvxKernelsFindTheNearestCentreAsEigenDoes)
 	using detail::NearestKernel;
 	std::mt19937_64 rng(5);
 	std::uniform_real_distribution<float> u(0.f, 1.f);
-	std::vector<NearestKernel> kernels = {NearestKernel::Portable};
-	for (auto k : {NearestKernel::Avx2, NearestKernel::Avx512})
-		if (detail::kernelAvailable(k)) kernels.push_back(k);
+	const std::vector<NearestKernel> kernels = detail::availableKernels();
 	for (const auto& [n, k, d] : {std::tuple{1000, 1003, 128}, std::tuple{5, 17, 37}, std::tuple{389, 1, 64}})
 	{
 		SCOPED_TRACE(std::to_string(n) + " descriptors, " + std::to_string(k) + " centres of " + std::to_string(d));

@@ -255,6 +255,14 @@ bool kernelAvailable(NearestKernel kernel)
 	}
 }
 
+std::vector<NearestKernel> availableKernels()
+{
+	std::vector<NearestKernel> kernels = {NearestKernel::Portable};
+	for (const NearestKernel k : {NearestKernel::Avx2, NearestKernel::Avx512})
+		if (kernelAvailable(k)) kernels.push_back(k);
+	return kernels;
+}
+
 NearestKernel fastestKernel()
 {
 	return kernelAvailable(NearestKernel::Avx512) ? NearestKernel::Avx512

@@ -55,6 +55,8 @@ enum class NearestKernel
 bool kernelAvailable(NearestKernel kernel);
 /** The fastest kernel this CPU runs: AVX-512, else AVX2, else Portable. */
 NearestKernel fastestKernel();
+/** Every kernel this CPU runs, Portable first (the tests' loop over them). */
+std::vector<NearestKernel> availableKernels();
 
 /** word[i] = argmin_c |x_i - c|^2 and, when dist2 is given, that squared
  * distance, for every row of `data`, on all cores. The AVX kernels need

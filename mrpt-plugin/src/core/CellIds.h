@@ -22,6 +22,12 @@ inline uint64_t cellKey(int64_t x, int64_t y, int64_t z)
  * within r of it (floor of a rounded product is monotone in v). */
 inline int64_t cellCoordinate(double v, double inv_size) { return int64_t(std::floor(v * inv_size)); }
 
+/** The key of the cell holding point (x, y, z). */
+inline uint64_t cellKeyOf(float x, float y, float z, double inv_size)
+{
+	return cellKey(cellCoordinate(x, inv_size), cellCoordinate(y, inv_size), cellCoordinate(z, inv_size));
+}
+
 /** Dense ids 0, 1, 2, ... for cell keys in the order they are first
  * inserted, by open addressing in two flat arrays: the voxel thinning and
  * the point grid look a cell up for every point of a 360,000-point local

@@ -16,17 +16,8 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3f>& points, double cell_siz
 	std::vector<uint32_t> count;
 	for (size_t i = 0; i < points.size(); i++)
 	{
-		const Eigen::Vector3f& p = points[i];
-		const int64_t x = cellCoordinate(p.x(), m_inv_size), y = cellCoordinate(p.y(), m_inv_size),
-					  z = cellCoordinate(p.z(), m_inv_size);
-		const uint32_t c = m_ids.insert(cellKey(x, y, z));
-		if (c == count.size())
-		{
-			count.push_back(0);
-			m_cx.push_back(x);
-			m_cy.push_back(y);
-			m_cz.push_back(z);
-		}
+		const uint32_t c = m_ids.insert(cellKeyOf(points[i].x(), points[i].y(), points[i].z(), m_inv_size));
+		if (c == count.size()) count.push_back(0);
 		count[c]++;
 		cell_of[i] = c;
 	}
@@ -88,12 +79,16 @@ size_t PointGrid::neighbourRanges(size_t c, float radius_m, std::pair<uint32_t, 
 {
 	if (double(radius_m) > cellSize())
 		throw std::invalid_argument("PointGrid: a cell's neighbours reach one cell, the radius exceeds it");
+	// The cell's coordinates, from any of its points.
+	const uint32_t first = m_begin[c];
+	const int64_t cx = cellCoordinate(m_x[first], m_inv_size), cy = cellCoordinate(m_y[first], m_inv_size),
+				  cz = cellCoordinate(m_z[first], m_inv_size);
 	size_t n = 0;
 	for (int64_t dx = -1; dx <= 1; dx++)
 		for (int64_t dy = -1; dy <= 1; dy++)
 			for (int64_t dz = -1; dz <= 1; dz++)
 			{
-				const uint32_t k = m_ids.find(cellKey(m_cx[c] + dx, m_cy[c] + dy, m_cz[c] + dz));
+				const uint32_t k = m_ids.find(cellKey(cx + dx, cy + dy, cz + dz));
 				if (k != CellIds::kNone) out[n++] = {m_begin[k], m_begin[k + 1]};
 			}
 	return n;

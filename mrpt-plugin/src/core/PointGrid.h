@@ -87,8 +87,6 @@ class PointGrid
 	 * coordinates copied alongside (a cell's scan reads contiguous memory). */
 	std::vector<uint32_t> m_begin, m_index;
 	std::vector<float> m_x, m_y, m_z;
-	/** Each cell's integer coordinates. */
-	std::vector<int64_t> m_cx, m_cy, m_cz;
 };
 
 }  // namespace placerec

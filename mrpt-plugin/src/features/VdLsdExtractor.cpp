@@ -127,7 +127,7 @@ std::vector<Eigen::Vector3f> voxelThin(const std::vector<Eigen::Vector3f>& point
 	const double inv = 1.0 / voxel_size_m;
 	for (const auto& p : points)
 	{
-		const uint32_t c = ids.insert(cellKey(cellCoordinate(p.x(), inv), cellCoordinate(p.y(), inv), cellCoordinate(p.z(), inv)));
+		const uint32_t c = ids.insert(cellKeyOf(p.x(), p.y(), p.z(), inv));
 		if (c == sums.size())
 		{
 			sums.emplace_back(Eigen::Vector3d::Zero());

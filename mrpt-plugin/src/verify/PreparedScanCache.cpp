@@ -30,6 +30,12 @@ size_t PreparedScanCache::size() const
 	return m_entries.size();
 }
 
+size_t PreparedScanCache::prepared() const
+{
+	const std::lock_guard<std::mutex> lock(m_mutex);
+	return m_prepared;
+}
+
 std::shared_ptr<const PreparedScan> PreparedScanCache::get(
 	size_t key, const std::shared_ptr<const RegistrationScan>& scan)
 {

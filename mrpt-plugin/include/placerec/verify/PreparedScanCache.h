@@ -31,7 +31,7 @@ class PreparedScanCache
 
 	size_t size() const;
 	/** Places prepared so far (a cache miss each). */
-	size_t prepared() const { return m_prepared; }
+	size_t prepared() const;
 
    private:
 	struct Entry
