@@ -14,6 +14,17 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(PLACEREC_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(PLACEREC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# share/scripts/test.sh --sanitize builds with this in its own folder:
+# every target of the project compiled and linked with AddressSanitizer
+# (LeakSanitizer included) and UndefinedBehaviorSanitizer, any UB report
+# fatal. The libraries built so carry the flags on to their users
+# (the find_package consumer test links with them).
+option(PLACEREC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PLACEREC_SANITIZE)
+  set(PLACEREC_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${PLACEREC_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")

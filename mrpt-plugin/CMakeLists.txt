@@ -35,6 +35,7 @@ set(PLACEREC_SOURCES
   src/features/StereoMatcher.cpp
   src/features/VdLsdExtractor.cpp
   src/io/AtomicFile.cpp
+  src/io/StagedFolder.cpp
   src/io/ChecksummedFile.cpp
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp
@@ -138,6 +139,10 @@ set_target_properties(placerec_mrpt_plugin PROPERTIES
   INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
 
 # Exported CMake package: find_package(placerec) gives placerec::placerec.
+if(PLACEREC_SANITIZE)
+  # A program that links an instrumented library must link the runtime.
+  target_link_options(placerec INTERFACE -fsanitize=address,undefined)
+endif()
 install(TARGETS placerec placerec_sim placerec_slam EXPORT placerecTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS placerec_mrpt_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -37,23 +37,14 @@ sim::DriveOptions parse(const CommandLine& cl)
 		throw UsageError(std::string("--rig: ") + e.what());
 	}
 	const std::string seed = cl.required("seed");
-	try
-	{
-		size_t used = 0;
-		o.seed = std::stoull(seed, &used);
-		if (used != seed.size()) throw std::invalid_argument(seed);
-	}
-	catch (const std::exception&)
-	{
-		throw UsageError("--seed must be a non-negative integer (got '" + seed + "')");
-	}
+	const auto seed_value = parseCount(seed);
+	if (!seed_value) throw UsageError("--seed must be a non-negative integer (got '" + seed + "')");
+	o.seed = *seed_value;
 	o.out_dir = cl.required("out");
 	o.route_length_m = cl.getDouble("length", o.route_length_m);
 	o.rate_hz = cl.getDouble("rate", o.rate_hz);
 	o.speed_mps = cl.getDouble("speed", o.speed_mps);
-	const double max_frames = cl.getDouble("max-frames", 0);
-	if (max_frames < 0) throw UsageError("--max-frames must be 0 (whole route) or positive");
-	o.max_frames = size_t(max_frames);
+	o.max_frames = size_t(cl.getCount("max-frames", 0));  // 0: the whole route
 	o.hour = cl.getDouble("hour", o.hour);
 	if (cl.has("hours"))
 	{

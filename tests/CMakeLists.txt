@@ -20,6 +20,7 @@ set(PLACEREC_TEST_DEFINITIONS
 
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
+  unit/StagedFolder_unittest.cpp
   unit/BeamTable_unittest.cpp
   unit/ChowLiuTree_unittest.cpp
   unit/CloudFiles_unittest.cpp
@@ -63,6 +64,7 @@ add_executable(placerec_unittests
   unit/Vocabulary_unittest.cpp
   unit/ViewerModel_unittest.cpp
   unit/VocabularyTree_unittest.cpp
+  e2e/BadInput_e2e.cpp
   e2e/DetectApp_e2e.cpp
   e2e/DriveLoopCloser_e2e.cpp
   e2e/Reproducibility_e2e.cpp

@@ -16,6 +16,7 @@
 #include <placerec/io/AtomicFile.h>
 #include <placerec/io/InputError.h>
 #include <placerec/io/RawlogWriter.h>
+#include <placerec/io/StagedFolder.h>
 #include <placerec/io/TumFile.h>
 #include <placerec/pipeline/ModelFiles.h>
 #include <placerec/slam/DriveLoopCloser.h>
@@ -124,6 +125,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 	m_out_dir = cl.get("out", "placerec-run");
 	m_quiet = cl.has("quiet");
 	m_ground_truth = cl.get("ground-truth");
+	m_ground_truth_found = false;
 	m_model = cl.get("model");
 	m_fabmap_video = cl.get("fabmap-video");
 	m_fabmap_lidar = cl.get("fabmap-lidar");
@@ -146,6 +148,7 @@ bool DetectApp::initialize(const std::vector<std::string>& args, std::ostream& o
 			m_ground_truth = named;
 		else if (mrpt::system::fileExists(in_folder))
 			m_ground_truth = in_folder;
+		m_ground_truth_found = !m_ground_truth.empty();
 	}
 
 	const auto cfg = openAppConfig(m_config);
@@ -164,6 +167,21 @@ int DetectApp::run(std::ostream& out) { return run(out, std::cerr); }
 
 int DetectApp::run(std::ostream& out, std::ostream& warnings)
 {
+	try
+	{
+		return runDrive(out, warnings);
+	}
+	catch (const std::runtime_error& e)
+	{
+		// A write that failed names the output, not its staging copy.
+		const std::string message = e.what(), named = withoutStagingFolder(message);
+		if (named == message) throw;
+		throw std::runtime_error(named);
+	}
+}
+
+int DetectApp::runDrive(std::ostream& out, std::ostream& warnings)
+{
 	const auto t_start = std::chrono::steady_clock::now();
 	m_summary = DetectSummary();
 	m_summary.fusion = m_loop_options.fusion;
@@ -171,7 +189,23 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	// Input is checked before anything is written.
 	if (!mrpt::system::fileExists(m_rawlog)) throw InputError(m_rawlog, "rawlog file does not exist");
 	Trajectory ground_truth;
-	if (!m_ground_truth.empty()) ground_truth = readTumTrajectory(m_ground_truth);
+	if (!m_ground_truth.empty())
+	{
+		try
+		{
+			ground_truth = readTumTrajectory(m_ground_truth);
+		}
+		catch (const InputError& e)
+		{
+			// A file found by its name alone (MRPT's own datasets name
+			// other formats *_ground_truth.txt) is no reason to refuse the
+			// drive; one the user named is.
+			if (!m_ground_truth_found) throw;
+			warnings << "placerec-detect: warning: " << e.what()
+					 << " (found beside the rawlog, not a TUM trajectory: the run goes on without ground truth)\n";
+			m_ground_truth.clear();
+		}
+	}
 	std::vector<StreamModel> models;
 	if (!m_model.empty()) models = loadModel(m_model, m_vdlsd, m_sift, m_quantisation);
 	// A stream's parts: with its vocabulary it joins the loop detector,
@@ -201,25 +235,18 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	const LoopDetector* detector = closer.detector();
 
 	// The run folder must be writable before hours of processing start.
-	{
-		std::error_code ec;
-		fs::create_directories(m_out_dir, ec);
-		const std::string probe = m_out_dir + "/.placerec-write-test";
-		std::ofstream(probe) << "x";
-		if (ec || !fs::exists(probe))
-			throw std::runtime_error(m_out_dir + ": output folder cannot be written" + (ec ? " (" + ec.message() + ")" : ""));
-		fs::remove(probe);
-	}
-	const std::string frames_path = m_out_dir + "/frames.csv";
-	AtomicOutputFile frames_file(frames_path);
-	std::ofstream csv(frames_file.temporaryPath());
+	// Every output but the live loops.csv.partial is staged: a run that
+	// fails leaves the earlier run's folder as it was, all of it.
+	StagedFolder run_folder(m_out_dir);
+	const std::string frames_path = run_folder.file("frames.csv");
+	std::ofstream csv(frames_path);
 	if (!csv) throw std::runtime_error(frames_path + ": cannot open for writing");
 	std::optional<LoopsCsv> loops_csv;
 	std::optional<CandidatesCsv> candidates_csv;
 	if (detector)
 	{
 		loops_csv.emplace(m_out_dir + "/loops.csv");
-		candidates_csv.emplace(m_out_dir + "/candidates.csv");
+		candidates_csv.emplace(run_folder.file("candidates.csv"));
 		for (const auto& s : detector->streams()) m_summary.streams.emplace_back().stream = s;
 	}
 	m_summary.fused.stream = "fused";
@@ -320,6 +347,16 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		});
 	if (!m_quiet) progress.finish(mrpt::format("%zu frames, %zu loops", rows.size(), m_summary.fused.accepted));
 	m_summary.drive = drive;
+	// Nothing to write about: the rawlog holds no sensor the pipeline reads
+	// (a 2-D laser log, an odometry log), so an empty run folder would only
+	// hide the mistake.
+	if (drive.frames == 0 && !drive.stopped)
+		throw InputError(m_rawlog, mrpt::format(
+									   "no frame the pipeline can use: no Velodyne scan, point cloud or stereo pair was "
+									   "read (%zu records of other kinds, %zu bad observations; 'placerec-rawlog info "
+									   "%s' lists what it holds)",
+									   drive.ignored_records + drive.odometry_records + drive.gps_fixes,
+									   drive.bad_observations, m_rawlog.c_str()));
 	if (drive.stopped)
 		warnings << "placerec-detect: warning: stopped by signal " << StopSignals::signal()
 				 << ": the results are for the " << drive.frames
@@ -351,7 +388,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 			<< optionalNumber(coord(gt, 1)) << "," << optionalNumber(coord(gt, 2)) << "\n";
 	}
 	csv.close();
-	if (!csv) throw std::runtime_error(frames_path + ": write failed");
+	if (!csv) throwWriteFailed(frames_path);
 
 	// FAB-MAP over appearance records runs before frames.csv is committed:
 	// if it fails, the run folder keeps the previous run's files untouched.
@@ -359,7 +396,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	if (!record_streams.empty())
 	{
 		const FabMapStage stage(record_streams, m_options.grouping.max_time_difference_s);
-		record_fabmap = stage.run(m_rawlog, frame_times, m_out_dir + "/candidates.csv", m_quiet);
+		record_fabmap = stage.run(m_rawlog, frame_times, run_folder.file("candidates.csv"), m_quiet);
 	}
 
 	// The pose graph: odometry (or registration) chain plus accepted loops.
@@ -374,13 +411,13 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	const bool has_graph = graph.graph.nodes() >= 2;
 	if (has_graph)
 	{
-		graph.graph.save(m_out_dir + "/graph_odometry.graph");
+		graph.graph.save(run_folder.file("graph_odometry.graph"));
 		const Trajectory before = graph.graph.trajectory();
-		writeTumTrajectory(m_out_dir + "/trajectory_odometry.txt", before);
+		writeTumTrajectory(run_folder.file("trajectory_odometry.txt"), before);
 		optimisation = graph.graph.optimise();
-		graph.graph.save(m_out_dir + "/graph_optimized.graph");
+		graph.graph.save(run_folder.file("graph_optimized.graph"));
 		optimised = graph.graph.trajectory();
-		writeTumTrajectory(m_out_dir + "/trajectory_optimized.txt", optimised);
+		writeTumTrajectory(run_folder.file("trajectory_optimized.txt"), optimised);
 		if (!ground_truth.empty())
 		{
 			m_summary.error_odometry = absoluteTrajectoryError(before, ground_truth);
@@ -392,7 +429,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 	else
 		for (const char* name : {"graph_odometry.graph", "graph_optimized.graph", "trajectory_odometry.txt",
 								 "trajectory_optimized.txt"})
-			fs::remove(m_out_dir + "/" + name);
+			run_folder.removeOnCommit(name);
 
 	if (detector)
 	{
@@ -410,32 +447,31 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		std::vector<std::pair<size_t, size_t>> accepted;
 		for (const auto& l : closer.loops()) accepted.emplace_back(l.query_frame, l.match_frame);
 		const TrajectoryPlotData plot = detectionPlot(std::move(positions), std::move(accepted), rejected_loops, title);
-		writeTrajectoryPlot(m_out_dir + "/trajectory.png", plot);
-		loops_csv->commit();
+		writeTrajectoryPlot(run_folder.file("trajectory.png"), plot);
+		loops_csv->commit(run_folder.file("loops.csv"));
 		candidates_csv->commit();
 	}
 	else
 	{
-		fs::remove(m_out_dir + "/loops.csv");
-		fs::remove(m_out_dir + "/trajectory.png");
-		if (record_fabmap.empty()) fs::remove(m_out_dir + "/candidates.csv");
+		run_folder.removeOnCommit("loops.csv");
+		run_folder.removeOnCommit("trajectory.png");
+		if (record_fabmap.empty()) run_folder.removeOnCommit("candidates.csv");
 	}
-	frames_file.commit();
 
 	// Each optional output is written, or an earlier run's copy removed, so
 	// the folder describes this run only.
 	auto writeOrRemove = [&](const std::string& name, const Trajectory& t) {
-		if (!t.empty()) writeTumTrajectory(m_out_dir + "/" + name, t);
-		else fs::remove(m_out_dir + "/" + name);
+		if (!t.empty()) writeTumTrajectory(run_folder.file(name), t);
+		else run_folder.removeOnCommit(name);
 	};
 	writeOrRemove("odometry.txt", reader.odometry());
 	writeOrRemove("gps_enu.txt", reader.gpsTrack());
-	fs::remove(m_out_dir + "/run.json");  // the report's name before it had loops
+	run_folder.removeOnCommit("run.json");  // the report's name before it had loops
 	m_summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
 	auto abs = [](const std::string& p) { return p.empty() ? p : fs::absolute(p).lexically_normal().string(); };
 	const bool with_truth = !ground_truth.empty();
-	writeTextFileAtomically(m_out_dir + "/report.json", [&](std::ostream& o) {
+	writeTextFileAtomically(run_folder.file("report.json"), [&](std::ostream& o) {
 		o << "{\n"
 		  << "  \"tool\": \"placerec-detect\",\n"
 		  << "  \"rawlog\": \"" << jsonEscape(abs(m_rawlog)) << "\",\n"
@@ -503,6 +539,7 @@ int DetectApp::run(std::ostream& out, std::ostream& warnings)
 		  << mrpt::format("  \"first_frame_s\": %.6f,\n  \"last_frame_s\": %.6f\n", drive.first_frame_s, drive.last_frame_s)
 		  << "}\n";
 	});
+	run_folder.commit();
 
 	out << "placerec-detect: " << m_rawlog << "\n"
 		<< mrpt::format("  frames            %zu (lidar+stereo %zu, lidar only %zu, stereo only %zu)\n",

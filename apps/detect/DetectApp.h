@@ -68,7 +68,9 @@ struct DetectSummary
  * reads the rawlog's appearance records (FabMapStage.h: candidates only, no
  * verification).
  *
- * Run folder (each file written under a temporary name, then renamed):
+ * Run folder (StagedFolder: every file written in a staging folder, then
+ * all renamed into place at the end, so a failed run leaves the earlier
+ * run's folder whole):
  * - `frames.csv`: one row per frame (time, sensors present, lidar points and
  *   model, image size, odometry and ground-truth positions when known);
  * - `odometry.txt`, `gps_enu.txt`: the drive's motion records (TUM);
@@ -98,9 +100,13 @@ class DetectApp
 	const DetectSummary& summary() const { return m_summary; }
 
    private:
+	int runDrive(std::ostream& out, std::ostream& warnings);
+
 	std::string m_rawlog, m_config, m_out_dir, m_ground_truth, m_model;
 	std::string m_fabmap_video, m_fabmap_lidar, m_vocabulary_video, m_vocabulary_lidar;
 	bool m_quiet = false;
+	/** The ground truth was found beside the rawlog, not named by the user. */
+	bool m_ground_truth_found = false;
 	DriveReaderOptions m_options;
 	FabMapOptions m_fabmap_options;
 	VdLsdOptions m_vdlsd;

@@ -3,6 +3,7 @@
 
 #include <mrpt/core/format.h>
 #include <placerec/eval/RunFolder.h>
+#include <placerec/io/AtomicFile.h>
 
 #include <cmath>
 #include <filesystem>
@@ -45,10 +46,18 @@ const char* placeUpdateName(PlaceUpdate u)
 	return "?";
 }
 
-LoopsCsv::LoopsCsv(std::string path) : m_path(std::move(path)), m_partial(m_path + ".partial")
+LoopsCsv::LoopsCsv(const std::string& path) : m_partial(path + ".partial")
 {
 	openOrThrow(m_out, m_partial);
 	m_out << kLoopsCsvHeader << "\n" << std::flush;
+}
+
+LoopsCsv::~LoopsCsv()
+{
+	if (m_committed || m_rows > 0) return;
+	m_out.close();
+	std::error_code ec;
+	std::filesystem::remove(m_partial, ec);
 }
 
 void LoopsCsv::row(
@@ -57,6 +66,7 @@ void LoopsCsv::row(
 	size_t rank, ScanCheck scan)
 {
 	const double deg = 180 / M_PI;
+	m_rows++;
 	m_out << mrpt::format(
 		"%zu,%zu,%.6f,%.6f,%s,%.9g,%zu,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%s\n", query, match, times.at(query),
 		times.at(match), stream.c_str(), probability, inliers, accepted ? 1 : 0, csvText(reason).c_str(), p.x, p.y,
@@ -82,14 +92,15 @@ void LoopsCsv::add(const FrameResult& f, const std::vector<double>& times)
 		any = true;
 	}
 	if (any) m_out.flush();
-	if (!m_out) throw std::runtime_error(m_partial + ": write failed");
+	if (!m_out) throwWriteFailed(m_partial);
 }
 
-void LoopsCsv::commit()
+void LoopsCsv::commit(const std::string& final_path)
 {
 	m_out.close();
-	if (!m_out) throw std::runtime_error(m_partial + ": write failed");
-	renameOrThrow(m_partial, m_path);
+	if (!m_out) throwWriteFailed(m_partial);
+	renameOrThrow(m_partial, final_path);
+	m_committed = true;
 }
 
 CandidatesCsv::CandidatesCsv(std::string path) : m_path(std::move(path)), m_tmp(m_path + ".tmp")
@@ -112,7 +123,7 @@ void CandidatesCsv::add(const FrameResult& f)
 		if (s.has_sensor)
 			writeCandidateRows(
 				m_out, s.stream, f.frame, f.timestamp_s, s.step, s.candidate_frames, s.loop ? s.loop->fabmap_hypotheses : 0);
-	if (!m_out) throw std::runtime_error(m_tmp + ": write failed");
+	if (!m_out) throwWriteFailed(m_tmp);
 }
 
 const char* const kCandidatesHeader =
@@ -141,7 +152,7 @@ void writeCandidateRows(
 void CandidatesCsv::commit()
 {
 	m_out.close();
-	if (!m_out) throw std::runtime_error(m_tmp + ": write failed");
+	if (!m_out) throwWriteFailed(m_tmp);
 	renameOrThrow(m_tmp, m_path);
 	m_committed = true;
 }

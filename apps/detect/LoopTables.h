@@ -16,25 +16,32 @@ namespace placerec
  * the hypotheses' summed posterior, hypothesis_rank the chosen one's rank
  * among FAB-MAP's candidates and scan_check what the scans said of it
  * (kLoopsCsvHeader, RunFolder.h). Rows are
- * flushed as loops are found into loops.csv.partial, renamed to loops.csv
- * by commit(): an interrupted run leaves what it found in the .partial
- * file and an earlier run's loops.csv untouched. */
+ * flushed as loops are found into loops.csv.partial, renamed by commit():
+ * a run killed or failed part way leaves the loops it found in the
+ * .partial file (removed when it found none) and an earlier run's
+ * loops.csv untouched. */
 class LoopsCsv
 {
    public:
-	/** Throws std::runtime_error naming the file when it cannot be created. */
-	explicit LoopsCsv(std::string path);
+	/** `path`: the final loops.csv (its .partial beside it). Throws
+	 * std::runtime_error naming the file when it cannot be created. */
+	explicit LoopsCsv(const std::string& path);
+	~LoopsCsv();
 	/** `time_of(frame)`: a frame's timestamp. */
 	void add(const FrameResult& frame, const std::vector<double>& frame_times);
-	void commit();
+	/** Closes the file and renames it to `final_path` (a StagedFolder's
+	 * loops.csv, which its commit() then moves beside the rest). */
+	void commit(const std::string& final_path);
 
    private:
 	void row(size_t query, size_t match, const std::vector<double>& times, const std::string& stream,
 			 double probability, size_t inliers, bool accepted, const std::string& reason,
 			 const mrpt::math::TPose3D& pose, size_t hypotheses, size_t rank, ScanCheck scan);
 
-	std::string m_path, m_partial;
+	std::string m_partial;
 	std::ofstream m_out;
+	size_t m_rows = 0;
+	bool m_committed = false;
 };
 
 /** candidates.csv, one row per candidate of each query of each stream

@@ -41,18 +41,9 @@ const char* kUsage =
 
 size_t parseIndex(const std::string& s)
 {
-	size_t used = 0;
-	unsigned long v = 0;
-	try
-	{
-		v = std::stoul(s, &used);
-	}
-	catch (const std::exception&)
-	{
-		used = 0;
-	}
-	if (used == 0 || used != s.size()) throw UsageError("--frames: '" + s + "' is not a frame index");
-	return size_t(v);
+	const auto v = parseCount(s);
+	if (!v) throw UsageError("--frames: '" + s + "' is not a frame index");
+	return size_t(*v);
 }
 }  // namespace
 

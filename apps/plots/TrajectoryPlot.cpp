@@ -106,7 +106,8 @@ void writePng(const std::string& path, const cv::Mat& img)
 	{
 		std::ofstream out(file.temporaryPath(), std::ios::binary);
 		out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
-		if (!out) throw std::runtime_error(path + ": write failed");
+		out.flush();
+		if (!out) throwWriteFailed(path);
 	}
 	file.commit();
 }

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -398,6 +399,16 @@ int main(int argc, char** argv)
 	catch (const std::exception& e)
 	{
 		std::cerr << "placerec-viewer: error: " << e.what() << "\n";
+		return 1;
+	}
+	// GTK cannot start without a display, and wx then says only "Unable
+	// to initialize GTK+"; say what to do instead.
+	const char* x11 = std::getenv("DISPLAY");
+	const char* wayland = std::getenv("WAYLAND_DISPLAY");
+	if ((!x11 || !*x11) && (!wayland || !*wayland))
+	{
+		std::cerr << "placerec-viewer: error: no display to open the window on (DISPLAY is not set): run it on a "
+					 "desktop, or under xvfb-run for --screenshot\n";
 		return 1;
 	}
 	const int rc = wxEntry(argc, argv);

@@ -6,16 +6,9 @@
 #include <placerec/io/InputError.h>
 #include <placerec/io/RawlogWriter.h>
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <chrono>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "DetectApp.h"
 #include "TestData.h"
@@ -191,53 +184,4 @@ TEST(DetectApp, ACutRecordingGivesTheResultsOfTheDriveBeforeTheCut)
 		EXPECT_NE(cut_loops.find(full_loops[i] + "\n"), std::string::npos) << full_loops[i];
 	}
 	EXPECT_GT(compared, 20u);
-}
-
-// Ctrl-C (SIGINT) during a run ends the drive at the next record: the
-// results are written for the frames read and marked as stopped, with the
-// shell's exit status for the signal (130), and nothing temporary is left.
-TEST(DetectApp, ASignalEndsTheDriveThereAndItsResultsAreWritten)
-{
-	TempDir dir;
-	const std::string exe = binPath("placerec-detect"), run = dir.file("run"), log = dir.file("log.txt");
-	const pid_t pid = ::fork();
-	ASSERT_GE(pid, 0);
-	if (pid == 0)
-	{
-		const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-		::dup2(fd, 1);
-		::dup2(fd, 2);
-		::execl(exe.c_str(), exe.c_str(), "--quiet", "--out", run.c_str(), static_cast<char*>(nullptr));
-		::_exit(127);
-	}
-	// Once loops are being written the drive is under way.
-	auto rowsSoFar = [&] {
-		std::ifstream in(run + "/loops.csv.partial");
-		return size_t(std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
-	};
-	const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-	while (rowsSoFar() < 6 && std::chrono::steady_clock::now() < deadline)
-		std::this_thread::sleep_for(std::chrono::milliseconds(100));
-	ASSERT_EQ(::kill(pid, SIGINT), 0);
-	int status = 0;
-	ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-	const std::string out = readFile(log);
-	ASSERT_TRUE(WIFEXITED(status)) << out;
-	EXPECT_EQ(WEXITSTATUS(status), 130) << out;
-	EXPECT_NE(out.find("warning: stopped by signal 2"), std::string::npos) << out;
-
-	const std::string json = readFile(run + "/report.json");
-	EXPECT_NE(json.find("\"input_complete\": false"), std::string::npos) << json;
-	EXPECT_NE(json.find("\"stopped\": true"), std::string::npos) << json;
-	const std::string frames = readFile(run + "/frames.csv");
-	const size_t rows = lines(frames) - 1;
-	EXPECT_GT(rows, 0u);
-	EXPECT_LT(rows, 155u) << "stopped before the drive's end";
-	EXPECT_NE(json.find("\"frames\": " + std::to_string(rows) + ","), std::string::npos) << json;
-	EXPECT_GT(lines(readFile(run + "/loops.csv")), 5u);
-	for (const auto& e : fs::directory_iterator(run))
-	{
-		EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "temporary left: " << e.path();
-		EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << "partial left: " << e.path();
-	}
 }

@@ -308,7 +308,7 @@ TEST(LoopDetection, AnUnwritableOutputFolderFailsBeforeProcessing)
 	}
 	catch (const std::runtime_error& e)
 	{
-		EXPECT_NE(std::string(e.what()).find("output folder cannot be written"), std::string::npos) << e.what();
+		EXPECT_NE(std::string(e.what()).find("output folder cannot be created"), std::string::npos) << e.what();
 		EXPECT_NE(std::string(e.what()).find(dir.file("file/run")), std::string::npos) << e.what();
 	}
 	EXPECT_EQ(app.summary().drive.frames, 0u) << "no frame was read";

@@ -32,3 +32,16 @@ TEST(CommandLine, MistakesAreUsageErrors)
 	}
 	EXPECT_EQ(splitList("94,95,,198"), (std::vector<std::string>{"94", "95", "198"}));
 }
+
+TEST(CommandLine, CountsAreDigitsOnly)
+{
+	EXPECT_EQ(parseCount("0"), 0u);
+	EXPECT_EQ(parseCount("007"), 7u);
+	EXPECT_EQ(parseCount("18446744073709551615"), UINT64_MAX);
+	for (const char* bad : {"", "-3", "+3", "2.5", "1e3", " 4", "4 ", "0x10", "18446744073709551616", "99999999999999999999"})
+		EXPECT_FALSE(parseCount(bad)) << "'" << bad << "'";
+	EXPECT_EQ(CommandLine({"--max-frames", "12"}, {"max-frames"}, {}).getCount("max-frames", 0), 12u);
+	EXPECT_EQ(CommandLine({}, {"max-frames"}, {}).getCount("max-frames", 5), 5u);
+	EXPECT_THROW(CommandLine({"--max-frames", "2.5"}, {"max-frames"}, {}).getCount("max-frames", 0), UsageError);
+	EXPECT_THROW(CommandLine({"--max-frames", "-1"}, {"max-frames"}, {}).getCount("max-frames", 0), UsageError);
+}

@@ -8,6 +8,7 @@
 #include <placerec/io/LidarAdaptor.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "TestData.h"
 
@@ -169,6 +170,21 @@ TEST(LidarAdaptor, PointCloudObservationRoundTrip)
 	LidarReadingOptions near;
 	near.max_range_m = 10;
 	EXPECT_EQ(lidarCloudFromObservation(*obs, near)->size(), 2u);
+}
+
+TEST(LidarAdaptor, NanAndInfinitePointsAreDropped)
+{
+	// Point-cloud files mark "no return" by NaN (PCD) or write infinities;
+	// neither may reach a k-d tree or a grid cell.
+	const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+	LidarCloud c;
+	c.points_sensor = {{1, 2, 3}, {nan, nan, nan}, {nan, 1, 1}, {inf, 0, 0}, {1, -inf, 0}, {-4, 5.5f, 0.25f}};
+	LidarReadingOptions all;
+	all.min_range_m = 0;
+	const auto back = *lidarCloudFromObservation(*pointCloudObservation(c), all);
+	ASSERT_EQ(back.size(), 2u);
+	EXPECT_EQ(back.points_sensor[0], c.points_sensor[0]);
+	EXPECT_EQ(back.points_sensor[1], c.points_sensor[5]);
 }
 
 TEST(LidarAdaptor, NonLidarObservationsGiveNothing)

@@ -6,7 +6,11 @@
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/RawlogWriter.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -205,4 +209,49 @@ TEST(RawlogWriter, AnUnclosedWriterLeavesNoRawlogBehind)
 	EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 	EXPECT_EQ(imagesDirectoryFor("/a/b/drive.rawlog"), "/a/b/drive_Images");
 	EXPECT_EQ(rawlogStem("/a/b/drive.rawlog"), "/a/b/drive");
+}
+
+// A disk that fills while the last compressed block is flushed: every
+// write() before close() succeeded, only gzip's final flush fails, which
+// MRPT's close() does not report. The file must not be renamed into place.
+TEST(RawlogWriter, AFinalFlushThatFailsIsAnErrorAndLeavesNoRawlog)
+{
+	TempDir dir;
+	const auto items = readAll(mrptDataset("test_velodyne_VLP16.rawlog"));
+	auto write = [&](const std::string& path) {
+		RawlogWriter w(path);
+		for (const auto& item : items)
+			if (item.observation) w.write(*item.observation);
+		w.close();
+	};
+	write(dir.file("whole.rawlog"));
+	const auto whole = std::filesystem::file_size(dir.file("whole.rawlog"));
+	ASSERT_GT(whole, 1000u);
+
+	const pid_t child = ::fork();
+	ASSERT_GE(child, 0);
+	if (child == 0)
+	{
+		::signal(SIGXFSZ, SIG_IGN);
+		const rlimit limit{rlim_t(whole - 100), rlim_t(whole - 100)};
+		::setrlimit(RLIMIT_FSIZE, &limit);
+		int code = 3;
+		try
+		{
+			write(dir.file("cut.rawlog"));
+			code = 1;  // accepted
+		}
+		catch (const std::exception& e)
+		{
+			code = std::string(e.what()).find(dir.file("cut.rawlog") + ": write failed") != std::string::npos ? 0 : 2;
+		}
+		::_exit(code);
+	}
+	int status = 0;
+	ASSERT_EQ(::waitpid(child, &status, 0), child);
+	ASSERT_TRUE(WIFEXITED(status));
+	EXPECT_EQ(WEXITSTATUS(status), 0) << "1: a truncated rawlog accepted; 2: another message";
+	EXPECT_FALSE(std::filesystem::exists(dir.file("cut.rawlog")));
+	for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+		EXPECT_EQ(e.path().filename().string().find("cut.rawlog"), std::string::npos) << e.path();
 }

@@ -1,5 +1,6 @@
 /* Multi-sensor place recognition (placerec). */
 #include <gtest/gtest.h>
+#include <mrpt/core/format.h>
 #include <mrpt/img/CImage.h>
 #include <mrpt/obs/CObservationStereoImages.h>
 #include <placerec/io/InputError.h>
@@ -118,6 +119,18 @@ TEST(StereoAdaptor, MissingUndecodableAndMismatchedImagesAreErrorsNamingTheFile)
 	msg = inputErrorMessage([&] { stereoPairFromObservation(*unequal, {}, "drive.rawlog"); });
 	EXPECT_NE(msg.find("drive.rawlog"), std::string::npos) << msg;
 	EXPECT_NE(msg.find("unequal size"), std::string::npos) << msg;
+
+	// The right camera must be to the right: no depth from a zero
+	// baseline, wrong depths from swapped images.
+	for (const double x : {0.0, 0.0004, -0.24})
+	{
+		auto flat = realPair();
+		flat->rightCameraPose = mrpt::poses::CPose3DQuat(mrpt::poses::CPose3D(x, 0, 0, 0, 0, 0));
+		msg = inputErrorMessage([&] { stereoPairFromObservation(*flat, {}, "drive.rawlog"); });
+		EXPECT_NE(msg.find("drive.rawlog: stereo pair 'STEREO' has a baseline of " + mrpt::format("%g", x) + " m"),
+				  std::string::npos)
+			<< msg;
+	}
 
 	auto mono = realPair();
 	mono->hasImageRight = false;

@@ -69,6 +69,29 @@ std::string CommandLine::required(const std::string& name) const
 	return it->second;
 }
 
+std::optional<uint64_t> parseCount(const std::string& text)
+{
+	if (text.empty() || text.size() > 20) return std::nullopt;
+	uint64_t v = 0;
+	for (const char c : text)
+	{
+		if (c < '0' || c > '9') return std::nullopt;
+		const uint64_t digit = uint64_t(c - '0');
+		if (v > (UINT64_MAX - digit) / 10) return std::nullopt;
+		v = v * 10 + digit;
+	}
+	return v;
+}
+
+uint64_t CommandLine::getCount(const std::string& name, uint64_t fallback) const
+{
+	const auto it = m_values.find(name);
+	if (it == m_values.end()) return fallback;
+	const auto v = parseCount(it->second);
+	if (!v) throw UsageError("option --" + name + " expects a whole number of 0 or more, got '" + it->second + "'");
+	return *v;
+}
+
 double CommandLine::getDouble(const std::string& name, double fallback) const
 {
 	const auto it = m_values.find(name);

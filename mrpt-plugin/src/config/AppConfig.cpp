@@ -52,6 +52,27 @@ std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(
 		throw OptionsError(
 			path + ": unknown section [" + s + "]; valid sections are: " + valid);
 	}
+	// Every project section the file holds is checked now, not only those
+	// this tool reads: one file configures every tool, and a mistake in a
+	// section another tool reads should not wait for that tool's run.
+	auto check = [&](auto options) {
+		if (std::find(sections.begin(), sections.end(), decltype(options)::kSection) != sections.end())
+			options.load(*cfg);
+	};
+	check(FrameGroupingOptions{});
+	check(LidarReadingOptions{});
+	check(StereoReadingOptions{});
+	check(GpsOptions{});
+	check(FabMapOptions{});
+	check(FabMapTrainingOptions{});
+	check(VdLsdOptions{});
+	check(VocabularyTrainingOptions{});
+	check(SiftOptions{});
+	check(QuantisationOptions{});
+	check(VerificationOptions{});
+	check(LoopDetectionOptions{});
+	check(PoseGraphOptions{});
+	check(EvaluationOptions{});
 	return cfg;
 }
 

@@ -2,7 +2,9 @@
 #include <placerec/io/AtomicFile.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -39,9 +41,15 @@ void writeTextFileAtomically(
 		if (!f) throw std::runtime_error(path + ": cannot open for writing");
 		write(f);
 		f.flush();
-		if (!f) throw std::runtime_error(path + ": write failed");
+		if (!f) throwWriteFailed(path);
 	}
 	out.commit();
+}
+
+void throwWriteFailed(const std::string& path)
+{
+	const int error = errno;
+	throw std::runtime_error(path + ": write failed" + (error ? std::string(" (") + std::strerror(error) + ")" : ""));
 }
 
 }  // namespace placerec

@@ -34,7 +34,8 @@ void writeChecksummedFile(
 		f.write(reinterpret_cast<const char*>(&size), 8);
 		f.write(reinterpret_cast<const char*>(&sum), 8);
 		f.write(payload.data(), std::streamsize(payload.size()));
-		if (!f) throw std::runtime_error(path + ": write failed");
+		f.flush();
+		if (!f) throwWriteFailed(path);
 	}
 	out.commit();
 }

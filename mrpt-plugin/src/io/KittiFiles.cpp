@@ -80,7 +80,8 @@ void writeKittiBin(const std::string& path, const LidarCloud& cloud)
 				p.x(), p.y(), p.z(), cloud.hasIntensity() ? cloud.intensity[i] : 0.f};
 			f.write(reinterpret_cast<const char*>(rec), sizeof(rec));
 		}
-		if (!f) throw std::runtime_error(path + ": write failed");
+		f.flush();
+		if (!f) throwWriteFailed(path);
 	}
 	out.commit();
 }

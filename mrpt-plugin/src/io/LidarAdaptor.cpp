@@ -248,7 +248,9 @@ LidarCloud fromPointCloud(
 	{
 		const Eigen::Vector3f p(xs[i], ys[i], zs[i]);
 		const double r2 = p.squaredNorm();
-		if (r2 < min2 || r2 > max2) continue;
+		// Written so that NaN (a point-cloud file's "no return") is dropped
+		// with the out-of-range points.
+		if (!(r2 >= min2 && r2 <= max2)) continue;
 		cloud.points_sensor.push_back(p);
 		if (xyzi) cloud.intensity.push_back(xyzi->getPointIntensity_fast(i));
 	}

@@ -4,6 +4,8 @@
 #include <mrpt/system/filesystem.h>
 #include <placerec/io/RawlogWriter.h>
 
+#include <cstdint>
+#include <fstream>
 #include <stdexcept>
 
 namespace placerec
@@ -45,7 +47,21 @@ void RawlogWriter::write(const mrpt::serialization::CSerializable& object)
 
 void RawlogWriter::close()
 {
+	// MRPT's close() drops gzclose()'s result, so a final flush that failed
+	// (a full disk) would pass unseen. gzip's trailer ends with the
+	// uncompressed size modulo 2^32: a file that does not end with it was not
+	// written whole.
+	const uint64_t uncompressed = m_impl->out.getPosition();
 	m_impl->out.close();
+	const std::string& tmp = m_impl->file.temporaryPath();
+	std::ifstream f(tmp, std::ios::binary | std::ios::ate);
+	const std::streamoff size = f ? std::streamoff(f.tellg()) : 0;
+	uint8_t trailer[4] = {0, 0, 0, 0};
+	if (size >= 18) f.seekg(size - 4).read(reinterpret_cast<char*>(trailer), 4);
+	const uint32_t isize = uint32_t(trailer[0]) | uint32_t(trailer[1]) << 8 | uint32_t(trailer[2]) << 16 |
+						   uint32_t(trailer[3]) << 24;
+	if (!f || size < 18 || isize != uint32_t(uncompressed & 0xffffffffu))
+		throw std::runtime_error(m_path + ": write failed (the compressed rawlog does not end whole: a full disk?)");
 	m_impl->file.commit();
 }
 

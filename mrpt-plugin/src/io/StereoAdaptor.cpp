@@ -1,4 +1,5 @@
 /* Multi-sensor place recognition (placerec). */
+#include <mrpt/core/format.h>
 #include <mrpt/img/CImage.h>
 #include <mrpt/obs/CObservationStereoImages.h>
 #include <mrpt/system/filesystem.h>
@@ -14,6 +15,9 @@ namespace placerec
 {
 namespace
 {
+/** A stereo rig's shortest credible baseline (1 mm). */
+constexpr double kMinBaselineM = 1e-3;
+
 /** The pixels of an image, from memory or from its external file. */
 cv::Mat pixelsOf(const mrpt::img::CImage& img, const std::string& source, const char* which)
 {
@@ -86,6 +90,18 @@ StereoPair stereoPairFromObservation(
 						std::to_string(pair.left.cols) + "x" + std::to_string(pair.left.rows) +
 						", right " + std::to_string(pair.right.cols) + "x" +
 						std::to_string(pair.right.rows) + ")");
+
+	// MRPT's rightCameraPose is the right camera in the left camera's
+	// frame: x is the baseline, positive. Zero gives no depth at all; a
+	// negative x means swapped images or a pose given the other way round,
+	// and either would turn every disparity into a wrong depth.
+	const double right_x = obs.rightCameraPose.x();
+	if (!(right_x >= kMinBaselineM))
+		throw InputError(
+			source, "stereo pair '" + obs.sensorLabel + "' has a baseline of " + mrpt::format("%g", right_x) +
+						" m (its right camera's x in the left camera's frame): it must be at least " +
+						mrpt::format("%g", kMinBaselineM) +
+						" m, the right camera to the right of the left one (swapped images, or the pose inverted?)");
 
 	mrpt::poses::CPose3D left_pose(obs.cameraPose);
 	pair.timestamp_s = mrpt::Clock::toDouble(obs.timestamp);

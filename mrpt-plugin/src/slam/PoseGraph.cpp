@@ -399,16 +399,9 @@ Trajectory PoseGraph::trajectory() const
 
 void PoseGraph::save(const std::string& path) const
 {
-	AtomicOutputFile file(path);
-	try
-	{
-		m->graph.saveToTextFile(file.temporaryPath());
-	}
-	catch (const std::exception& e)
-	{
-		throw std::runtime_error(path + ": cannot write the graph (" + e.what() + ")");
-	}
-	file.commit();
+	// MRPT's saveToTextFile does not check its writes: a full disk would
+	// leave a truncated graph under the final name.
+	writeTextFileAtomically(path, [&](std::ostream& o) { m->graph.writeAsText(o); });
 }
 
 }  // namespace placerec

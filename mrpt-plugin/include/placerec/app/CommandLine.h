@@ -1,7 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -32,6 +34,10 @@ class CommandLine
 	/** Throws UsageError when the option is absent. */
 	std::string required(const std::string& name) const;
 	double getDouble(const std::string& name, double fallback) const;
+	/** A count, index or seed: decimal digits only (no sign, no fraction,
+	 * no exponent), so `-3` or `2.5` is a UsageError naming the option
+	 * rather than a wrapped or truncated number. */
+	uint64_t getCount(const std::string& name, uint64_t fallback) const;
 	const std::vector<std::string>& positional() const { return m_positional; }
 
    private:
@@ -39,6 +45,9 @@ class CommandLine
 	std::set<std::string> m_flags;
 	std::vector<std::string> m_positional;
 };
+
+/** `text` as a count (decimal digits only, within 64 bits), or nothing. */
+std::optional<uint64_t> parseCount(const std::string& text);
 
 /** Splits "a,b,c" into its non-empty parts. */
 std::vector<std::string> splitList(const std::string& text, char separator = ',');

@@ -17,7 +17,10 @@ const std::vector<std::string>& projectConfigSections();
  * well formed line by line (checkIniSyntax) and hold only the sections the
  * application knows (`valid_sections`); a misspelt
  * section is an OptionsError naming the file and listing the valid ones.
- * Each options struct then loads its own section with `load()`. */
+ * Every project section present is then loaded once, so that a bad key or
+ * value anywhere in the file is an error for every tool, not only for the
+ * tools that read that section. Each options struct then loads its own
+ * section with `load()`. */
 std::unique_ptr<mrpt::config::CConfigFile> openAppConfig(
 	const std::string& path, const std::vector<std::string>& valid_sections = projectConfigSections());
 

@@ -39,4 +39,9 @@ class AtomicOutputFile
 void writeTextFileAtomically(
 	const std::string& path, const std::function<void(std::ostream&)>& write);
 
+/** Throws std::runtime_error "PATH: write failed (REASON)", the reason
+ * being errno's text (a full disk, a file-size limit) when it is set. Call
+ * it right after the failed write or flush. */
+[[noreturn]] void throwWriteFailed(const std::string& path);
+
 }  // namespace placerec
