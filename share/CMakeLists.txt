@@ -43,36 +43,23 @@ add_custom_command(
   COMMENT "Simulating the sample drive (urban, about 155 frames)")
 
 # The default model placerec-detect loads: both streams' vocabularies and
-# FAB-MAP models, trained at build time on two simulated drives of seeds
-# no test drives (urban seed 2, rural seed 3). The training drives stay in
-# the build tree; only the model is installed.
-set(SIM_TRAINING_DIR ${CMAKE_BINARY_DIR}/training)
-set(SIM_DRIVE_OPTIONS --rate 0.9 --speed 10 --azimuth-resolution 0.5 --image-format jpg)
-add_custom_command(
-  OUTPUT ${SIM_TRAINING_DIR}/urban2/drive.rawlog
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_TRAINING_DIR}/urban2
-  COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile urban --seed 2 --length 1360
-          ${SIM_DRIVE_OPTIONS} --out ${SIM_TRAINING_DIR}/urban2
-  DEPENDS placerec-rawlog
-  COMMENT "Simulating the urban training drive")
-add_custom_command(
-  OUTPUT ${SIM_TRAINING_DIR}/rural3/drive.rawlog
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SIM_TRAINING_DIR}/rural3
-  COMMAND $<TARGET_FILE:placerec-rawlog> simulate --profile rural --seed 3 --length 2400
-          ${SIM_DRIVE_OPTIONS} --out ${SIM_TRAINING_DIR}/rural3
-  DEPENDS placerec-rawlog
-  COMMENT "Simulating the rural training drive")
+# FAB-MAP models, shipped in share/model/ (trained on two simulated drives
+# of seeds no test drives, urban seed 2 and rural seed 3, by
+# share/scripts/train-default-model.sh --ship). Shipped rather than trained
+# here: k-means rounds by the nearest-centre kernel the CPU runs, so a
+# model trained at build time would differ between machines, and with it
+# every figure. The build checks each file against share/model/SHA256SUMS;
+# the DefaultModel test trains it again and compares the bytes.
+set(MODEL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/share/model)
+set(MODEL_FILES model.ini lidar.voc lidar.fabmap video.voc video.fabmap)
 set(DEFAULT_MODEL ${PLACEREC_SHARE_OUT}/model/model.ini)
+list(TRANSFORM MODEL_FILES PREPEND ${MODEL_SOURCE_DIR}/ OUTPUT_VARIABLE MODEL_SOURCES)
 add_custom_command(
   OUTPUT ${DEFAULT_MODEL}
-  COMMAND $<TARGET_FILE:placerec-train> model
-          --rawlog ${SIM_TRAINING_DIR}/urban2/drive.rawlog
-          --rawlog ${SIM_TRAINING_DIR}/rural3/drive.rawlog
-          --config ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
-          --out ${PLACEREC_SHARE_OUT}/model --quiet
-  DEPENDS placerec-train ${SIM_TRAINING_DIR}/urban2/drive.rawlog
-          ${SIM_TRAINING_DIR}/rural3/drive.rawlog ${PROJECT_SOURCE_DIR}/config-ini/placerec.ini
-  COMMENT "Training the default model (about 90 s)")
+  COMMAND ${CMAKE_COMMAND} -DMODEL_DIR=${MODEL_SOURCE_DIR} -DOUT_DIR=${PLACEREC_SHARE_OUT}/model
+          -P ${PROJECT_SOURCE_DIR}/share/scripts/copy-checked-model.cmake
+  DEPENDS ${MODEL_SOURCES} ${MODEL_SOURCE_DIR}/SHA256SUMS ${PROJECT_SOURCE_DIR}/share/scripts/copy-checked-model.cmake
+  COMMENT "Checking and copying the default model (share/model)")
 
 add_custom_target(placerec_share ALL DEPENDS
   ${PLACEREC_SHARE_OUT}/config-ini/placerec.ini ${PLACEREC_SHARE_OUT}/config-ini/graphslam.ini ${SAMPLE_RAWLOG}

@@ -65,6 +65,7 @@ add_executable(placerec_unittests
   unit/ViewerModel_unittest.cpp
   unit/VocabularyTree_unittest.cpp
   e2e/BadInput_e2e.cpp
+  e2e/DefaultModel_e2e.cpp
   e2e/DetectApp_e2e.cpp
   e2e/DriveLoopCloser_e2e.cpp
   e2e/Reproducibility_e2e.cpp

@@ -270,6 +270,17 @@ NearestKernel fastestKernel()
 												  : NearestKernel::Portable;
 }
 
+const char* kernelName(NearestKernel kernel)
+{
+	switch (kernel)
+	{
+		case NearestKernel::Avx512: return "avx512";
+		case NearestKernel::Avx2: return "avx2";
+		case NearestKernel::Portable: return "portable";
+		default: return "best";
+	}
+}
+
 void nearestCentres(
 	const DescriptorMatrix& data, const DescriptorMatrix& centres, const Eigen::VectorXf& centre_norms,
 	const PackedCentres& packed, std::vector<uint32_t>& word, std::vector<float>* dist2, NearestKernel kernel)

@@ -57,6 +57,9 @@ bool kernelAvailable(NearestKernel kernel);
 NearestKernel fastestKernel();
 /** Every kernel this CPU runs, Portable first (the tests' loop over them). */
 std::vector<NearestKernel> availableKernels();
+/** "avx512", "avx2", "portable" ("best" for Best): what a trained model's
+ * manifest records, since k-means rounds by the kernel. */
+const char* kernelName(NearestKernel kernel);
 
 /** word[i] = argmin_c |x_i - c|^2 and, when dist2 is given, that squared
  * distance, for every row of `data`, on all cores. The AVX kernels need

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <ostream>
 
+#include "../bow/NearestCentre.h"
+
 namespace placerec
 {
 namespace
@@ -57,6 +59,11 @@ void writeModelManifest(const std::string& path, const ModelManifest& manifest)
 		o << "\n";
 		for (const auto& [s, p] : manifest.streams)
 			o << s << "_vocabulary = " << p.vocabulary << "\n" << s << "_fabmap = " << p.fabmap << "\n";
+		// k-means and the training words were assigned by this kernel;
+		// another rounds near-ties differently, so the same drives train
+		// the same bytes only where it runs (read by no loader: a record
+		// of how the model was made).
+		o << "nearest_centre_kernel = " << detail::kernelName(detail::fastestKernel()) << "\n";
 	});
 }
 
