@@ -40,6 +40,7 @@ set(PLACEREC_SOURCES
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp
   src/io/FrameSelector.cpp
+  src/io/JpegErrors.cpp
   src/io/KittiFiles.cpp
   src/io/LidarAdaptor.cpp
   src/io/MotionAdaptor.cpp
@@ -83,6 +84,11 @@ target_link_libraries(placerec
 # OpenMP spreads feature extraction over the cores.
 find_package(OpenMP REQUIRED)
 target_link_libraries(placerec PRIVATE OpenMP::OpenMP_CXX)
+
+# io/JpegErrors.cpp: libjpeg's error manager; it finds libjpeg's own
+# jpeg_std_error with dlsym.
+find_package(JPEG REQUIRED)
+target_link_libraries(placerec PRIVATE JPEG::JPEG ${CMAKE_DL_LIBS})
 
 # PCL is private: only PclCloudFiles.cpp includes it.
 target_link_libraries(placerec PRIVATE PkgConfig::PCL_IO)

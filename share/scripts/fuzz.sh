@@ -24,7 +24,7 @@ if [ "${1:-}" = --smoke ]; then smoke=true; seconds=600; else seconds=${1:-60}; 
 # 700,000 inputs (share/doc/hardening.md), still open, and a smoke test
 # must not fail at random on it.
 declare -A smoke_runs=([TumFile]=300000 [KittiFiles]=60000 [CloudFiles]=10000 [IniConfig]=25000
-  [RunFolder]=30000 [ModelFiles]=200000)
+  [RunFolder]=30000 [ModelFiles]=200000 [RawlogRecords]=7000)
 root=$PWD
 build=$root/build-fuzz
 bash share/scripts/install-deps.sh
@@ -40,10 +40,11 @@ declare -A seeds=(
   [IniConfig]="tests/fuzz/corpus/IniConfig config-ini"
   [RunFolder]="tests/fuzz/corpus/RunFolder"
   [ModelFiles]=""
+  [RawlogRecords]=""
 )
 failed=0
-printf '%-12s %12s %8s %s\n' target executions seconds result
-for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
+printf '%-14s %12s %8s %s\n' target executions seconds result
+for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles RawlogRecords; do
   work=$build/corpus/$target findings=$build/findings/$target
   limits=(-max_total_time="$seconds")
   if $smoke; then
@@ -62,9 +63,11 @@ for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
   max_len=8192
   [ "$target" = IniConfig ] && max_len=32768
   [ "$target" = RunFolder ] && max_len=16384
+  [ "$target" = RawlogRecords ] && max_len=16384
   log=$build/$target.log
   set +e
-  # ModelFiles writes its own seeds (real payloads from the real writers).
+  # ModelFiles and RawlogRecords write their own seeds (real payloads and
+  # records from the real writers).
   (cd "$findings" && PLACEREC_FUZZ_SEEDS="$work" "$build/fuzz_$target" "${limits[@]}" -max_len=$max_len -timeout=10 \
      -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 "$work" "${dirs[@]}") > "$log" 2>&1
   rc=$?
@@ -77,6 +80,6 @@ for target in TumFile KittiFiles CloudFiles IniConfig RunFolder ModelFiles; do
     result="FOUND (exit $rc): $(grep -m1 -E '^==[0-9]+==ERROR|^SUMMARY|runtime error|Timeout|out-of-memory' "$log" || echo "see $log")"
     failed=1
   fi
-  printf '%-12s %12s %8s %s\n' "$target" "${runs:-?}" "${took:-?}" "$result"
+  printf '%-14s %12s %8s %s\n' "$target" "${runs:-?}" "${took:-?}" "$result"
 done
 exit $failed

@@ -8,6 +8,8 @@ packages=(
   build-essential cmake pkg-config
   libmrpt-dev mrpt-apps mrpt-common
   libopencv-dev libpcl-dev libwxgtk3.2-dev libeigen3-dev
+  # io/JpegErrors.cpp: libjpeg's error manager (jpeglib.h).
+  libjpeg62-turbo-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
   # The fuzz targets (share/scripts/fuzz.sh): clang's libFuzzer, ASan, UBSan.

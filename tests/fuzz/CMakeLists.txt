@@ -47,3 +47,16 @@ placerec_fuzz_target(ModelFiles ${PLACEREC_SRC}/bow/Vocabulary.cpp ${PLACEREC_SR
   ${PLACEREC_SRC}/fabmap/FabMapModel.cpp ${PLACEREC_SRC}/fabmap/ChowLiuTree.cpp ${PLACEREC_SRC}/fabmap/AppearanceVector.cpp
   ${PLACEREC_SRC}/io/ChecksummedFile.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp)
 target_link_libraries(fuzz_ModelFiles PRIVATE OpenMP::OpenMP_CXX)
+find_package(mrpt-obs REQUIRED)
+find_package(mrpt-maps REQUIRED)
+find_package(mrpt-topography REQUIRED)
+find_package(mrpt-vision REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(JPEG REQUIRED)
+placerec_fuzz_target(RawlogRecords LimitedMemory.cpp ${PLACEREC_SRC}/io/RawlogReader.cpp ${PLACEREC_SRC}/io/RawlogWriter.cpp
+  ${PLACEREC_SRC}/io/RawlogBreak.cpp ${PLACEREC_SRC}/io/LidarAdaptor.cpp ${PLACEREC_SRC}/io/StereoAdaptor.cpp
+  ${PLACEREC_SRC}/io/MotionAdaptor.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp ${PLACEREC_SRC}/config/IniSyntax.cpp
+  ${PLACEREC_SRC}/config/OptionsBase.cpp ${PLACEREC_SRC}/io/JpegErrors.cpp
+  ${PLACEREC_SRC}/core/LidarCloud.cpp ${PLACEREC_SRC}/core/BeamTable.cpp ${PLACEREC_SRC}/core/Trajectory.cpp)
+target_link_libraries(fuzz_RawlogRecords PRIVATE mrpt::obs mrpt::maps mrpt::topography mrpt::vision
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d JPEG::JPEG ${CMAKE_DL_LIBS})

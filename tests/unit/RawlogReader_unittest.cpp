@@ -1,6 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
 #include <gtest/gtest.h>
 #include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/obs/CObservationStereoImages.h>
+#include <mrpt/serialization/CArchive.h>
 #include <mrpt/obs/CObservationVelodyneScan.h>
 #include <placerec/io/InputError.h>
 #include <placerec/io/LidarAdaptor.h>
@@ -166,6 +169,62 @@ TEST(RawlogReader, ABrokenRawlogEndsBeforeTheBreakAndReportsIt)
 	EXPECT_FALSE(complete.brokenAt().has_value()) << "a whole rawlog has no break";
 	EXPECT_EQ(exceptionReason("==== MRPT exception ====\nMessage:  it broke \nLocation: x.h:1\n"), "it broke");
 	EXPECT_EQ(exceptionReason("plain message\nsecond line"), "plain message");
+}
+
+// MRPT can store colour images inside records as JPEG (older MRPT did by
+// default; 2.5 does when asked) and decodes them with libjpeg's default
+// error handler, which ends the process on a fatal error
+// (io/JpegErrors.cpp makes it throw). A damaged image in the second of
+// three records is a corrupt record there, not the end of the program.
+TEST(RawlogReader, ACorruptEmbeddedJpegImageIsACorruptRecordNotTheEndOfTheProgram)
+{
+	TempDir dir;
+	const std::string path = dir.file("stereo.rawlog");
+	{
+		const bool raw_images = mrpt::img::CImage::DISABLE_JPEG_COMPRESSION();
+		mrpt::img::CImage::DISABLE_JPEG_COMPRESSION(false);
+		mrpt::io::CFileOutputStream out(path);
+		auto ar = mrpt::serialization::archiveFrom(out);
+		for (int i = 0; i < 3; i++)
+		{
+			mrpt::obs::CObservationStereoImages obs;
+			obs.sensorLabel = "STEREO";
+			for (auto* img : {&obs.imageLeft, &obs.imageRight})
+			{
+				img->resize(64, 48, mrpt::img::CH_RGB);
+				img->filledRectangle(0, 0, 63, 47, mrpt::img::TColor(40 * i, 90, 200));
+				img->filledRectangle(10, 10, 30, 30, mrpt::img::TColor(250, 20, 20));
+			}
+			obs.hasImageRight = true;
+			ar << obs;
+		}
+		mrpt::img::CImage::DISABLE_JPEG_COMPRESSION(raw_images);
+	}
+	std::string bytes = readFile(path);
+	// JPEG's start-of-image and the marker after it (FF D8 FF): the second
+	// record's left image. Scrambling its header is a fatal libjpeg error.
+	const std::string soi = "\xFF\xD8\xFF";
+	size_t at = bytes.find(soi);
+	at = bytes.find(soi, at + 1);
+	at = bytes.find(soi, at + 1);
+	ASSERT_NE(at, std::string::npos) << "the images are stored as JPEG";
+	for (size_t i = at + 2; i < at + 40; i++) bytes[i] = char(bytes[i] ^ 0x5a);
+	writeFile(path, bytes);
+
+	RawlogReader r(path, OnRawlogBreak::EndThere);
+	RawlogItem it;
+	size_t items = 0;
+	while (r.next(it)) items++;
+	EXPECT_EQ(items, 1u) << "the first record, whole";
+	ASSERT_TRUE(r.brokenAt().has_value());
+	EXPECT_EQ(r.brokenAt()->kind, RawlogBreakKind::Corrupt);
+	EXPECT_EQ(r.brokenAt()->entry, 1u);
+	EXPECT_NE(r.brokenAt()->reason.find("CObservationStereoImages"), std::string::npos) << r.brokenAt()->reason;
+	EXPECT_NE(inputErrorMessage([&] {
+				  RawlogReader strict(path);
+				  while (strict.next(it)) {}
+			  }).find(path),
+			  std::string::npos);
 }
 
 TEST(RawlogReader, FilesThatAreNotRawlogsAreErrors)
