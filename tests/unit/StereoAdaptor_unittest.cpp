@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstring>
+
 #include "TestData.h"
 
 using namespace placerec;
@@ -135,5 +137,24 @@ TEST(StereoAdaptor, MissingUndecodableAndMismatchedImagesAreErrorsNamingTheFile)
 	auto mono = realPair();
 	mono->hasImageRight = false;
 	EXPECT_NE(inputErrorMessage([&] { stereoPairFromObservation(*mono, {}, "drive.rawlog"); }).find("no right image"),
+			  std::string::npos);
+}
+
+// MRPT deserialises a bool from its byte; a corrupt record can leave one
+// holding neither 0 nor 1, which is refused rather than tested.
+TEST(StereoAdaptor, ARightImageFlagThatIsNeitherZeroNorOneIsACorruptRecord)
+{
+	const auto obs = realPair();
+	const unsigned char corrupt = 95;
+	std::memcpy(&obs->hasImageRight, &corrupt, 1);
+	const std::string message =
+		inputErrorMessage([&] { (void)stereoPairFromObservation(*obs, StereoReadingOptions{}, "drive.rawlog"); });
+	EXPECT_NE(message.find("drive.rawlog"), std::string::npos) << message;
+	EXPECT_NE(message.find("hasImageRight"), std::string::npos) << message;
+	EXPECT_NE(message.find("95"), std::string::npos) << message;
+	const unsigned char no = 0;
+	std::memcpy(&obs->hasImageRight, &no, 1);
+	EXPECT_NE(inputErrorMessage([&] { (void)stereoPairFromObservation(*obs, StereoReadingOptions{}, "drive.rawlog"); })
+				  .find("has no right image"),
 			  std::string::npos);
 }

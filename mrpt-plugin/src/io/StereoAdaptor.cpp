@@ -4,6 +4,7 @@
 #include <mrpt/obs/CObservationStereoImages.h>
 #include <mrpt/system/filesystem.h>
 #include <mrpt/vision/CStereoRectifyMap.h>
+#include <placerec/io/DeserialisedFlag.h>
 #include <placerec/io/InputError.h>
 #include <placerec/io/StereoAdaptor.h>
 
@@ -78,7 +79,7 @@ StereoPair stereoPairFromObservation(
 	const mrpt::obs::CObservationStereoImages& obs,
 	const StereoReadingOptions& options, const std::string& source)
 {
-	if (!obs.hasImageRight)
+	if (!deserialisedFlag(obs.hasImageRight, source, "hasImageRight"))
 		throw InputError(source, "stereo observation '" + obs.sensorLabel + "' has no right image");
 
 	StereoPair pair;
