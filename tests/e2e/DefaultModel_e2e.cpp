@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <mrpt/config/CConfigFile.h>
 
+#include <filesystem>
+
 #include "TestData.h"
 #include "bow/NearestCentre.h"
 
@@ -30,6 +32,35 @@ TEST(DefaultModel, TheBuildInstallsTheShippedFiles)
 		SCOPED_TRACE(f);
 		EXPECT_EQ(readFile(built + f), readFile(kShipped + "/" + f));
 	}
+}
+
+// The build's check: an intact copy is copied whole; a damaged file, or
+// one missing, stops it naming the file.
+TEST(DefaultModel, TheBuildRefusesAModelThatIsNotTheShippedOne)
+{
+	TempDir dir;
+	const std::string script = std::string(PLACEREC_SOURCE_DIR) + "/share/scripts/copy-checked-model.cmake";
+	const auto copyChecked = [&](const std::string& model, std::string& log) {
+		return runCommand("cmake -DMODEL_DIR=" + model + " -DOUT_DIR=" + dir.file("out") + " -P " + script, log);
+	};
+	const std::string model = dir.file("model");
+	std::filesystem::create_directories(model);
+	for (const char* f : kModelFiles) std::filesystem::copy_file(kShipped + "/" + f, model + "/" + f);
+	std::filesystem::copy_file(kShipped + "/SHA256SUMS", model + "/SHA256SUMS");
+	std::string log;
+	ASSERT_EQ(copyChecked(model, log), 0) << log;
+	for (const char* f : kModelFiles) EXPECT_EQ(readFile(dir.file("out/") + f), readFile(kShipped + "/" + f)) << f;
+
+	std::string voc = readFile(model + "/lidar.voc");
+	voc[voc.size() / 2] = char(voc[voc.size() / 2] ^ 1);
+	writeFile(model + "/lidar.voc", voc);
+	EXPECT_NE(copyChecked(model, log), 0);
+	EXPECT_NE(log.find(model + "/lidar.voc: SHA-256"), std::string::npos) << log;
+
+	std::filesystem::copy_file(kShipped + "/lidar.voc", model + "/lidar.voc", std::filesystem::copy_options::overwrite_existing);
+	std::filesystem::remove(model + "/video.fabmap");
+	EXPECT_NE(copyChecked(model, log), 0);
+	EXPECT_NE(log.find("video.fabmap: missing"), std::string::npos) << log;
 }
 
 TEST(DefaultModel, TrainingItAgainGivesTheShippedBytes)
