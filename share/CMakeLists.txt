@@ -51,9 +51,15 @@ add_custom_command(
 # every figure. The build checks each file against share/model/SHA256SUMS;
 # the DefaultModel test trains it again and compares the bytes.
 set(MODEL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/share/model)
-set(MODEL_FILES model.ini lidar.voc lidar.fabmap video.voc video.fabmap)
 set(DEFAULT_MODEL ${PLACEREC_SHARE_OUT}/model/model.ini)
-list(TRANSFORM MODEL_FILES PREPEND ${MODEL_SOURCE_DIR}/ OUTPUT_VARIABLE MODEL_SOURCES)
+# The files are the ones SHA256SUMS lists (read again when it changes).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MODEL_SOURCE_DIR}/SHA256SUMS)
+file(STRINGS ${MODEL_SOURCE_DIR}/SHA256SUMS MODEL_SUMS)
+set(MODEL_SOURCES)
+foreach(line IN LISTS MODEL_SUMS)
+  string(REGEX REPLACE "^[0-9a-f]+  " "" name "${line}")
+  list(APPEND MODEL_SOURCES ${MODEL_SOURCE_DIR}/${name})
+endforeach()
 add_custom_command(
   OUTPUT ${DEFAULT_MODEL}
   COMMAND ${CMAKE_COMMAND} -DMODEL_DIR=${MODEL_SOURCE_DIR} -DOUT_DIR=${PLACEREC_SHARE_OUT}/model

@@ -179,17 +179,19 @@ CObservation::Ptr gpsSeed()
 void writeRawlog(const std::string& path, const std::vector<const mrpt::serialization::CSerializable*>& objects,
 				 bool compressed)
 {
+	const auto writeAll = [&](mrpt::io::CStream& out) {
+		auto ar = mrpt::serialization::archiveFrom(out);
+		for (const auto* o : objects) ar << *o;
+	};
 	if (compressed)
 	{
 		mrpt::io::CFileGZOutputStream out(path);
-		auto ar = mrpt::serialization::archiveFrom(out);
-		for (const auto* o : objects) ar << *o;
+		writeAll(out);
 	}
 	else
 	{
 		mrpt::io::CFileOutputStream out(path);
-		auto ar = mrpt::serialization::archiveFrom(out);
-		for (const auto* o : objects) ar << *o;
+		writeAll(out);
 	}
 }
 

@@ -46,6 +46,21 @@ void writeTextFileAtomically(
 	out.commit();
 }
 
+std::string folderWriteFailure(const std::string& dir)
+{
+	const std::string probe = dir + "/.placerec-write-test";
+	errno = 0;
+	bool written;
+	{
+		std::ofstream f(probe);
+		written = f && (f << "x") && f.flush();
+	}
+	const int error = errno;
+	std::remove(probe.c_str());
+	if (written) return "";
+	return error ? std::strerror(error) : "cannot write a file there";
+}
+
 void throwWriteFailed(const std::string& path)
 {
 	const int error = errno;

@@ -16,7 +16,7 @@
 // after jpeg_std_error (OpenCV, wxWidgets: setjmp/longjmp) are unaffected.
 #include <dlfcn.h>
 
-#include <cstdio>
+#include <cstdio>  // jpeglib.h uses FILE without including it
 #include <jpeglib.h>
 #include <stdexcept>
 #include <string>

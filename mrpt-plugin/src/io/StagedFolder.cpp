@@ -1,4 +1,5 @@
 /* Multi-sensor place recognition (placerec). */
+#include <placerec/io/AtomicFile.h>
 #include <placerec/io/StagedFolder.h>
 #include <signal.h>
 #include <unistd.h>
@@ -7,7 +8,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <vector>
 
@@ -46,24 +46,12 @@ StagedFolder::StagedFolder(std::string dir) : m_dir(std::move(dir))
 	m_staging = m_dir + "/" + kStagingPrefix + std::to_string(::getpid());
 	fs::remove_all(m_staging, ec);
 	fs::create_directory(m_staging, ec);
-	// Creating a folder can succeed where writing a file fails (a quota, a
-	// read-only bind mount): write one, before hours of processing start.
-	const std::string probe = m_staging + "/.write-test";
-	bool writable = false;
-	if (!ec)
+	const std::string why = ec ? ec.message() : folderWriteFailure(m_staging);
+	if (!why.empty())
 	{
-		std::ofstream f(probe);
-		f << "x";
-		f.flush();
-		writable = bool(f);
-	}
-	if (!writable)
-	{
-		const std::string why = ec ? ec.message() : std::strerror(errno);
 		fs::remove_all(m_staging, ec);
 		throw std::runtime_error(m_dir + ": output folder cannot be written (" + why + ")");
 	}
-	fs::remove(probe, ec);
 }
 
 StagedFolder::~StagedFolder()

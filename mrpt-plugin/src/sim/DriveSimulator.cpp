@@ -24,7 +24,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <ostream>
 #include <stdexcept>
 
@@ -479,12 +478,7 @@ void validateDriveOptions(const DriveOptions& o)
 	std::error_code ec;
 	fs::create_directories(o.out_dir, ec);
 	if (ec) fail("cannot create output folder '" + o.out_dir + "': " + ec.message());
-	const fs::path probe = fs::path(o.out_dir) / ".placerec-write-test";
-	{
-		std::ofstream f(probe);
-		if (!f || !(f << "x") || !f.flush()) fail("output folder '" + o.out_dir + "' is not writable");
-	}
-	fs::remove(probe, ec);
+	if (!folderWriteFailure(o.out_dir).empty()) fail("output folder '" + o.out_dir + "' is not writable");
 }
 
 SimulationResult simulateDrives(const DriveOptions& o, const std::function<void(double, const std::string&)>& progress)

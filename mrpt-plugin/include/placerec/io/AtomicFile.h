@@ -44,4 +44,10 @@ void writeTextFileAtomically(
  * it right after the failed write or flush. */
 [[noreturn]] void throwWriteFailed(const std::string& path);
 
+/** Writes a small file in the existing folder `dir` and removes it:
+ * creating a folder can succeed where writing a file fails (a quota, a
+ * read-only bind mount), and a tool should know before hours of work.
+ * Empty when the write worked, else why not (errno's text). */
+std::string folderWriteFailure(const std::string& dir);
+
 }  // namespace placerec
