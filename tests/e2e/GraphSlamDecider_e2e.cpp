@@ -17,6 +17,7 @@
 #include <placerec/io/RawlogReader.h>
 #include <placerec/pipeline/TrajectoryError.h>
 #include <placerec/io/TumFile.h>
+#include <placerec/slam/DriveLoopCloser.h>
 #include <placerec/slam/PlaceRecognitionERD.h>
 
 #include "TestData.h"
@@ -119,6 +120,34 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 							  e_optimised.rmse_m, e_optimised.poses, e_odometry.rmse_m);
 	EXPECT_GT(e_optimised.poses, 40u);
 	EXPECT_LT(e_optimised.rmse_m, e_odometry.rmse_m);
+	// The frames went through the loop closer placerec-detect runs: its
+	// loops are the edges', and its own graph of the frames, optimised as
+	// the loops came, is corrected against the odometry at the same
+	// frames, and solved whole at the end at least as much (the loops
+	// reach only the drive's second half: measured 0.634 m online and
+	// 0.633 m whole against the odometry's 1.215 m).
+	const DriveLoopCloser* closer = erd->loopCloser();
+	ASSERT_NE(closer, nullptr);
+	EXPECT_EQ(closer->loops().size(), erd->loopsRegistered() + erd->loopsOnOneNode());
+	EXPECT_GE(closer->onlineOptimisations(), 1u);
+	const auto odometryAt = [&](const Trajectory& at) {
+		Trajectory o;
+		for (const auto& p : at.poses())
+			if (const auto q = drive.odometry().poseNear(p.timestamp_s, 1.0)) o.append(p.timestamp_s, *q);
+		return o;
+	};
+	const Trajectory online = closer->trajectory();
+	const double online_m = absoluteTrajectoryError(online, truth, 1.2).rmse_m;
+	const double online_odometry_m = absoluteTrajectoryError(odometryAt(online), truth, 1.2).rmse_m;
+	DrivePoseGraph end = closer->finish(drive.odometry());
+	end.graph.optimise();
+	const double end_m = absoluteTrajectoryError(end.graph.trajectory(), truth, 1.2).rmse_m;
+	std::cout << mrpt::format("loop closer: %zu loops, %zu online optimisations; its frames %.3f m from the truth "
+							  "(odometry %.3f m), solved whole %.3f m\n",
+							  closer->loops().size(), closer->onlineOptimisations(), online_m, online_odometry_m,
+							  end_m);
+	EXPECT_LT(online_m, 0.75 * online_odometry_m);
+	EXPECT_LT(end_m, online_m + 0.01);
 
 	// The same through the project's app, which registers the decider by
 	// name; MRPT's graph-slam reads what it writes.

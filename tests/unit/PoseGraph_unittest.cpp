@@ -136,6 +136,103 @@ TEST(PoseGraph, LoopInformationIsCappedAtTheFloors)
 	EXPECT_NEAR(info(3, 3), 1 / (sr * sr), 1e-5 / (sr * sr)) << "the text format keeps 6 digits";
 }
 
+namespace
+{
+/** Out 100 steps of 2 m and back, the odometry's yaw off by 0.05 degrees a
+ * step; the way back's pose k (100 <= k < 200) sees the way out's 199 - k
+ * (a loop edge, exact). */
+struct OutAndBack
+{
+	std::vector<CPose3D> truth, odometry;
+};
+OutAndBack outAndBack()
+{
+	OutAndBack d;
+	CPose3D p, estimate;
+	for (int k = 0; k < 200; k++)
+	{
+		if (k > 0)
+		{
+			const CPose3D step(k == 100 ? 0 : 2, 0, 0, k == 100 ? M_PI : 0, 0, 0);
+			p = p + step;
+			estimate = estimate + step + CPose3D(0, 0, 0, 0.05 * M_PI / 180, 0, 0);
+		}
+		d.truth.push_back(p);
+		d.odometry.push_back(estimate);
+	}
+	return d;
+}
+/** Adds the nodes [from, to) and their odometry edges, and the loops whose
+ * query is among them. */
+void addStretch(PoseGraph& g, const OutAndBack& d, size_t from, size_t to)
+{
+	for (size_t k = from; k < to; k++)
+	{
+		g.addNode(k, double(k), d.odometry[k].asTPose());
+		if (k > 0) g.addOdometryEdge(k - 1, k, (d.odometry[k] - d.odometry[k - 1]).asTPose());
+	}
+	for (size_t k = std::max<size_t>(from, 100); k < to; k++)
+		g.addLoopEdge(199 - k, k, (d.truth[k] - d.truth[199 - k]).asTPose(), loopInformation());
+}
+}  // namespace
+
+// Online, an optimisation judges the new loops moving only the nodes they
+// can pull on: the stretch since the last loop that closed and the
+// neighbourhoods of their match frames. The rest of the graph stays
+// exactly where it was, so the cost does not grow with the drive; solved
+// whole at the end, the graph reaches what solving it at once gives.
+TEST(PoseGraph, NewLoopsMoveOnlyTheNodesNearThem)
+{
+	const OutAndBack d = outAndBack();
+	PoseGraphOptions o;
+	o.robust_window_m = 10;
+	PoseGraph online(o);
+	addStretch(online, d, 0, 150);
+	online.optimise(OptimisationScope::NewLoops);
+	const Trajectory before = online.trajectory();
+	addStretch(online, d, 150, 200);
+	const PoseGraphOptimisation r = online.optimise(OptimisationScope::NewLoops);
+	EXPECT_GE(r.rounds, 1u);
+	// The new loops (queries 150 - 199) match frames 49 - 0, so frames up
+	// to 54 (10 m past the last match) may move, and the stretch from 10 m
+	// before frame 149 (the last loop that closed before them) on.
+	size_t held = 0, moved = 0;
+	for (size_t k = 0; k < 150; k++)
+	{
+		const auto now = online.pose(k);
+		ASSERT_TRUE(now);
+		const auto was = before.poses()[k].pose;
+		const bool same = now->x == was.x && now->y == was.y && now->yaw == was.yaw;
+		if (k > 55 && k < 144)
+		{
+			EXPECT_TRUE(same) << "frame " << k << " is far from the new loops";
+			held += same;
+		}
+		else if (!same)
+			moved++;
+	}
+	EXPECT_EQ(held, 88u);
+	EXPECT_GT(moved, 40u) << "the new loops pull on their match frames' stretch";
+
+	Trajectory truth;
+	for (size_t k = 0; k < d.truth.size(); k++) truth.append(double(k), d.truth[k].asTPose());
+	PoseGraph at_once(o);
+	addStretch(at_once, d, 0, 200);
+	const double odometry_m = absoluteTrajectoryError(at_once.trajectory(), truth).rmse_m;
+	at_once.optimise();
+	const double online_m = absoluteTrajectoryError(online.trajectory(), truth).rmse_m;
+	online.optimise(OptimisationScope::WholeGraph);
+	const double whole_m = absoluteTrajectoryError(online.trajectory(), truth).rmse_m;
+	const double at_once_m = absoluteTrajectoryError(at_once.trajectory(), truth).rmse_m;
+	std::cout << "out and back: odometry " << odometry_m << " m, online " << online_m << " m, solved whole "
+			  << whole_m << " m, at once " << at_once_m << " m\n";
+	EXPECT_GT(odometry_m, 1.0);
+	EXPECT_LT(online_m, 0.2 * odometry_m);
+	EXPECT_LT(whole_m, 0.01);
+	EXPECT_NEAR(whole_m, at_once_m, 0.005);
+	for (const auto& w : online.loopWeights()) EXPECT_FALSE(w.rejected) << w.match << " -> " << w.query;
+}
+
 TEST(TrajectoryError, RigidlyMovedCopyHasNoErrorAndAnOffsetShows)
 {
 	Trajectory gt, moved, bent;

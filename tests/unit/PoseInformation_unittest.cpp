@@ -294,3 +294,24 @@ TEST(PoseInformation, AReanchoredLoopWeighsTheNodesAsTheLoopWeighedTheFrames)
 		<< "uncertain anchors never add information";
 	EXPECT_LT(anchored.information(0, 0), exact.information(0, 0));
 }
+
+// A fit whose residuals are as large as their covariances say keeps its
+// information; one whose residuals are k times larger has it divided by
+// k^2; a fit better than its covariances earns nothing more, and one with
+// no spare degrees of freedom is taken at its covariances.
+TEST(PoseInformation, TheVarianceFactorScalesDownOnlyAFitWorseThanItsCovariances)
+{
+	std::mt19937 rng(5);
+	std::normal_distribution<double> unit(0, 1);
+	for (const double k : {1.0, 3.0})
+	{
+		// 200 two-component residuals k sigma off, whitened by sigma.
+		double cost = 0;
+		for (int i = 0; i < 400; i++) cost += std::pow(k * unit(rng), 2);
+		EXPECT_NEAR(varianceFactor(cost, 400), k * k, 0.2 * k * k) << k;
+	}
+	EXPECT_DOUBLE_EQ(varianceFactor(10.0, 400), 1.0) << "better than the covariances";
+	EXPECT_DOUBLE_EQ(varianceFactor(100.0, 6), 1.0) << "no spare degrees of freedom";
+	EXPECT_DOUBLE_EQ(varianceFactor(100.0, 4), 1.0);
+	EXPECT_DOUBLE_EQ(varianceFactor(40.0, 16), 4.0);
+}

@@ -15,6 +15,8 @@
 #include <iostream>
 #include <random>
 
+#include "CappedLoopInformation.h"
+
 using namespace placerec;
 using mrpt::poses::CPose3D;
 
@@ -43,19 +45,6 @@ SimulatedDrive simulatedDrive(sim::Profile profile, uint64_t seed)
 		if (best != i) d.revisits.emplace_back(best, i);
 	}
 	return d;
-}
-
-mrpt::math::CMatrixDouble66 loopInformation()
-{
-	// What the graph's caps leave of a verified loop: 5 cm, 0.2 degrees.
-	mrpt::math::CMatrixDouble66 info;
-	info.setZero();
-	for (int k = 0; k < 3; k++)
-	{
-		info(k, k) = 1 / (0.05 * 0.05);
-		info(k + 3, k + 3) = 1 / std::pow(0.2 * M_PI / 180, 2);
-	}
-	return info;
 }
 
 /** The drive's graph: odometry with a yaw bias of 0.02 degrees a step and
@@ -95,7 +84,7 @@ PoseGraph graphOf(
 	for (const auto& [a, b] : d.revisits)
 	{
 		const CPose3D noise(0.02 * unit(rng), 0.02 * unit(rng), 0.01 * unit(rng), 0.05 * M_PI / 180 * unit(rng), 0, 0);
-		g.addLoopEdge(a, b, ((d.truth[b] - d.truth[a]) + noise).asTPose(), loopInformation());
+		g.addLoopEdge(a, b, ((d.truth[b] - d.truth[a]) + noise).asTPose(), test::cappedLoopInformation());
 	}
 	planted_out.clear();
 	std::uniform_int_distribution<size_t> frame(0, d.truth.size() - 1);
@@ -105,7 +94,7 @@ PoseGraph graphOf(
 		if (a > b) std::swap(a, b);
 		if (b - a < 30 || d.truth[a].distanceTo(d.truth[b]) < 50) continue;
 		const double yaw = (uniform(rng) > 0 ? 0.0 : M_PI) + uniform(rng) * 5 * M_PI / 180;
-		g.addLoopEdge(a, b, CPose3D(3 * uniform(rng), uniform(rng), 0, yaw, 0, 0).asTPose(), loopInformation());
+		g.addLoopEdge(a, b, CPose3D(3 * uniform(rng), uniform(rng), 0, yaw, 0, 0).asTPose(), test::cappedLoopInformation());
 		planted_out.push_back({a, b});
 	}
 	return g;

@@ -5,6 +5,7 @@
 #include <placerec/core/RigidTransform.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace placerec
@@ -111,6 +112,12 @@ Matrix6 odometryCovariance(
 	Vector6 d;
 	d << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
 	return d.asDiagonal();
+}
+
+double varianceFactor(double whitened_cost, size_t residual_components)
+{
+	const double dof = double(residual_components) - 6;
+	return dof > 0 ? std::max(1.0, whitened_cost / dof) : 1.0;
 }
 
 }  // namespace placerec

@@ -104,7 +104,16 @@ size_t DrivePoseGraphBuilder::update(const Trajectory& odometry, bool complete)
 PoseGraphOptimisation DrivePoseGraphBuilder::optimise()
 {
 	m_optimised = true;
-	return m_out.graph.optimise();
+	// Online, mostly only the new loops' neighbourhoods move: the cost of
+	// such an optimisation stays that of a few loops however long the
+	// drive. Those leave the rest of the graph as it was, so now and then,
+	// at sizes growing geometrically, every node and loop is solved
+	// together: the total cost of those stays a few times the last one's.
+	const size_t nodes = m_out.graph.nodes();
+	const double growth = m_out.graph.options().online_whole_graph_growth;
+	const bool whole = double(nodes) >= growth * double(m_nodes_at_whole_optimisation);
+	if (whole) m_nodes_at_whole_optimisation = nodes;
+	return m_out.graph.optimise(whole ? OptimisationScope::WholeGraph : OptimisationScope::NewLoops);
 }
 
 DrivePoseGraph buildDrivePoseGraph(

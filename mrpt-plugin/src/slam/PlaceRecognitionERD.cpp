@@ -11,6 +11,7 @@
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/StereoAdaptor.h>
 #include <placerec/pipeline/ModelFiles.h>
+#include <placerec/slam/DriveLoopCloser.h>
 #include <placerec/slam/PlaceRecognitionERD.h>
 #include <placerec/slam/PoseGraphOptions.h>
 
@@ -26,7 +27,7 @@ struct PlaceRecognitionERD::Parts
 	DriveReaderOptions reading;
 	/** The odometry noise that anchors a frame to its node. */
 	PoseGraphOptions graph;
-	std::unique_ptr<LoopDetector> detector;
+	std::unique_ptr<DriveLoopCloser> closer;
 	Trajectory odometry;
 	/** The time each node was registered (its pose is the odometry then). */
 	std::map<mrpt::graphs::TNodeID, double> node_time;
@@ -63,7 +64,7 @@ void PlaceRecognitionERD::loadParams(const std::string& config_file)
 	settings.load(*config);
 	m->graph.load(*config);
 	m->reading = settings.reading;
-	m->detector = settings.makeDetector(m->model_path);
+	m->closer = std::make_unique<DriveLoopCloser>(settings.makeDetector(m->model_path), settings.verification, m->graph);
 	m->grouper.emplace(m->reading.grouping.max_time_difference_s);
 }
 
@@ -79,6 +80,8 @@ void PlaceRecognitionERD::getEdgesStats(std::map<std::string, int>* edge_types_t
 	if (edge_types_to_num) (*edge_types_to_num)["ICP3D"] = int(m_loops);
 }
 
+const DriveLoopCloser* PlaceRecognitionERD::loopCloser() const { return m->closer.get(); }
+
 std::optional<double> PlaceRecognitionERD::nodeTime(mrpt::graphs::TNodeID node) const
 {
 	const auto it = m->node_time.find(node);
@@ -90,7 +93,7 @@ bool PlaceRecognitionERD::updateState(
 	mrpt::obs::CActionCollection::Ptr, mrpt::obs::CSensoryFrame::Ptr, mrpt::obs::CObservation::Ptr observation)
 {
 	this->m_just_inserted_lc = false;
-	if (!observation || !m->detector) return false;
+	if (!observation || !m->closer) return false;
 	const double t = mrpt::Clock::toDouble(observation->timestamp);
 	if (m->first_t < 0) m->first_t = t;
 	// Nodes the node decider has just added were placed at this time; the
@@ -142,12 +145,17 @@ void PlaceRecognitionERD::processFrame(const FrameSlots& slots)
 	const auto odo_node = node_t >= 0 ? odometryAt(node_t) : std::nullopt;
 	if (!odo_frame || !odo_node) return;  // no odometry yet: the frame cannot be placed
 	m->frame_anchor.emplace_back(node, CPose3D(*odo_frame) - CPose3D(*odo_node));
-	const FrameResult r = m->detector->process(frame, *odo_frame);
+	const ClosedFrame closed = m->closer->process(frame, m->odometry);
 	m_frames++;
-	if (!r.fused) return;
-	const auto& [node_m, T_nm_m] = m->frame_anchor.at(r.fused->match_frame);
-	const auto& [node_q, T_nq_q] = m->frame_anchor.at(r.fused->query_frame);
-	if (node_m == node_q) return;
+	if (!closed.detection || !closed.detection->fused) return;
+	const FusedLoop& loop = *closed.detection->fused;
+	const auto& [node_m, T_nm_m] = m->frame_anchor.at(loop.match_frame);
+	const auto& [node_q, T_nq_q] = m->frame_anchor.at(loop.query_frame);
+	if (node_m == node_q)
+	{
+		m_loops_on_one_node++;
+		return;
+	}
 	// The loop joins two frames; the edge joins their nodes, through the
 	// odometry from each node to its frame and that odometry's drift.
 	const PoseGraphOptions& o = m->graph;
@@ -159,7 +167,7 @@ void PlaceRecognitionERD::processFrame(const FrameSlots& slots)
 			o.odometry_sigma_deg_per_m);
 	};
 	const InformedEdge edge = reanchoredLoop(
-		r.fused->T_match_query, r.fused->information, T_nm_m.asTPose(), anchorCovariance(T_nm_m), T_nq_q.asTPose(),
+		loop.T_match_query, loop.information, T_nm_m.asTPose(), anchorCovariance(T_nm_m), T_nq_q.asTPose(),
 		anchorCovariance(T_nq_q));
 	const mrpt::poses::CPose3DPDFGaussianInf constraint(CPose3D(edge.T_from_to), edge.information);
 	this->m_graph->insertEdge(node_m, node_q, constraint);

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 
@@ -20,6 +22,18 @@ namespace
 {
 /** The 99% point of a chi-square of 6 degrees of freedom. */
 constexpr double kChi2Six99 = 16.81;
+
+/** MRPT's sparse Levenberg-Marquardt's settings for `options`. */
+mrpt::containers::yaml levenbergMarquardtParameters(const PoseGraphOptions& options)
+{
+	mrpt::containers::yaml params = mrpt::containers::yaml::Map();
+	params["max_iterations"] = size_t(options.max_iterations);
+	// MRPT stops when the step is below e2 times the norm of all poses
+	// stacked: on a drive of hundreds of poses hundreds of metres out, a
+	// step of centimetres. Ours stop on the step itself.
+	params["e2"] = 1e-8;
+	return params;
+}
 }  // namespace
 
 struct PoseGraph::Impl
@@ -45,6 +59,13 @@ struct PoseGraph::Impl
 		bool admitted = false;
 	};
 	std::vector<Loop> loops;
+	/** Each node's chain edge from the node before it: that node and
+	 * T_before_node (odometry, or a registration). */
+	std::map<mrpt::graphs::TNodeID, std::pair<mrpt::graphs::TNodeID, mrpt::poses::CPose3D>> chain;
+	/** Robust loops: the last node in play. Loops judged so far end at or
+	 * before it; later nodes are placed from it along their chain edges
+	 * when a batch of loops reaches them. */
+	std::optional<mrpt::graphs::TNodeID> in_play;
 
 	bool rejected(const Loop& l, const PoseGraphOptions& o) const
 	{
@@ -96,6 +117,7 @@ void PoseGraph::addOdometryEdge(size_t from, size_t to, const mrpt::math::TPose3
 	m->graph.insertEdge(
 		mrpt::graphs::TNodeID(from), mrpt::graphs::TNodeID(to),
 		mrpt::poses::CPose3DPDFGaussianInf(mrpt::poses::CPose3D(T), info));
+	m->chain[mrpt::graphs::TNodeID(to)] = {mrpt::graphs::TNodeID(from), mrpt::poses::CPose3D(T)};
 }
 
 void PoseGraph::addLoopEdge(
@@ -160,7 +182,7 @@ void PoseGraph::applyLoopWeights()
 	}
 }
 
-PoseGraphOptimisation PoseGraph::optimise()
+PoseGraphOptimisation PoseGraph::optimise(OptimisationScope scope)
 {
 	PoseGraphOptimisation out;
 	const bool robust = m_options.robust_loops == RobustLoops::DynamicCovarianceScaling && !m->loops.empty();
@@ -184,7 +206,13 @@ PoseGraphOptimisation PoseGraph::optimise()
 	else
 	{
 		for (const auto& batch : admissionBatches()) admitRobustly(batch, out);
-		offerRejectedLoopsAgain(out);
+		// The nodes after the last loop follow it.
+		bringIntoPlay(size_t(m->graph.nodes.rbegin()->first));
+		if (scope == OptimisationScope::WholeGraph)
+		{
+			settleAllLoops(out);
+			offerRejectedLoopsAgain(out);
+		}
 	}
 	out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 	for (const auto& l : m->loops) out.loops_rejected += m->rejected(l, m_options) ? 1 : 0;
@@ -196,16 +224,97 @@ PoseGraphOptimisation PoseGraph::optimise()
 
 void PoseGraph::levenbergMarquardt(PoseGraphOptimisation& out)
 {
-	mrpt::containers::yaml params = mrpt::containers::yaml::Map();
-	params["max_iterations"] = size_t(m_options.max_iterations);
-	// MRPT stops when the step is below e2 times the norm of all poses
-	// stacked: on a drive of hundreds of poses hundreds of metres out, a
-	// step of centimetres. Ours stop on the step itself.
-	params["e2"] = 1e-8;
 	mrpt::graphslam::TResultInfoSpaLevMarq info;
-	mrpt::graphslam::optimize_graph_spa_levmarq(m->graph, info, nullptr, params);
+	mrpt::graphslam::optimize_graph_spa_levmarq(m->graph, info, nullptr, levenbergMarquardtParameters(m_options));
 	out.iterations += info.num_iters;
 	out.rounds++;
+}
+
+void PoseGraph::levenbergMarquardt(const std::vector<size_t>& free, PoseGraphOptimisation& out)
+{
+	using mrpt::graphs::TNodeID;
+	if (free.empty() || !m->in_play) return;
+	const TNodeID last = *m->in_play;
+	const std::set<TNodeID> is_free(free.begin(), free.end());
+	// The subgraph: every edge with a free end whose ends are both in play
+	// (MRPT's optimiser holds the nodes outside the free set where they
+	// are, but still walks every edge it is given).
+	Impl::Graph sub;
+	std::set<TNodeID> touched;
+	const auto add = [&](const Impl::Graph::edges_map_t::value_type& e) {
+		const auto [a, b] = e.first;
+		if (a > last || b > last) return;
+		sub.edges.insert(e);
+		for (const TNodeID n : {a, b})
+		{
+			sub.nodes[n] = m->graph.nodes.at(n);
+			if (is_free.count(n)) touched.insert(n);
+		}
+	};
+	for (const TNodeID n : is_free)
+	{
+		// Edges from n: its chain edge to the next node, its loops as the
+		// match; edges into n from a node held fixed.
+		for (auto it = m->graph.edges.lower_bound({n, 0}); it != m->graph.edges.end() && it->first.first == n; ++it)
+			add(*it);
+		if (const auto c = m->chain.find(n); c != m->chain.end() && !is_free.count(c->second.first))
+			for (auto [it, end] = m->graph.edges.equal_range({c->second.first, n}); it != end; ++it) add(*it);
+	}
+	for (const auto& l : m->loops)
+		if (l.edge && is_free.count(l.query) && !is_free.count(l.match)) add(**l.edge);
+	if (touched.empty()) return;
+	mrpt::graphslam::TResultInfoSpaLevMarq info;
+	mrpt::graphslam::optimize_graph_spa_levmarq(sub, info, &touched, levenbergMarquardtParameters(m_options));
+	for (const TNodeID n : touched) m->graph.nodes[n] = sub.nodes.at(n);
+	out.iterations += info.num_iters;
+	out.rounds++;
+}
+
+void PoseGraph::bringIntoPlay(size_t last)
+{
+	using mrpt::graphs::TNodeID;
+	if (!m->in_play)
+	{
+		// The first batch: the nodes are at their chain poses already.
+		m->in_play = TNodeID(last);
+		return;
+	}
+	for (auto it = m->graph.nodes.upper_bound(*m->in_play); it != m->graph.nodes.end() && it->first <= last; ++it)
+		if (const auto c = m->chain.find(it->first); c != m->chain.end())
+			it->second = m->graph.nodes.at(c->second.first) + c->second.second;
+	m->in_play = std::max(*m->in_play, TNodeID(last));
+}
+
+std::vector<size_t> PoseGraph::nodesNear(const std::vector<size_t>& batch, const std::vector<double>& travelled) const
+{
+	// The stretch since the last loop that closed carries the drift the
+	// batch's loops correct; their match frames' neighbourhoods may give a
+	// little. The rest of the graph is held by its own loops.
+	size_t first_query = std::numeric_limits<size_t>::max();
+	for (size_t i : batch) first_query = std::min(first_query, size_t(m->loops[i].query));
+	std::optional<size_t> closed;
+	for (const auto& l : m->loops)
+		if (m->inGraph(l, m_options) && size_t(l.query) <= first_query && (!closed || size_t(l.query) > *closed))
+			closed = size_t(l.query);
+	const double w = m_options.robust_window_m;
+	const double tail_from = closed ? travelled[*closed] - w : -1e300;
+	std::vector<std::pair<double, double>> around;
+	for (size_t i : batch)
+	{
+		const double t = travelled[m->loops[i].match];
+		around.emplace_back(t - w, t + w);
+	}
+	std::vector<size_t> out;
+	for (const auto& [id, pose] : m->graph.nodes)
+	{
+		if (id > *m->in_play) break;
+		if (id == m->graph.root) continue;
+		const double t = travelled[id];
+		bool near = t >= tail_from;
+		for (size_t k = 0; k < around.size() && !near; k++) near = t >= around[k].first && t <= around[k].second;
+		if (near) out.push_back(size_t(id));
+	}
+	return out;
 }
 
 std::vector<std::vector<size_t>> PoseGraph::admissionBatches() const
@@ -271,9 +380,11 @@ void PoseGraph::offerRejectedLoopsAgain(PoseGraphOptimisation& out)
 	}
 }
 
-std::map<size_t, double> PoseGraph::travelledDistances() const
+std::vector<double> PoseGraph::travelledDistances() const
 {
-	std::map<size_t, double> out;
+	std::vector<double> out;
+	if (m->graph.nodes.empty()) return out;
+	out.assign(size_t(m->graph.nodes.rbegin()->first) + 1, std::numeric_limits<double>::quiet_NaN());
 	double sum = 0;
 	const mrpt::poses::CPose3D* previous = nullptr;
 	for (const auto& [id, pose] : m->graph.nodes)
@@ -285,7 +396,7 @@ std::map<size_t, double> PoseGraph::travelledDistances() const
 	return out;
 }
 
-bool PoseGraph::corroborate(size_t loop_x, size_t loop_y, const std::map<size_t, double>& travelled) const
+bool PoseGraph::corroborate(size_t loop_x, size_t loop_y, const std::vector<double>& travelled) const
 {
 	const Impl::Loop& x = m->loops[loop_x];
 	const Impl::Loop& y = m->loops[loop_y];
@@ -293,7 +404,7 @@ bool PoseGraph::corroborate(size_t loop_x, size_t loop_y, const std::map<size_t,
 	// (loop x), b -> d, d -> c (loop y backwards), c -> a closes if both
 	// loops are true, whatever the drift, since it runs through the
 	// odometry only between near frames (the current estimate there).
-	const auto chain = [&](size_t from, size_t to) { return std::abs(travelled.at(to) - travelled.at(from)); };
+	const auto chain = [&](size_t from, size_t to) { return std::abs(travelled[to] - travelled[from]); };
 	const double l_match = chain(x.match, y.match), l_query = chain(x.query, y.query);
 	if (l_match > m_options.robust_partner_chain_m || l_query > m_options.robust_partner_chain_m) return false;
 	const auto& nodes = m->graph.nodes;
@@ -323,8 +434,9 @@ void PoseGraph::admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimis
 	// Dynamic covariance scaling as iteratively re-weighted rounds, phi
 	// graduated from the new loops' median chi-square at the current
 	// estimate down to the configured phi, fourfold a round; every loop
-	// admitted so far is re-weighted at each round's phi, so one rejected
-	// earlier comes back once the estimate agrees with it.
+	// admitted so far with an end among the nodes that move is re-weighted
+	// at each round's phi, so one rejected earlier comes back once the
+	// estimate agrees with it.
 	//
 	// Why in time order: at the estimate the earlier loops left, a new
 	// true loop is off by the drift since the last loop closed (centimetres
@@ -340,10 +452,18 @@ void PoseGraph::admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimis
 	// Only loops a neighbour corroborates set the scale: in a stretch of
 	// the drive where no true loop was found, a batch may hold false loops
 	// alone, and its median would then be a false loop's.
+	//
+	// Only the batch's neighbourhood moves (nodesNear): the loops judged
+	// before it settled the rest, and an online closer must not pay for
+	// the whole drive at every batch.
+	if (batch.empty()) return;
+	size_t last_query = 0;
+	for (size_t i : batch) last_query = std::max(last_query, size_t(m->loops[i].query));
+	bringIntoPlay(last_query);
 	double phi = m_options.dcs_phi;
-	if (!batch.empty())
+	const auto travelled = travelledDistances();
+	const std::vector<size_t> free = nodesNear(batch, travelled);
 	{
-		const auto travelled = travelledDistances();
 		// A loop's partners: the loops in the graph and the batch's others.
 		std::vector<bool> partner(m->loops.size());
 		for (size_t j = 0; j < m->loops.size(); j++) partner[j] = m->inGraph(m->loops[j], m_options);
@@ -363,12 +483,40 @@ void PoseGraph::admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimis
 		}
 		for (size_t i : batch) m->loops[i].admitted = true;
 	}
+	reweight(phi, &free, out);
+}
+
+void PoseGraph::settleAllLoops(PoseGraphOptimisation& out)
+{
+	reweight(m_options.dcs_phi, nullptr, out);
+	// MRPT's Levenberg-Marquardt accepts a step only if it lowers the
+	// unweighted sum of squared edge errors, so from the estimate the
+	// batches left (each closed with the rest of the graph held) it can
+	// stop short of the weighted optimum; from the nodes' first estimates,
+	// every edge far off, it often gets further. Kept if it does.
+	const double settled = squaredError();
+	const auto poses = m->graph.nodes;
+	m->graph.nodes = m->initial;
+	levenbergMarquardt(out);
+	if (squaredError() >= settled) m->graph.nodes = poses;
+}
+
+void PoseGraph::reweight(double phi, const std::vector<size_t>* free, PoseGraphOptimisation& out)
+{
+	// Loops with both ends held fixed keep their weights: their error
+	// cannot change.
+	std::vector<char> moves;
+	if (free)
+	{
+		moves.assign(size_t(m->graph.nodes.rbegin()->first) + 1, 0);
+		for (size_t n : *free) moves[n] = 1;
+	}
 	for (int round = 0; round < m_options.robust_rounds; round++)
 	{
 		double change = 0;
 		for (auto& l : m->loops)
 		{
-			if (!l.admitted) continue;
+			if (!l.admitted || (free && !moves[l.match] && !moves[l.query])) continue;
 			const double s = std::min(1.0, 2 * phi / (phi + m->squaredErrorOf(l)));
 			change = std::max(change, std::abs(s * s - l.weight));
 			l.weight = s * s;
@@ -376,7 +524,10 @@ void PoseGraph::admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimis
 		const bool at_phi = phi <= m_options.dcs_phi;
 		if (round > 0 && at_phi && change < 1e-3) break;
 		applyLoopWeights();
-		levenbergMarquardt(out);
+		if (free)
+			levenbergMarquardt(*free, out);
+		else
+			levenbergMarquardt(out);
 		phi = std::max(m_options.dcs_phi, phi / 4);
 	}
 }

@@ -443,7 +443,15 @@ VerificationResult GeometricVerifier::verifyPoints(
 		for (size_t k : best)
 			S.push_back(T.linear() * cq[k] * T.linear().transpose() + cm[k] + floor_variance * Eigen::Matrix3d::Identity());
 		const Eigen::Matrix<double, 6, 6> A = weightedInformation(moved, S);
-		res.information = mrptLoopInformation(A, T);
+		// Scaled down by the fit's variance factor when the inliers miss by
+		// more than their covariances allow (the gates judge A's own sigmas).
+		double whitened = 0;
+		for (size_t k = 0; k < best.size(); k++)
+		{
+			const Eigen::Vector3d d = moved[k] - m[best[k]];
+			whitened += d.dot(S[k].ldlt().solve(d));
+		}
+		res.information = mrptLoopInformation(A / varianceFactor(whitened, 3 * best.size()), T);
 		std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
 	}
 	else

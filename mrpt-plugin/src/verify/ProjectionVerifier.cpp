@@ -310,7 +310,7 @@ VerificationResult verifyByProjection(
 	// T_camera_match (X in the match frame).
 	const Eigen::Matrix3d R_cm = T_camera_match.linear();
 	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
-	double sum2 = 0;
+	double sum2 = 0, whitened = 0;
 	for (size_t k : best)
 	{
 		const auto& [qi, mj] = pairs[k];
@@ -321,11 +321,17 @@ VerificationResult verifyByProjection(
 		Jc.leftCols<3>() = -R_cm;
 		Jc.rightCols<3>() = R_cm * skew(X);
 		const Eigen::Matrix<double, 2, 6> J = Jp * Jc;
-		A += J.transpose() * pixelCovarianceAt(T_cm, Jp, mj).inverse() * J;
-		sum2 += (p.pixel - query.keypointPixel(qi).cast<double>()).squaredNorm();
+		const Eigen::Matrix2d W = pixelCovarianceAt(T_cm, Jp, mj).inverse();
+		A += J.transpose() * W * J;
+		const Eigen::Vector2d r = p.pixel - query.keypointPixel(qi).cast<double>();
+		sum2 += r.squaredNorm();
+		whitened += r.dot(W * r);
 	}
 	res.reprojection_rms_px = best.empty() ? 0 : std::sqrt(sum2 / double(best.size()));
-	res.information = mrptLoopInformation(A, T_match_query);
+	// The loop's information, scaled down by the fit's variance factor when
+	// the reprojections miss by more than their covariances allow; the
+	// gates below judge the covariances' own sigmas, as they always have.
+	res.information = mrptLoopInformation(A / varianceFactor(whitened, 2 * best.size()), T_match_query);
 	std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
 	applyVerificationGates(res, o, true);
 	if (res.accepted && o.translation_profile_m > 0 && uncertain)

@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "TranslationProfile.h"
 
+#include <placerec/core/PoseInformation.h>
+
 #include "PinholeProjection.h"
 
 #include <Eigen/Cholesky>
@@ -144,8 +146,7 @@ TranslationProfile profileTranslation(
 			shifted_cost[axis][side] = minimise<2>(camera, shifted, inliers, P, w).cost;
 			free_cost = std::min(free_cost, shifted_cost[axis][side]);
 		}
-	const double dof = 2.0 * double(inliers.size()) - 6;
-	const double variance_factor = dof > 0 ? std::max(1.0, free_cost / dof) : 1.0;
+	const double variance_factor = varianceFactor(free_cost, 2 * inliers.size());
 	profile.least_increase = std::numeric_limits<double>::infinity();
 	for (int axis = 0; axis < 3; axis++)
 		for (int side = 0; side < 2; side++)

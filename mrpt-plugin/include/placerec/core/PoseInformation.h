@@ -74,6 +74,15 @@ InformedEdge reanchoredLoop(
 	const mrpt::math::TPose3D& T_a_b, const mrpt::math::CMatrixDouble66& information, const mrpt::math::TPose3D& T_n_a,
 	const Matrix6& anchor_a_covariance, const mrpt::math::TPose3D& T_m_b, const Matrix6& anchor_b_covariance);
 
+/** A pose fit's a-posteriori variance factor: its whitened cost (the sum
+ * of r^T S^-1 r over its residuals, each with the covariance S it was
+ * weighted by) per degree of freedom (`residual_components` less the 6
+ * pose parameters), and never below 1. Residuals larger than their
+ * covariances say make the fit's information too optimistic by this
+ * factor; smaller ones do not earn more than the covariances claim. 1
+ * when the fit has no spare degrees of freedom. */
+double varianceFactor(double whitened_cost, size_t residual_components);
+
 /** The diagonal covariance of odometry over `distance_m` under a noise
  * model of a constant part plus a part growing with the distance (metres,
  * degrees), in MRPT's convention. */

@@ -77,8 +77,11 @@ class DrivePoseGraphBuilder
 	 * added. */
 	size_t update(const Trajectory& odometry, bool complete);
 
-	/** Optimises the graph (PoseGraph::optimise); later nodes start from
-	 * the optimised estimate. */
+	/** Optimises the graph online (PoseGraph::optimise): the new loops'
+	 * neighbourhoods, and the whole graph each time it has grown by
+	 * PoseGraphOptions::online_whole_graph_growth since it was last
+	 * optimised whole (so the cost over a drive stays proportional to its
+	 * length); later nodes start from the optimised estimate. */
 	PoseGraphOptimisation optimise();
 
 	const DrivePoseGraph& graph() const { return m_out; }
@@ -98,6 +101,8 @@ class DrivePoseGraphBuilder
 	/** Registration chain: the step last registered. */
 	mrpt::math::TPose3D m_step;
 	bool m_optimised = false;
+	/** Nodes when the graph was last optimised whole. */
+	size_t m_nodes_at_whole_optimisation = 0;
 };
 
 /** The whole drive's graph at once: `registrations[i]` T_{i-1}_i (empty

@@ -15,10 +15,14 @@
 
 namespace placerec
 {
+class DriveLoopCloser;
+
 /** A loop closer for MRPT's 3-D graph-SLAM engine (MRPT 2.5 ships none):
  * an edge-registration decider of CNetworkOfPoses3DInf that runs the
- * project's LoopDetector on the drive's sensor frames and registers each
- * accepted (fused) loop as an edge between the graph's nodes.
+ * project's online loop closer (DriveLoopCloser, what placerec-detect
+ * runs: the LoopDetector, and a pose graph of the frames corrected as the
+ * loops come) on the drive's sensor frames and registers each accepted
+ * (fused) loop as an edge between the engine's nodes.
  *
  * Observation-only rawlogs, grouped into frames by the rule DriveReader
  * uses (FrameGrouper: a scan and a stereo pair that are each other's
@@ -50,7 +54,12 @@ class PlaceRecognitionERD
 	void getEdgesStats(std::map<std::string, int>* edge_types_to_num) const override;
 
 	size_t framesProcessed() const { return m_frames; }
+	/** The loop closer the frames go through (its loops, and its own graph
+	 * of the frames, corrected online); null before loadParams. */
+	const DriveLoopCloser* loopCloser() const;
 	size_t loopsRegistered() const { return m_loops; }
+	/** Accepted loops whose two frames hang from the same node: no edge. */
+	size_t loopsOnOneNode() const { return m_loops_on_one_node; }
 	/** The time a node was placed at (the root: the drive's first
 	 * observation), for checking edges against ground truth; nullopt for a
 	 * node this decider has not seen. */
@@ -61,7 +70,7 @@ class PlaceRecognitionERD
 
 	struct Parts;
 	std::unique_ptr<Parts> m;
-	size_t m_frames = 0, m_loops = 0;
+	size_t m_frames = 0, m_loops = 0, m_loops_on_one_node = 0;
 };
 
 }  // namespace placerec

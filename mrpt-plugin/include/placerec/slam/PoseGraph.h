@@ -30,6 +30,22 @@ struct PoseGraphOptimisation
 	double milliseconds = 0;
 };
 
+/** How much of the graph an optimisation works on. */
+enum class OptimisationScope
+{
+	/** The loops added since the last optimisation, each batch of them
+	 * judged by moving only the nodes it can reach cheaply (the stretch
+	 * since the last loop that closed and the neighbourhoods of its match
+	 * frames); the rest of the graph stays where it was. What an online
+	 * loop closer runs every few loops: its cost does not grow with the
+	 * drive. Without robust loops, the whole graph. */
+	NewLoops,
+	/** The new loops as above, then every loop re-weighted and every node
+	 * optimised together until the weights settle, and each rejected loop
+	 * offered once more: the drive's solution. */
+	WholeGraph
+};
+
 /** A loop edge's weight after optimisation: the scale of its information
  * the robust loop closure settled on (1: kept whole). */
 struct LoopWeight
@@ -71,6 +87,7 @@ class PoseGraph
 	size_t nodes() const;
 	size_t edges() const;
 	size_t loopEdges() const { return m_loop_edges; }
+	const PoseGraphOptions& options() const { return m_options; }
 
 	/** The optimiser's objective at the current node poses: the sum over
 	 * the edges of e^T I e, e MRPT's edge error (mrptEdgeError). */
@@ -78,11 +95,15 @@ class PoseGraph
 	/** Optimises the node poses with mrpt::graphslam::optimize_graph_spa_levmarq,
 	 * loops weighted as PoseGraphOptions::robust_loops says. With robust
 	 * loops, the loops added since the last call are judged in time order
-	 * from the current estimate, a batch at a time; those judged before keep
-	 * their weights as a starting point and are re-judged with each batch.
-	 * Called once on a whole drive's graph, every loop is judged in time
-	 * order from the odometry. */
-	PoseGraphOptimisation optimise();
+	 * from the current estimate, a batch at a time, as an online loop
+	 * closer would have met them: the nodes up to a batch's last frame are
+	 * in play, the later ones follow their chain edges from it, and only
+	 * the nodes near the batch move (the stretch since the last loop that
+	 * closed, and PoseGraphOptions::robust_window_m travelled around each
+	 * match frame). With OptimisationScope::WholeGraph every loop is then
+	 * re-judged with every node free. Called once on a whole drive's graph,
+	 * every loop is judged in time order from the odometry. */
+	PoseGraphOptimisation optimise(OptimisationScope scope = OptimisationScope::WholeGraph);
 	/** Every loop edge's weight, in the order they were added (all 1
 	 * before optimise()). */
 	std::vector<LoopWeight> loopWeights() const;
@@ -102,8 +123,21 @@ class PoseGraph
 	/** Scales every loop's information by its weight (from its information
 	 * as added); loops rejected or not yet admitted are out of the graph. */
 	void applyLoopWeights();
-	/** One run of MRPT's sparse Levenberg-Marquardt, counted in `out`. */
+	/** One run of MRPT's sparse Levenberg-Marquardt over every node, counted in `out`. */
 	void levenbergMarquardt(PoseGraphOptimisation& out);
+	/** One run over the `free` nodes only: the edges with an end among
+	 * them and none beyond the nodes in play, the other ends held where
+	 * they are. */
+	void levenbergMarquardt(const std::vector<size_t>& free, PoseGraphOptimisation& out);
+	/** Brings the nodes up to `last` into play: each one not yet in play
+	 * is placed at the node before it composed with their chain edge, so
+	 * the stretch follows wherever the last node in play was moved. */
+	void bringIntoPlay(size_t last);
+	/** The nodes a batch of loops may move: those in play from the query
+	 * of the latest loop closed before the batch (less robust_window_m
+	 * travelled) on, and those within robust_window_m travelled of each
+	 * of the batch's match frames; never the root. */
+	std::vector<size_t> nodesNear(const std::vector<size_t>& batch, const std::vector<double>& travelled) const;
 	/** The loops the robust loop closure has not judged yet, in time order,
 	 * in batches of PoseGraphOptions::robust_batch_loops (loop indices). */
 	std::vector<std::vector<size_t>> admissionBatches() const;
@@ -111,19 +145,27 @@ class PoseGraph
 	 * the weights settle (dynamic covariance scaling, phi graduated from
 	 * the batch's median chi-square). */
 	void admitRobustly(const std::vector<size_t>& batch, PoseGraphOptimisation& out);
+	/** Every loop re-weighted at the configured phi, every node free,
+	 * until the weights settle. */
+	void settleAllLoops(PoseGraphOptimisation& out);
+	/** Dynamic covariance scaling rounds from `phi` (falling fourfold a
+	 * round to the configured one) until the weights settle, moving the
+	 * `free` nodes only (every node when null) and re-weighting the loops
+	 * with an end among them. */
+	void reweight(double phi, const std::vector<size_t>* free, PoseGraphOptimisation& out);
 	/** Each rejected loop, offered once more alone at full weight at the
 	 * settled estimate: kept if closing it raises the objective by no more
 	 * than a 6-dof chi-square's 99% point. */
 	void offerRejectedLoopsAgain(PoseGraphOptimisation& out);
 	/** Each node's distance travelled from the first, along the current
-	 * estimate, by frame. */
-	std::map<size_t, double> travelledDistances() const;
+	 * estimate, indexed by frame (NaN for a frame without a node). */
+	std::vector<double> travelledDistances() const;
 	/** Whether two loops (indices in the order added) between the same two stretches of the drive
 	 * (their matches, and their queries, within
 	 * PoseGraphOptions::robust_partner_chain_m of each other) agree: the
 	 * cycle through both and the odometry between them closes within the
 	 * 99% bound of the graph's loop floors and odometry noise. */
-	bool corroborate(size_t loop_x, size_t loop_y, const std::map<size_t, double>& travelled) const;
+	bool corroborate(size_t loop_x, size_t loop_y, const std::vector<double>& travelled) const;
 };
 
 }  // namespace placerec

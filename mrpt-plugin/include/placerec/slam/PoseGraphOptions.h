@@ -61,11 +61,21 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 	 * query frames are each within this distance travelled of its own, and
 	 * which closes a cycle with it) set a batch's scale. */
 	double robust_partner_chain_m = 60;
+	/** A batch of loops is judged moving only the nodes since the last
+	 * loop that closed before it and those within this distance travelled
+	 * of its match frames (and, before that stretch, this much more), so
+	 * each batch costs what its neighbourhood costs, not the drive. */
+	double robust_window_m = 60;
 	/** Online (DriveLoopCloser): the drive's graph so far is optimised
 	 * after every this many new loop edges, so the corrected trajectory is
 	 * known while driving; 0: only at the end of the drive. The end's
 	 * optimisation does not depend on it (it starts from the odometry). */
 	int optimise_every_loops = 10;
+	/** Online, those optimisations move the new loops' neighbourhoods;
+	 * each time the graph has grown this many times over since it was
+	 * last optimised whole, it is optimised whole (every node, every loop
+	 * re-judged). */
+	double online_whole_graph_growth = 2;
 
 	template <class V>
 	void visitFields(V& v)
@@ -86,7 +96,9 @@ struct PoseGraphOptions : public OptionsBase<PoseGraphOptions>
 		v.real("loop_rejected_below", loop_rejected_below, 0.0, 1.0, "loop weight (information scale)");
 		v.integer("robust_batch_loops", robust_batch_loops, 1, 1000000, "loops judged together");
 		v.real("robust_partner_chain_m", robust_partner_chain_m, 0.0, 1e6, "metres travelled");
+		v.real("robust_window_m", robust_window_m, 0.0, 1e6, "metres travelled");
 		v.integer("optimise_every_loops", optimise_every_loops, 0, 1000000, "loop edges (online; 0: at the end only)");
+		v.real("online_whole_graph_growth", online_whole_graph_growth, 1.0, 1e6, "times the graph's size");
 	}
 };
 
