@@ -47,6 +47,7 @@ set(PLACEREC_SOURCES
   src/io/NeighbourSweeps.cpp
   src/io/PclCloudFiles.cpp
   src/io/RawlogBreak.cpp
+  src/io/GzFileStream.cpp
   src/io/RawlogReader.cpp
   src/io/RawlogWriter.cpp
   src/io/StereoAdaptor.cpp
@@ -89,6 +90,9 @@ target_link_libraries(placerec PRIVATE OpenMP::OpenMP_CXX)
 # jpeg_std_error with dlsym.
 find_package(JPEG REQUIRED)
 target_link_libraries(placerec PRIVATE JPEG::JPEG ${CMAKE_DL_LIBS})
+# io/GzFileStream.cpp: rawlogs read through zlib (gzoffset for progress).
+find_package(ZLIB REQUIRED)
+target_link_libraries(placerec PRIVATE ZLIB::ZLIB)
 
 # PCL is private: only PclCloudFiles.cpp includes it.
 target_link_libraries(placerec PRIVATE PkgConfig::PCL_IO)

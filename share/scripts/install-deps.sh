@@ -10,6 +10,8 @@ packages=(
   libopencv-dev libpcl-dev libwxgtk3.2-dev libeigen3-dev
   # io/JpegErrors.cpp: libjpeg's error manager (jpeglib.h).
   libjpeg62-turbo-dev
+  # io/GzFileStream.cpp: rawlogs read through zlib.
+  zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
   # The fuzz targets (share/scripts/fuzz.sh): clang's libFuzzer, ASan, UBSan.

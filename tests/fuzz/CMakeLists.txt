@@ -53,10 +53,12 @@ find_package(mrpt-topography REQUIRED)
 find_package(mrpt-vision REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(JPEG REQUIRED)
-placerec_fuzz_target(RawlogRecords LimitedMemory.cpp ${PLACEREC_SRC}/io/RawlogReader.cpp ${PLACEREC_SRC}/io/RawlogWriter.cpp
+find_package(ZLIB REQUIRED)
+placerec_fuzz_target(RawlogRecords LimitedMemory.cpp ${PLACEREC_SRC}/io/RawlogReader.cpp ${PLACEREC_SRC}/io/GzFileStream.cpp
+  ${PLACEREC_SRC}/io/RawlogWriter.cpp
   ${PLACEREC_SRC}/io/RawlogBreak.cpp ${PLACEREC_SRC}/io/LidarAdaptor.cpp ${PLACEREC_SRC}/io/StereoAdaptor.cpp
   ${PLACEREC_SRC}/io/MotionAdaptor.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp ${PLACEREC_SRC}/config/IniSyntax.cpp
   ${PLACEREC_SRC}/config/OptionsBase.cpp ${PLACEREC_SRC}/io/JpegErrors.cpp
   ${PLACEREC_SRC}/core/LidarCloud.cpp ${PLACEREC_SRC}/core/BeamTable.cpp ${PLACEREC_SRC}/core/Trajectory.cpp)
 target_link_libraries(fuzz_RawlogRecords PRIVATE mrpt::obs mrpt::maps mrpt::topography mrpt::vision
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d JPEG::JPEG ${CMAKE_DL_LIBS})
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d JPEG::JPEG ZLIB::ZLIB ${CMAKE_DL_LIBS})

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/obs/CObservationStereoImages.h>
 #include <mrpt/serialization/CArchive.h>
 #include <mrpt/obs/CObservationVelodyneScan.h>
@@ -16,6 +17,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "TestData.h"
 
@@ -88,6 +90,48 @@ TEST(RawlogReader, PlainAndGzCompressedRawlogsReadAlike)
 	const auto ca = lidarCloudFromObservation(*a[0].observation, LidarReadingOptions{});
 	const auto cb = lidarCloudFromObservation(*b[0].observation, LidarReadingOptions{});
 	EXPECT_EQ(ca->points_sensor, cb->points_sensor);
+}
+
+// The progress of a compressed rawlog is the share of the file on disk
+// read, not the uncompressed offset over the size on disk (which ran past
+// 100% half way through a soak's 600 MB rawlog).
+TEST(RawlogReader, ProgressOfACompressedRawlogIsTheShareOfTheFileRead)
+{
+	TempDir dir;
+	const std::string gz = dir.file("odometry.rawlog");
+	const size_t n = 50000;
+	{
+		// Poses of random doubles: they compress to about two thirds.
+		std::mt19937 rng(3);
+		std::uniform_real_distribution<double> u(-100, 100);
+		RawlogWriter w(gz);
+		for (size_t i = 0; i < n; i++)
+		{
+			mrpt::obs::CObservationOdometry o;
+			o.odometry = mrpt::poses::CPose2D(u(rng), u(rng), u(rng) / 100);
+			o.timestamp = mrpt::Clock::fromDouble(double(i));
+			w.write(o);
+		}
+		w.close();
+	}
+	const double compressed = double(std::filesystem::file_size(gz));
+	uint64_t uncompressed = 0;
+	{
+		mrpt::io::CFileGZInputStream f(gz);
+		char buf[65536];
+		size_t got;
+		while ((got = f.Read(buf, sizeof(buf))) > 0) uncompressed += got;
+	}
+	ASSERT_GT(double(uncompressed), 1.2 * compressed) << "the file is compressed";
+	ASSERT_GT(compressed, 1e6) << "much larger than zlib's read buffer";
+	RawlogReader r(gz);
+	RawlogItem item;
+	for (size_t i = 0; i < n / 2; i++) ASSERT_TRUE(r.next(item));
+	std::cout << "half the entries read: progress " << r.progress() << " (uncompressed offset over the size on disk "
+			  << 0.5 * double(uncompressed) / compressed << ")\n";
+	EXPECT_NEAR(r.progress(), 0.5, 0.1);
+	while (r.next(item)) {}
+	EXPECT_DOUBLE_EQ(r.progress(), 1.0);
 }
 
 TEST(RawlogReader, MissingFileIsAnErrorNamingIt)

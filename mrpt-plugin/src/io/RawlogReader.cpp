@@ -1,6 +1,5 @@
 /* Multi-sensor place recognition (placerec). */
 #include <mrpt/img/CImage.h>
-#include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CRawlog.h>
 #include <mrpt/obs/CSensoryFrame.h>
@@ -12,6 +11,8 @@
 
 #include <deque>
 
+#include "GzFileStream.h"
+
 namespace placerec
 {
 namespace
@@ -21,7 +22,7 @@ namespace
 class CountingStream : public mrpt::io::CStream
 {
    public:
-	explicit CountingStream(mrpt::io::CFileGZInputStream& in) : m_in(in) {}
+	explicit CountingStream(GzFileStream& in) : m_in(in) {}
 	size_t Read(void* buf, size_t n) override
 	{
 		const size_t got = m_in.Read(buf, n);
@@ -38,14 +39,14 @@ class CountingStream : public mrpt::io::CStream
 	uint64_t consumed() const { return m_consumed; }
 
    private:
-	mrpt::io::CFileGZInputStream& m_in;
+	GzFileStream& m_in;
 	uint64_t m_consumed = 0;
 };
 }  // namespace
 
 struct RawlogReader::Impl
 {
-	mrpt::io::CFileGZInputStream file;
+	GzFileStream file;
 	std::unique_ptr<CountingStream> counting;
 	std::deque<RawlogItem> queued;
 	size_t entry_index = 0;
@@ -91,21 +92,25 @@ bool RawlogReader::next(RawlogItem& item)
 		}
 		catch (const std::exception& e)
 		{
-			if (d.counting->consumed() == before)
+			// Damaged compressed data ends the reads as the end of the
+			// file would: zlib's error tells them apart.
+			const std::optional<std::string>& gzip_error = d.file.error();
+			if (d.counting->consumed() == before && !gzip_error)
 			{
 				d.at_end = true;
 				if (d.entry_index == 0)
 					throw InputError(m_path, "rawlog holds no objects");
 				return false;
 			}
-			const std::string reason = exceptionReason(e.what());
+			const std::string reason =
+				gzip_error ? "damaged compressed data (zlib: " + *gzip_error + ")" : exceptionReason(e.what());
 			if (d.entry_index == 0)
 				throw InputError(m_path, "not an MRPT rawlog, or corrupt at its start: " + reason);
 			// Cut or corrupt: a file cut inside the record has nothing
 			// after it.
 			char probe;
 			RawlogBreak broken;
-			broken.kind = d.file.Read(&probe, 1) == 0 ? RawlogBreakKind::Cut : RawlogBreakKind::Corrupt;
+			broken.kind = !gzip_error && d.file.Read(&probe, 1) == 0 ? RawlogBreakKind::Cut : RawlogBreakKind::Corrupt;
 			broken.entry = d.entry_index;
 			broken.byte = before;
 			broken.reason = reason;
@@ -141,9 +146,11 @@ const std::optional<RawlogBreak>& RawlogReader::brokenAt() const { return m_impl
 
 double RawlogReader::progress() const
 {
+	// The bytes on disk read so far, over the size on disk (for a gz rawlog
+	// the uncompressed offset would run ahead of both).
 	const double total = double(m_impl->file.getTotalBytesCount());
 	if (total <= 0) return 1.0;
-	return std::min(1.0, double(m_impl->file.getPosition()) / total);
+	return std::min(1.0, double(m_impl->file.compressedPosition()) / total);
 }
 
 }  // namespace placerec
