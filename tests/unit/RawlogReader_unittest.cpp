@@ -115,20 +115,15 @@ TEST(RawlogReader, ProgressOfACompressedRawlogIsTheShareOfTheFileRead)
 		w.close();
 	}
 	const double compressed = double(std::filesystem::file_size(gz));
-	uint64_t uncompressed = 0;
-	{
-		mrpt::io::CFileGZInputStream f(gz);
-		char buf[65536];
-		size_t got;
-		while ((got = f.Read(buf, sizeof(buf))) > 0) uncompressed += got;
-	}
-	ASSERT_GT(double(uncompressed), 1.2 * compressed) << "the file is compressed";
+	decompress(gz, dir.file("plain.rawlog"));
+	const double uncompressed = double(std::filesystem::file_size(dir.file("plain.rawlog")));
+	ASSERT_GT(uncompressed, 1.2 * compressed) << "the file is compressed";
 	ASSERT_GT(compressed, 1e6) << "much larger than zlib's read buffer";
 	RawlogReader r(gz);
 	RawlogItem item;
 	for (size_t i = 0; i < n / 2; i++) ASSERT_TRUE(r.next(item));
 	std::cout << "half the entries read: progress " << r.progress() << " (uncompressed offset over the size on disk "
-			  << 0.5 * double(uncompressed) / compressed << ")\n";
+			  << 0.5 * uncompressed / compressed << ")\n";
 	EXPECT_NEAR(r.progress(), 0.5, 0.1);
 	while (r.next(item)) {}
 	EXPECT_DOUBLE_EQ(r.progress(), 1.0);

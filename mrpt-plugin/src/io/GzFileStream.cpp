@@ -49,14 +49,8 @@ size_t GzFileStream::Read(void* buf, size_t n)
 		if (got == 0) break;  // the end of the data (a cut file ends here too)
 		done += size_t(got);
 	}
+	m_position += done;
 	return done;
-}
-
-uint64_t GzFileStream::getPosition() const
-{
-	if (!m_file) return 0;
-	const z_off_t p = gztell(handle(m_file));
-	return p < 0 ? 0 : uint64_t(p);
 }
 
 uint64_t GzFileStream::compressedPosition() const

@@ -34,8 +34,8 @@ class GzFileStream : public mrpt::io::CStream
 	uint64_t Seek(int64_t, TSeekOrigin) override { return 0; }
 	/** The file's size on disk. */
 	uint64_t getTotalBytesCount() const override { return m_file_size; }
-	/** The offset in the uncompressed data. */
-	uint64_t getPosition() const override;
+	/** The uncompressed bytes read so far. */
+	uint64_t getPosition() const override { return m_position; }
 	/** How far into the file on disk the reading is (compressed bytes
 	 * consumed, zlib's gzoffset). */
 	uint64_t compressedPosition() const;
@@ -44,7 +44,7 @@ class GzFileStream : public mrpt::io::CStream
 
    private:
 	void* m_file = nullptr;	 ///< zlib's gzFile
-	uint64_t m_file_size = 0;
+	uint64_t m_file_size = 0, m_position = 0;
 	std::optional<std::string> m_error;
 };
 

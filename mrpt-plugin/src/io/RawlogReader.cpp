@@ -15,39 +15,12 @@
 
 namespace placerec
 {
-namespace
-{
-/** Counts the bytes the archive consumes, which tells a clean end of file
- * (nothing of the next object read) from a truncated object. */
-class CountingStream : public mrpt::io::CStream
-{
-   public:
-	explicit CountingStream(GzFileStream& in) : m_in(in) {}
-	size_t Read(void* buf, size_t n) override
-	{
-		const size_t got = m_in.Read(buf, n);
-		m_consumed += got;
-		return got;
-	}
-	size_t Write(const void*, size_t) override { return 0; }
-	uint64_t Seek(int64_t, TSeekOrigin) override { return 0; }
-	uint64_t getTotalBytesCount() const override
-	{
-		return m_in.getTotalBytesCount();
-	}
-	uint64_t getPosition() const override { return m_consumed; }
-	uint64_t consumed() const { return m_consumed; }
-
-   private:
-	GzFileStream& m_in;
-	uint64_t m_consumed = 0;
-};
-}  // namespace
-
 struct RawlogReader::Impl
 {
+	/** Its position (the uncompressed bytes the archive consumed) tells a
+	 * clean end of file (nothing of the next object read) from a
+	 * truncated object. */
 	GzFileStream file;
-	std::unique_ptr<CountingStream> counting;
 	std::deque<RawlogItem> queued;
 	size_t entry_index = 0;
 	bool at_end = false;
@@ -67,7 +40,6 @@ RawlogReader::RawlogReader(const std::string& path, OnRawlogBreak on_break)
 		throw InputError(path, "cannot open the rawlog file for reading");
 	if (m_impl->file.getTotalBytesCount() == 0)
 		throw InputError(path, "rawlog file is empty");
-	m_impl->counting = std::make_unique<CountingStream>(m_impl->file);
 	// MRPT's own layout first (`name_Images`), then its other guesses.
 	m_images_dir = imagesDirectoryFor(path);
 	if (!mrpt::system::directoryExists(m_images_dir))
@@ -83,11 +55,11 @@ bool RawlogReader::next(RawlogItem& item)
 	while (d.queued.empty())
 	{
 		if (d.at_end) return false;
-		const uint64_t before = d.counting->consumed();
+		const uint64_t before = d.file.getPosition();
 		mrpt::serialization::CSerializable::Ptr obj;
 		try
 		{
-			auto ar = mrpt::serialization::archiveFrom(*d.counting);
+			auto ar = mrpt::serialization::archiveFrom(d.file);
 			obj = ar.ReadObject();
 		}
 		catch (const std::exception& e)
@@ -95,7 +67,7 @@ bool RawlogReader::next(RawlogItem& item)
 			// Damaged compressed data ends the reads as the end of the
 			// file would: zlib's error tells them apart.
 			const std::optional<std::string>& gzip_error = d.file.error();
-			if (d.counting->consumed() == before && !gzip_error)
+			if (d.file.getPosition() == before && !gzip_error)
 			{
 				d.at_end = true;
 				if (d.entry_index == 0)

@@ -128,19 +128,19 @@ mrpt::math::CMatrixDouble66 informationOf(
 }
 
 /** The information of the pose from points with covariances: sum of
- * J^T S^-1 J, S the match's residual covariance (both points' errors and
- * the inlier floor), in (translation, rotation vector) order. A far stereo
- * point fixes little along its ray; many of them along similar rays leave
- * the pose undetermined along the rays, which this shows and the residual
- * alone does not. */
+ * J^T W J, W = S^-1 the match's residual weight (S: both points' errors
+ * and the inlier floor), in (translation, rotation vector) order. A far
+ * stereo point fixes little along its ray; many of them along similar rays
+ * leave the pose undetermined along the rays, which this shows and the
+ * residual alone does not. */
 Eigen::Matrix<double, 6, 6> weightedInformation(
-	const std::vector<Eigen::Vector3d>& moved, const std::vector<Eigen::Matrix3d>& residual_covariances)
+	const std::vector<Eigen::Vector3d>& moved, const std::vector<Eigen::Matrix3d>& residual_weights)
 {
 	Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
 	for (size_t k = 0; k < moved.size(); k++)
 	{
 		const Eigen::Matrix<double, 3, 6> J = movedPointJacobian(moved[k]);
-		A += J.transpose() * residual_covariances[k].inverse() * J;
+		A += J.transpose() * residual_weights[k] * J;
 	}
 	return A;
 }
@@ -439,17 +439,19 @@ VerificationResult GeometricVerifier::verifyPoints(
 	res.residual_m = std::sqrt(mean2);
 	if (uncertain)
 	{
-		std::vector<Eigen::Matrix3d> S;
+		std::vector<Eigen::Matrix3d> W;
 		for (size_t k : best)
-			S.push_back(T.linear() * cq[k] * T.linear().transpose() + cm[k] + floor_variance * Eigen::Matrix3d::Identity());
-		const Eigen::Matrix<double, 6, 6> A = weightedInformation(moved, S);
+			W.push_back((T.linear() * cq[k] * T.linear().transpose() + cm[k] +
+						 floor_variance * Eigen::Matrix3d::Identity())
+							.inverse());
+		const Eigen::Matrix<double, 6, 6> A = weightedInformation(moved, W);
 		// Scaled down by the fit's variance factor when the inliers miss by
 		// more than their covariances allow (the gates judge A's own sigmas).
 		double whitened = 0;
 		for (size_t k = 0; k < best.size(); k++)
 		{
 			const Eigen::Vector3d d = moved[k] - m[best[k]];
-			whitened += d.dot(S[k].ldlt().solve(d));
+			whitened += d.dot(W[k] * d);
 		}
 		res.information = mrptLoopInformation(A / varianceFactor(whitened, 3 * best.size()), T);
 		std::tie(res.translation_sigma_m, res.rotation_sigma_deg) = largestSigmas(A);
