@@ -126,6 +126,7 @@ add_library(placerec_sim SHARED
   src/sim/RoadMap.cpp
   src/sim/Route.cpp
   src/sim/RoutePlan.cpp
+  src/sim/SceneChanges.cpp
   src/sim/SensorRig.cpp
   src/sim/StereoRenderer.cpp
   src/sim/StreetNetwork.cpp

@@ -51,6 +51,7 @@ add_executable(placerec_unittests
   unit/FreeSpace_unittest.cpp
   unit/ScanRegistration_unittest.cpp
   unit/SiftStereo_unittest.cpp
+  unit/SceneChanges_unittest.cpp
   unit/Simulator_unittest.cpp
   unit/SlideRival_unittest.cpp
   unit/StereoDepthTruth_unittest.cpp

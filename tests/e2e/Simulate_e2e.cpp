@@ -53,6 +53,30 @@ TEST(SimulateTool, SameSeedGivesTheSameFilesByteForByte)
 	EXPECT_NE(readFile(tmp.file("a/drive.rawlog")), readFile(tmp.file("c/drive.rawlog")));
 }
 
+TEST(SimulateTool, SceneChangesAreTheSeedsAndRecordedInTheWorldFile)
+{
+	// Parked cars that come and go, traffic and pedestrians: the same on
+	// every run of the seed, and a different drive from the still scene.
+	TempDir tmp;
+	std::string out;
+	for (const char* run : {"a", "b"})
+		ASSERT_EQ(simulate("--profile urban --seed 21 --scene-changes " + kSmall + "--out " + tmp.file(run), out), 0)
+			<< out;
+	ASSERT_EQ(simulate("--profile urban --seed 21 " + kSmall + "--out " + tmp.file("still"), out), 0) << out;
+	EXPECT_TRUE(readFile(tmp.file("a/drive.rawlog")) == readFile(tmp.file("b/drive.rawlog")));
+	EXPECT_FALSE(readFile(tmp.file("a/drive.rawlog")) == readFile(tmp.file("still/drive.rawlog")));
+	const std::string changing = readFile(tmp.file("a/world.json")), still = readFile(tmp.file("still/world.json"));
+	EXPECT_NE(changing.find("\"scene_changes\": {\"enabled\": true, \"parking_stay_s\": 600.000000"), std::string::npos);
+	EXPECT_NE(still.find("\"scene_changes\": {\"enabled\": false"), std::string::npos);
+	for (const char* key : {"\"vehicles\": ", "\"pedestrians\": "})
+	{
+		const size_t at = changing.find(key);
+		ASSERT_NE(at, std::string::npos) << key;
+		EXPECT_GT(std::stoi(changing.substr(at + std::string(key).size())), 10) << key;
+		EXPECT_NE(still.find(std::string(key) + "0,"), std::string::npos) << key;
+	}
+}
+
 TEST(SimulateTool, DriveReadsBackWithPairedFramesOdometryGpsAndTruth)
 {
 	TempDir tmp;
@@ -234,6 +258,8 @@ TEST(SimulateTool, BadOptionsAreRefusedBeforeAnyWork)
 		{"--profile urban --seed 1 --colour red" + out_dir, "colour"},
 		{"--profile kittti --seed 1" + out_dir, "or kitti"},
 		{"--profile urban --rig kitty --seed 1" + out_dir, "unknown sensor rig 'kitty' (valid: reference, kitti)"},
+		{"--profile urban --seed 1 --scene-changes --parking-stay 0" + out_dir, "parking stay must be positive"},
+		{"--profile urban --seed 1 --traffic-headway -5" + out_dir, "headways must be positive"},
 	};
 	for (const Case& c : cases)
 	{

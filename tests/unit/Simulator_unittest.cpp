@@ -18,29 +18,17 @@
 #include <cmath>
 #include <iostream>
 
+#include "StraightStreetPose.h"
 #include "TestData.h"
 #include "sim/Textures.h"
 
 using namespace placerec;
 using namespace placerec::sim;
+using placerec::test::onAStraightStreet;
 
 namespace
 {
 World urbanWorld(uint64_t seed = 7) { return generateWorld({Profile::Urban, seed, 3000}); }
-
-/** In the right-hand lane, 8 m into the world's longest straight street,
- * facing along it: open road ahead for a few tens of metres. */
-mrpt::math::TPose3D onAStraightStreet(const World& w)
-{
-	const Street* best = nullptr;
-	for (const Street& s : w.network.streets)
-		if (s.points.size() == 2 && (!best || s.length() > best->length())) best = &s;
-	EXPECT_NE(best, nullptr);
-	const auto a = best->points.front(), b = best->points.back();
-	const double yaw = std::atan2(b[1] - a[1], b[0] - a[0]);
-	const double x = a[0] + 8 * std::cos(yaw) + 1.8 * std::sin(yaw), y = a[1] + 8 * std::sin(yaw) - 1.8 * std::cos(yaw);
-	return {x, y, 0, yaw, 0, 0};
-}
 
 double headingDifference(double a, double b)
 {

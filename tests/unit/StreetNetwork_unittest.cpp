@@ -179,8 +179,8 @@ TEST(SimNetwork, NothingStandsOnARoadButParkedCars)
 		}
 		for (const Cylinder& c : w.cylinders)
 			if (c.material != Material::Kerb) EXPECT_GT(exactClearance(w.network, c.cx, c.cy), 0.0);
-		for (const Box& b : w.boxes)
-			if (b.material == Material::CarBody) EXPECT_LT(exactClearance(w.network, b.cx, b.cy), 0.0);
+		for (const ParkingSpace& space : w.parking) EXPECT_LT(exactClearance(w.network, space.cx, space.cy), 0.0);
+		if (p == Profile::Urban) EXPECT_GT(w.parking.size(), 50u);
 	}
 }
 

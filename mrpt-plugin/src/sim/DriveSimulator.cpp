@@ -38,6 +38,9 @@ namespace
 constexpr double kDriveDay = 1782000000.0;
 /** The GPS antenna on the vehicle: on the roof, above the lidar mast. */
 constexpr double kAntennaHeightM = 2.2;
+/** Cars and pedestrians further than this from the camera are left out of
+ * its images: a car is a few pixels there. */
+constexpr double kCameraSightM = 300;
 
 double cruiseSpeed(const DriveOptions& o)
 {
@@ -191,10 +194,10 @@ mrpt::obs::CObservation::Ptr lidarObservation(const SimulatedSweep& sweep, const
 
 mrpt::obs::CObservationStereoImages::Ptr stereoObservation(
 	StereoRenderer& renderer, const mrpt::math::TPose3D& truth, uint64_t noise_seed, size_t frame,
-	const std::string& images_dir, const DriveOptions& o, double t_abs)
+	const std::string& images_dir, const DriveOptions& o, double t_abs, const Primitives& transients)
 {
 	cv::Mat left, right;
-	renderer.render(truth, noise_seed, left, right);
+	renderer.render(truth, noise_seed, left, right, &transients);
 	char stem[48];
 	std::snprintf(stem, sizeof stem, "STEREO_%06zu", frame);
 	const std::string ext = o.image_format == "jpg" ? ".jpg" : ".png";
@@ -219,8 +222,8 @@ mrpt::obs::CObservationStereoImages::Ptr stereoObservation(
 }
 
 /** One rawlog: every record of one drive, in time order. */
-DriveRun driveOnce(const World& world, const Route& route, const LidarSimulator* lidar, const DriveOptions& o,
-				   double hour, size_t run_index, size_t runs,
+DriveRun driveOnce(const World& world, const Route& route, const SceneChanges& changes, const LidarSimulator* lidar,
+				   const DriveOptions& o, double hour, size_t run_index, size_t runs,
 				   const std::function<void(double, const std::string&)>& progress)
 {
 	DriveRun run;
@@ -277,8 +280,18 @@ DriveRun driveOnce(const World& world, const Route& route, const LidarSimulator*
 		const mrpt::math::TPose3D pose = route.poseAt(tf);
 		truth.append(t0 + tf, pose);
 		const uint64_t frame_seed = SimRandom::stream(run_seed, "frame", next_frame).next();
-		if (lidar) writer.write(*lidarObservation(lidar->sweep(pose, frame_seed), *lidar, o, t0 + tf));
-		if (camera) writer.write(*stereoObservation(*camera, pose, frame_seed, next_frame, images_dir, o, t0 + tf));
+		// What the sensors see besides the world: the cars parked and the
+		// traffic and pedestrians passing at this instant, as far as each
+		// sensor sees them (a car 300 m off is a few pixels).
+		const double time_of_day = hour * 3600.0 + tf;
+		if (lidar)
+		{
+			const Primitives near = changes.at(time_of_day, pose.x, pose.y, o.lidar.max_range_m + 5);
+			writer.write(*lidarObservation(lidar->sweep(pose, frame_seed, &near), *lidar, o, t0 + tf));
+		}
+		if (camera)
+			writer.write(*stereoObservation(*camera, pose, frame_seed, next_frame, images_dir, o, t0 + tf,
+											changes.at(time_of_day, pose.x, pose.y, kCameraSightM)));
 		next_frame++;
 		if (progress)
 		{
@@ -324,8 +337,23 @@ void writeNetworkJson(std::ostream& j, const StreetNetwork& n)
 	j << "      ]\n    },\n";
 }
 
-void writeWorldJson(const std::string& path, const World& w, const Route& route, const DriveOptions& o,
-					const LidarSimulator* lidar, const SimulationResult& result)
+/** What comes and goes, and how much of it the drives could meet. */
+void writeSceneChangesJson(std::ostream& j, const World& w, const SceneChanges& changes)
+{
+	size_t counts[3] = {0, 0, 0};
+	for (const Transient& t : changes.transients()) counts[size_t(t.kind)]++;
+	const SceneChangeOptions& s = changes.options();
+	j << "    \"scene_changes\": {\"enabled\": " << (s.enabled ? "true" : "false")
+	  << ", \"parking_stay_s\": " << num(s.parking_stay_s) << ", \"traffic_headway_s\": " << num(s.traffic_headway_s)
+	  << ", \"pedestrian_headway_s\": " << num(s.pedestrian_headway_s) << ", \"parking_spaces\": " << w.parking.size()
+	  << ", \"parked_cars\": " << counts[size_t(TransientKind::ParkedCar)]
+	  << ", \"vehicles\": " << counts[size_t(TransientKind::Vehicle)]
+	  << ", \"pedestrians\": " << counts[size_t(TransientKind::Pedestrian)]
+	  << ", \"withdrawn\": " << changes.withdrawn() << "},\n";
+}
+
+void writeWorldJson(const std::string& path, const World& w, const Route& route, const SceneChanges& changes,
+					const DriveOptions& o, const LidarSimulator* lidar, const SimulationResult& result)
 {
 	writeTextFileAtomically(path, [&](std::ostream& j)
 	{
@@ -352,7 +380,9 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 			j << (i ? ", " : "") << "{\"amplitude_m\": " << num(v.amplitude_m) << ", \"k\": [" << num(v.kx) << ", "
 			  << num(v.ky) << "], \"phase\": " << num(v.phase) << "}";
 		}
-		j << "],\n    \"counts\": {\"boxes\": " << w.boxes.size() << ", \"cylinders\": " << w.cylinders.size()
+		j << "],\n";
+		writeSceneChangesJson(j, w, changes);
+		j << "    \"counts\": {\"boxes\": " << w.boxes.size() << ", \"cylinders\": " << w.cylinders.size()
 		  << ", \"spheres\": " << w.spheres.size() << ", \"buildings\": " << w.buildings.size() << "},\n";
 		// Fields in the order of the network's blocks (StreetNetwork::blocks).
 		j << "    \"fields\": [";
@@ -471,6 +501,9 @@ void validateDriveOptions(const DriveOptions& o)
 		if (o.image_format != "png" && o.image_format != "jpg")
 			fail("unknown image format '" + o.image_format + "' (valid: png, jpg)");
 	}
+	if (!(o.scene.parking_stay_s > 0)) fail("parking stay must be positive (got " + num(o.scene.parking_stay_s) + " s)");
+	if (o.scene.traffic_headway_s < 0 || o.scene.pedestrian_headway_s < 0)
+		fail("traffic and pedestrian headways must be positive (0: the profile's)");
 	for (double h : runHours(o))
 		if (!(h >= 0 && h < 24)) fail("time of day must be within [0, 24) hours (got " + num(h) + ")");
 
@@ -493,10 +526,13 @@ SimulationResult simulateDrives(const DriveOptions& o, const std::function<void(
 	result.route_length_m = route.length();
 	result.route_duration_s = route.duration();
 	const auto hours = runHours(o);
+	std::vector<OwnDrive> own;
+	for (double h : hours) own.push_back({&route, h * 3600.0});
+	const SceneChanges changes(world, o.scene, own);
 	for (size_t i = 0; i < hours.size(); i++)
-		result.runs.push_back(driveOnce(world, route, lidar.get(), o, hours[i], i, hours.size(), progress));
+		result.runs.push_back(driveOnce(world, route, changes, lidar.get(), o, hours[i], i, hours.size(), progress));
 	result.world_json = (fs::path(o.out_dir) / "world.json").string();
-	writeWorldJson(result.world_json, world, route, o, lidar.get(), result);
+	writeWorldJson(result.world_json, world, route, changes, o, lidar.get(), result);
 	result.world_map = (fs::path(o.out_dir) / "world.png").string();
 	writeWorldMap(result.world_map, world, route);
 	return result;

@@ -36,6 +36,7 @@ uint8_t reflectivity(const RayHit& hit)
 		case Material::Fence: return 70;
 		case Material::Sign: return 250;  // retro-reflective
 		case Material::Hay: return 75;
+		case Material::Clothing: return 40;
 	}
 	return 50;
 }
@@ -117,7 +118,8 @@ LidarSimulator::LidarSimulator(const World& world, const LidarSimOptions& option
 	}
 }
 
-SimulatedSweep LidarSimulator::sweep(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed) const
+SimulatedSweep LidarSimulator::sweep(
+	const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, const Primitives* transients) const
 {
 	SimulatedSweep out;
 	out.lidar_model = m_beams.model;
@@ -157,7 +159,7 @@ SimulatedSweep LidarSimulator::sweep(const mrpt::math::TPose3D& vehicle_pose, ui
 			const auto& ds = m_directions[idx];
 			double d[3];
 			for (int k = 0; k < 3; k++) d[k] = R(k, 0) * ds[0] + R(k, 1) * ds[1] + R(k, 2) * ds[2];
-			const auto hit = m_caster.cast(o, d, m_opts.max_range_m, passes_canopy);
+			const auto hit = m_caster.cast(o, d, m_opts.max_range_m, passes_canopy, transients);
 			if (!hit) continue;
 			const double range = hit->range_m + noise +
 								 (hit->material && *hit->material == Material::Foliage ? into_leaves : 0.0);

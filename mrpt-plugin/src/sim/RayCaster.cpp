@@ -69,47 +69,47 @@ void RayCaster::insert(uint32_t ref, double x0, double y0, double x1, double y1)
 
 bool RayCaster::onRoad(double x, double y) const { return m_world.road_map.onRoad(x, y); }
 
-double RayCaster::primitiveHit(uint32_t ref, const double o[3], const double d[3], bool skip_foliage) const
+namespace
 {
-	const uint32_t kind = ref & (3u << 30), i = ref & ~(3u << 30);
-	if (kind == kBox)
+double boxHit(const Box& b, const double o[3], const double d[3])
+{
+	// Into the box's frame: centred, rotated by -yaw.
+	const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+	const double px = o[0] - b.cx, py = o[1] - b.cy;
+	const double lo[3] = {c * px + s * py, -s * px + c * py, o[2] - (b.z0 + b.height / 2)};
+	const double ld[3] = {c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]};
+	const double half[3] = {b.half_x, b.half_y, b.height / 2};
+	return slabHit(lo, ld, half);
+}
+
+double cylinderHit(const Cylinder& cy, const double o[3], const double d[3])
+{
+	const double px = o[0] - cy.cx, py = o[1] - cy.cy;
+	const double a = d[0] * d[0] + d[1] * d[1];
+	double best = kNoHit;
+	if (a > kEps)
 	{
-		const Box& b = m_world.boxes[i];
-		// Into the box's frame: centred, rotated by -yaw.
-		const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-		const double px = o[0] - b.cx, py = o[1] - b.cy;
-		const double lo[3] = {c * px + s * py, -s * px + c * py, o[2] - (b.z0 + b.height / 2)};
-		const double ld[3] = {c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]};
-		const double half[3] = {b.half_x, b.half_y, b.height / 2};
-		return slabHit(lo, ld, half);
+		const double bq = px * d[0] + py * d[1];
+		const double cq = px * px + py * py - cy.radius * cy.radius;
+		const double disc = bq * bq - a * cq;
+		if (disc >= 0)
+		{
+			const double t = (-bq - std::sqrt(disc)) / a;
+			const double z = o[2] + t * d[2];
+			if (t > 0 && z >= cy.z0 && z <= cy.z1) best = t;
+		}
 	}
-	if (kind == kCylinder)
+	if (std::abs(d[2]) > kEps)	// top cap
 	{
-		const Cylinder& cy = m_world.cylinders[i];
-		const double px = o[0] - cy.cx, py = o[1] - cy.cy;
-		const double a = d[0] * d[0] + d[1] * d[1];
-		double best = kNoHit;
-		if (a > kEps)
-		{
-			const double bq = px * d[0] + py * d[1];
-			const double cq = px * px + py * py - cy.radius * cy.radius;
-			const double disc = bq * bq - a * cq;
-			if (disc >= 0)
-			{
-				const double t = (-bq - std::sqrt(disc)) / a;
-				const double z = o[2] + t * d[2];
-				if (t > 0 && z >= cy.z0 && z <= cy.z1) best = t;
-			}
-		}
-		if (std::abs(d[2]) > kEps)	// top cap
-		{
-			const double t = (cy.z1 - o[2]) / d[2];
-			const double x = px + t * d[0], y = py + t * d[1];
-			if (t > 0 && t < best && x * x + y * y <= cy.radius * cy.radius) best = t;
-		}
-		return best;
+		const double t = (cy.z1 - o[2]) / d[2];
+		const double x = px + t * d[0], y = py + t * d[1];
+		if (t > 0 && t < best && x * x + y * y <= cy.radius * cy.radius) best = t;
 	}
-	const Sphere& sp = m_world.spheres[i];
+	return best;
+}
+
+double sphereHit(const Sphere& sp, const double o[3], const double d[3], bool skip_foliage)
+{
 	if (skip_foliage && sp.material == Material::Foliage) return kNoHit;
 	const double px = o[0] - sp.cx, py = o[1] - sp.cy, pz = o[2] - sp.cz;
 	const double bq = px * d[0] + py * d[1] + pz * d[2];
@@ -118,6 +118,55 @@ double RayCaster::primitiveHit(uint32_t ref, const double o[3], const double d[3
 	if (disc < 0) return kNoHit;
 	const double t = -bq - std::sqrt(disc);
 	return t > 0 ? t : kNoHit;
+}
+
+/** Whether the ray passes within `radius` of `centre` ahead of its
+ * origin (or starts within it): the cheap test before an exact one. */
+bool passesNear(const double o[3], const double d[3], double cx, double cy, double cz, double radius)
+{
+	const double px = cx - o[0], py = cy - o[1], pz = cz - o[2];
+	const double along = px * d[0] + py * d[1] + pz * d[2];
+	const double r2 = radius * radius, p2 = px * px + py * py + pz * pz;
+	if (along < 0) return p2 <= r2;
+	return p2 - along * along <= r2;
+}
+
+/** The nearest hit among a few primitives that change from frame to frame
+ * (SceneChanges::at), each tried only when the ray passes near it. */
+double nearestTransient(const Primitives& p, const double o[3], const double d[3], bool skip_foliage,
+						std::optional<Material>& material)
+{
+	double best = kNoHit;
+	for (const Box& b : p.boxes)
+	{
+		const double r = std::sqrt(b.half_x * b.half_x + b.half_y * b.half_y + b.height * b.height / 4);
+		if (!passesNear(o, d, b.cx, b.cy, b.z0 + b.height / 2, r)) continue;
+		const double t = boxHit(b, o, d);
+		if (t < best) best = t, material = b.material;
+	}
+	for (const Cylinder& c : p.cylinders)
+	{
+		const double h = (c.z1 - c.z0) / 2;
+		if (!passesNear(o, d, c.cx, c.cy, c.z0 + h, std::sqrt(c.radius * c.radius + h * h))) continue;
+		const double t = cylinderHit(c, o, d);
+		if (t < best) best = t, material = c.material;
+	}
+	for (const Sphere& s : p.spheres)
+	{
+		if (!passesNear(o, d, s.cx, s.cy, s.cz, s.radius)) continue;
+		const double t = sphereHit(s, o, d, skip_foliage);
+		if (t < best) best = t, material = s.material;
+	}
+	return best;
+}
+}  // namespace
+
+double RayCaster::primitiveHit(uint32_t ref, const double o[3], const double d[3], bool skip_foliage) const
+{
+	const uint32_t kind = ref & (3u << 30), i = ref & ~(3u << 30);
+	if (kind == kBox) return boxHit(m_world.boxes[i], o, d);
+	if (kind == kCylinder) return cylinderHit(m_world.cylinders[i], o, d);
+	return sphereHit(m_world.spheres[i], o, d, skip_foliage);
 }
 
 double RayCaster::terrainHit(const double o[3], const double d[3], double t_max) const
@@ -165,7 +214,7 @@ double RayCaster::terrainHit(const double o[3], const double d[3], double t_max)
 }
 
 std::optional<RayHit> RayCaster::cast(
-	const double o[3], const double d[3], double max_range_m, bool skip_foliage) const
+	const double o[3], const double d[3], double max_range_m, bool skip_foliage, const Primitives* transients) const
 {
 	double best = kNoHit;
 	uint32_t best_ref = 0;
@@ -206,9 +255,17 @@ std::optional<RayHit> RayCaster::cast(
 		}
 		if ((i < 0 && si < 0) || (j < 0 && sj < 0) || (i >= m_nx && si > 0) || (j >= m_ny && sj > 0)) break;
 	}
-	const double ground = terrainHit(o, d, std::min(best, max_range_m));
+	std::optional<Material> transient_material;
+	const double transient =
+		transients ? nearestTransient(*transients, o, d, skip_foliage, transient_material) : kNoHit;
+	const double ground = terrainHit(o, d, std::min({best, transient, max_range_m}));
 	RayHit hit;
-	if (ground < best)
+	if (transient < best && transient <= ground)
+	{
+		hit.range_m = transient;
+		hit.material = transient_material;
+	}
+	else if (ground < best)
 	{
 		hit.range_m = ground;
 		hit.on_road = onRoad(o[0] + ground * d[0], o[1] + ground * d[1]);

@@ -104,6 +104,11 @@ struct SolidMesh
 			triangle(TPoint3Df(float(cy.cx), float(cy.cy), float(cy.z1)), q0, q1, col);
 		}
 	}
+	/** An icosahedron subdivided once (80 faces) in one shade. */
+	void sphere(const Sphere& s, const mrpt::img::TColor& col)
+	{
+		sphereFaces(s, [&](const TPoint3Df& a, const TPoint3Df& b, const TPoint3Df& c) { triangle(a, b, c, col); });
+	}
 	/** An icosahedron subdivided once (80 faces), each face's shade
 	 * jittered (lamp heads, domes). */
 	void sphere(const Sphere& s, SimRandom& rng)
@@ -216,6 +221,9 @@ struct StereoRenderer::Impl
 	/** Everything drawn, moved each frame so that the camera is within a
 	 * metre of the origin (renderAt). */
 	mrpt::opengl::CSetOfObjects::Ptr world_root = mrpt::opengl::CSetOfObjects::Create();
+	/** What is there only at the frame's time (parked and passing cars,
+	 * pedestrians): drawn again for every frame. */
+	mrpt::opengl::CSetOfObjects::Ptr transient_root = mrpt::opengl::CSetOfObjects::Create();
 	std::unique_ptr<mrpt::opengl::CFBORender> fbo;
 	mrpt::img::TCamera camera;
 	/** The camera as the frame buffer renders it: wider, when the width is not a multiple of 4. */
@@ -251,7 +259,20 @@ struct StereoRenderer::Impl
 		world_root->insert(solids.mesh);
 		unlit.mesh->enableLight(false);
 		world_root->insert(unlit.mesh);
+		world_root->insert(transient_root);
 		scene.insert(world_root);
+	}
+
+	void showTransients(const Primitives* transients)
+	{
+		transient_root->clear();
+		if (!transients || transients->empty()) return;
+		SolidMesh mesh;
+		for (const Box& b : transients->boxes)
+			mesh.box(b.cx, b.cy, b.z0, b.half_x, b.half_y, b.height, b.yaw, colourOf(b.colour), colourOf(b.colour));
+		for (const Cylinder& c : transients->cylinders) mesh.prism(c, colourOf(c.colour));
+		for (const Sphere& s : transients->spheres) mesh.sphere(s, colourOf(s.colour));
+		transient_root->insert(mesh.mesh);
 	}
 
 	void ground()
@@ -601,8 +622,10 @@ void StereoRenderer::addMarker(const mrpt::math::TPoint3D& c, double size_m, con
 	m_impl->world_root->insert(marker.mesh);
 }
 
-void StereoRenderer::render(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, cv::Mat& left, cv::Mat& right)
+void StereoRenderer::render(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, cv::Mat& left, cv::Mat& right,
+							const Primitives* transients)
 {
+	m_impl->showTransients(transients);
 	const mrpt::poses::CPose3D vehicle(vehicle_pose);
 	const mrpt::poses::CPose3D left_pose = vehicle + mrpt::poses::CPose3D(leftCameraOnVehicle());
 	const mrpt::poses::CPose3D right_pose = left_pose + mrpt::poses::CPose3D(rightCameraOnLeft());

@@ -8,6 +8,7 @@
 #include <placerec/sim/World.h>
 
 #include "OutsideRegion.h"
+#include <placerec/sim/StreetAxis.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +27,7 @@ const char* materialName(Material m)
 		case Material::Roof: return "roof";
 		case Material::CarBody: return "car_body";
 		case Material::CarGlass: return "car_glass";
+		case Material::Clothing: return "clothing";
 		case Material::Pole: return "pole";
 		case Material::Trunk: return "trunk";
 		case Material::Foliage: return "foliage";
@@ -86,6 +88,14 @@ int fieldAt(const std::vector<Field>& fields, double x, double y)
 	return -1;
 }
 
+void appendCar(const CarLook& look, double cx, double cy, double z, double yaw, std::vector<Box>& out)
+{
+	const double len = look.length_m, width = look.width_m;
+	out.push_back({cx, cy, z + 0.25, len / 2, width / 2, 0.85, yaw, Material::CarBody, look.colour, -1});
+	out.push_back({cx - std::cos(yaw) * 0.2, cy - std::sin(yaw) * 0.2, z + 1.1, len * 0.28, width / 2 - 0.08, 0.5, yaw,
+				   Material::CarGlass, {40, 50, 60}, -1});
+}
+
 double Terrain::height(double x, double y) const
 {
 	double h = 0;
@@ -121,43 +131,6 @@ double Terrain::maxHeight() const
 
 namespace
 {
-/** A street's centre line by arc length: where a distance along it, and an
- * offset to its left, put a thing beside the road, and which way it faces. */
-class StreetAxis
-{
-   public:
-	explicit StreetAxis(const Street& s) : m_points(s.points), m_cumulative{0}
-	{
-		for (size_t k = 1; k < m_points.size(); k++)
-			m_cumulative.push_back(m_cumulative.back() + std::hypot(m_points[k][0] - m_points[k - 1][0],
-																	  m_points[k][1] - m_points[k - 1][1]));
-	}
-	double length() const { return m_cumulative.back(); }
-	Point2 at(double t, double left) const
-	{
-		const size_t k = piece(t);
-		const double seg = m_cumulative[k + 1] - m_cumulative[k];
-		const double f = seg > 0 ? (t - m_cumulative[k]) / seg : 0;
-		const double dx = (m_points[k + 1][0] - m_points[k][0]) / seg, dy = (m_points[k + 1][1] - m_points[k][1]) / seg;
-		return {m_points[k][0] + f * (m_points[k + 1][0] - m_points[k][0]) - dy * left,
-				m_points[k][1] + f * (m_points[k + 1][1] - m_points[k][1]) + dx * left};
-	}
-	double yaw(double t) const
-	{
-		const size_t k = piece(t);
-		return std::atan2(m_points[k + 1][1] - m_points[k][1], m_points[k + 1][0] - m_points[k][0]);
-	}
-
-   private:
-	size_t piece(double t) const
-	{
-		const size_t k = size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), t) - m_cumulative.begin());
-		return std::clamp<size_t>(k, 1, m_points.size() - 1) - 1;
-	}
-	std::vector<Point2> m_points;
-	std::vector<double> m_cumulative;
-};
-
 /** Which square metres something already stands on. */
 class Occupancy
 {
@@ -510,19 +483,20 @@ class WorldBuilder
 		m_world.spheres.push_back({x, y, z0 + trunk + crown * 0.7, crown, Material::Foliage, leaf});
 	}
 
-	void addCar(double cx, double cy, double yaw)
+	CarLook carLook()
 	{
 		static const Rgb colours[] = {{200, 200, 205}, {30, 30, 35},  {150, 20, 20}, {20, 50, 120},
 									  {230, 230, 230}, {90, 95, 100}, {200, 170, 40}, {40, 90, 60}};
-		const Rgb c = colours[m_props.integer(0, 7)];
-		const double len = m_props.uniform(3.9, 4.9), width = m_props.uniform(1.7, 1.9);
-		m_world.boxes.push_back({cx, cy, 0.25, len / 2, width / 2, 0.85, yaw, Material::CarBody, c, -1});
-		m_world.boxes.push_back({cx - std::cos(yaw) * 0.2, cy - std::sin(yaw) * 0.2, 1.1, len * 0.28,
-								 width / 2 - 0.08, 0.5, yaw, Material::CarGlass, {40, 50, 60}, -1});
+		CarLook look;
+		look.colour = colours[m_props.integer(0, 7)];
+		look.length_m = m_props.uniform(3.9, 4.9);
+		look.width_m = m_props.uniform(1.7, 1.9);
+		return look;
 	}
 
-	/** Parked cars along both kerbs, never across a junction's mouth:
-	 * the kerb beside each car must be this street's, not another road. */
+	/** Parking spaces along both kerbs, never across a junction's mouth:
+	 * the kerb beside each space must be this street's, not another road.
+	 * About a third hold a car when the day begins. */
 	void parkedCars()
 	{
 		for (const Street& s : m_world.network.streets)
@@ -534,7 +508,7 @@ class WorldBuilder
 				const double off = side * (s.width_m / 2 - 1.1);
 				for (double t = m_props.uniform(0, 6); t < axis.length(); t += m_props.uniform(5.5, 7.0))
 				{
-					if (!m_props.chance(0.35)) continue;
+					const bool taken = m_props.chance(0.35);
 					if (t < 12 || t > axis.length() - 12) continue;
 					bool kerb_clear = true;
 					for (double dt : {-3.0, 0.0, 3.0})
@@ -544,7 +518,9 @@ class WorldBuilder
 					}
 					if (!kerb_clear) continue;
 					const auto c = axis.at(t, off);
-					addCar(c[0], c[1], axis.yaw(t) + (side > 0 ? M_PI : 0));
+					ParkingSpace space{c[0], c[1], axis.yaw(t) + (side > 0 ? M_PI : 0), std::nullopt};
+					if (taken) space.first = carLook();
+					m_world.parking.push_back(space);
 				}
 			}
 		}

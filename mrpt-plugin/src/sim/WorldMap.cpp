@@ -51,9 +51,15 @@ void writeWorldMap(const std::string& png_path, const World& world, const Route&
 	{
 		if (b.material == Material::Facade)
 			fillBox(b, cv::Scalar(b.colour[2], b.colour[1], b.colour[0]));
-		else if (b.material == Material::CarBody)
-			fillBox(b, cv::Scalar(200, 120, 40));
 	}
+	// The cars parked when the day begins (others come and go).
+	for (const ParkingSpace& p : world.parking)
+		if (p.first)
+		{
+			std::vector<Box> car;
+			appendCar(*p.first, p.cx, p.cy, 0, p.yaw, car);
+			fillBox(car.front(), cv::Scalar(200, 120, 40));
+		}
 	for (const Cylinder& c : world.cylinders)
 		if (c.material == Material::Facade || c.material == Material::Hay)
 			cv::circle(img, px(c.cx, c.cy), std::max(1, int(c.radius * ppm)), cv::Scalar(c.colour[2], c.colour[1], c.colour[0]),

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <placerec/sim/LidarSimulator.h>
+#include <placerec/sim/SceneChanges.h>
 #include <placerec/sim/SensorRig.h>
 #include <placerec/sim/StereoRenderer.h>
 #include <placerec/sim/World.h>
@@ -40,6 +41,9 @@ struct DriveOptions
 	StereoRigOptions camera;
 	/** "png" (lossless) or "jpg" (quality 85, about a seventh of the size). */
 	std::string image_format = "png";
+
+	/** Parked cars that come and go, traffic and pedestrians. */
+	SceneChangeOptions scene;
 
 	/** Time of day of the urban and rural drives. */
 	double hour = 12;

@@ -60,8 +60,11 @@ class LidarSimulator
    public:
 	LidarSimulator(const World& world, const LidarSimOptions& options);
 
-	/** `noise_seed` decides the sweep's noise, dropouts and canopy gaps. */
-	SimulatedSweep sweep(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed) const;
+	/** `noise_seed` decides the sweep's noise, dropouts and canopy gaps;
+	 * `transients` are the things there at the sweep's time besides the
+	 * world's own (SceneChanges::at). */
+	SimulatedSweep sweep(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed,
+						 const Primitives* transients = nullptr) const;
 
 	const BeamTable& beams() const { return m_beams; }
 	uint32_t columns() const { return m_columns; }

@@ -28,10 +28,11 @@ class RayCaster
 	explicit RayCaster(const World& world, double cell_m = 8.0);
 
 	/** `skip_foliage`: the ray passes through tree crowns (gaps in the
-	 * canopy). */
+	 * canopy). `transients`: things there only now (SceneChanges::at),
+	 * hit as well as the world's own. */
 	std::optional<RayHit> cast(
-		const double origin[3], const double direction[3], double max_range_m,
-		bool skip_foliage = false) const;
+		const double origin[3], const double direction[3], double max_range_m, bool skip_foliage = false,
+		const Primitives* transients = nullptr) const;
 
 	/** Whether (x, y) lies on a road's carriageway. */
 	bool onRoad(double x, double y) const;

@@ -43,8 +43,11 @@ class StereoRenderer
 	~StereoRenderer();
 
 	/** BGR images (CV_8UC3) of the camera pair on a vehicle at
-	 * `vehicle_pose`; `noise_seed` decides the sensor noise. */
-	void render(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, cv::Mat& left, cv::Mat& right);
+	 * `vehicle_pose`; `noise_seed` decides the sensor noise; `transients`
+	 * are drawn besides the world (the things there at the frame's time,
+	 * SceneChanges::at). */
+	void render(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, cv::Mat& left, cv::Mat& right,
+				const Primitives* transients = nullptr);
 	/** The scene's radiance, before the camera model: for tests. */
 	void renderRadiance(const mrpt::math::TPose3D& camera_pose_world, cv::Mat& image);
 	/** Adds a small unlit cube of `colour` at a world point (tests use it

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,9 @@ enum class Material : uint8_t
 	Fence,
 	Sign,
 	/** Straw bales. */
-	Hay
+	Hay,
+	/** Pedestrians. */
+	Clothing
 };
 const char* materialName(Material m);
 
@@ -60,6 +63,36 @@ struct Sphere
 	double cx = 0, cy = 0, cz = 0, radius = 0;
 	Material material = Material::Foliage;
 	Rgb colour{40, 90, 30};
+};
+
+/** Everything of some part of a scene, as the ray caster and the renderer
+ * take it: the things that come and go (SceneChanges::at) at one instant. */
+struct Primitives
+{
+	std::vector<Box> boxes;
+	std::vector<Cylinder> cylinders;
+	std::vector<Sphere> spheres;
+	bool empty() const { return boxes.empty() && cylinders.empty() && spheres.empty(); }
+};
+
+/** A car's size and paint, parked or driving. */
+struct CarLook
+{
+	double length_m = 4.4, width_m = 1.8;
+	Rgb colour{200, 200, 205};
+};
+
+/** A car as boxes: the body 0.25 - 1.1 m above the ground and a glass
+ * cabin on it, centred at (cx, cy) on ground height `z`, facing `yaw`. */
+void appendCar(const CarLook& look, double cx, double cy, double z, double yaw, std::vector<Box>& out);
+
+/** A space beside a kerb where a car may be parked, facing the traffic of
+ * its side. Who parks there when is SceneChanges'; `first` is the car
+ * there when the day's drives begin, if any. */
+struct ParkingSpace
+{
+	double cx = 0, cy = 0, yaw = 0;
+	std::optional<CarLook> first;
 };
 
 /** How a building's facade looks; two buildings with the same style look
@@ -163,6 +196,9 @@ struct World
 	std::vector<Cylinder> cylinders;
 	std::vector<Sphere> spheres;
 	std::vector<Building> buildings;
+	/** Urban profiles: the parking spaces along the kerbs; the cars in
+	 * them come and go (SceneChanges), so they are not among `boxes`. */
+	std::vector<ParkingSpace> parking;
 	/** Rural profiles: the fields between the roads; the ground elsewhere
 	 * is meadow. */
 	std::vector<Field> fields;
