@@ -81,7 +81,7 @@ sim::DriveOptions parse(const CommandLine& cl)
 		o.camera.height = h;
 	}
 	o.image_format = cl.get("image-format", o.image_format);
-	o.scene.enabled = cl.has("scene-changes");
+	o.scene.enabled = !cl.has("static-scene");
 	o.scene.parking_stay_s = cl.getDouble("parking-stay", o.scene.parking_stay_s);
 	o.scene.traffic_headway_s = cl.getDouble("traffic-headway", o.scene.traffic_headway_s);
 	o.scene.pedestrian_headway_s = cl.getDouble("pedestrian-headway", o.scene.pedestrian_headway_s);
@@ -95,7 +95,7 @@ int simulate(const std::vector<std::string>& args, std::ostream& out)
 						 {"profile", "rig", "seed", "out", "length", "rate", "speed", "max-frames", "hour", "hours", "lidar",
 						  "lidar-format", "azimuth-resolution", "max-range", "camera", "image-size", "image-format",
 						  "parking-stay", "traffic-headway", "pedestrian-headway"},
-						 {"scene-changes"});
+						 {"static-scene"});
 	const sim::DriveOptions options = parse(cl);
 	ProgressBar progress("simulate");
 	sim::SimulationResult result;

@@ -162,30 +162,31 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-24 on drives whose stereo pairs are rendered at
-		// their true baseline, whose urban asphalt is a texture of its own
-		// per piece and whose towns go on beyond their outermost streets
-		// (outskirts; the default model trained again on its drives with
-		// them), SIFT at contrast 0.02, every frame verifying FAB-MAP's 15
-		// best lidar candidates and 5 best video ones (FAB-MAP threshold
-		// and hypothesis floor 0), the lidar local maps, the free-space
-		// check, slide rivals, mutual stereo matches and the lidar stream's
-		// matches by both VD-LSD descriptors (OR recall, lidar
-		// same-direction and reverse accepted, of the revisits): urban
-		// 0.955 1.000 0.865, 0.849 0.912 0.735, 0.947 0.980 0.873, 0.894
-		// 0.963 0.800, 0.957 0.974 0.918; rural 0.780 0.860 0.667, 0.872
-		// 0.959 0.758, 0.919 0.992 0.773, 0.888 1.000 0.667, 0.951 0.985
-		// 0.907. Video acceptance (of the same-direction revisits whose
-		// tentative loop was at a true place): urban 0.986 0.962 0.946
-		// 0.920 0.931, rural 0.960 0.956 0.991 1.000 0.984. Each floor is
-		// 0.03 under its figure (the model is deterministic; retraining on
-		// slightly different drives moved single worlds by up to 0.08 with
-		// the ten together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.92, 0.97, 0.83, 0.95}, HeldOutWorld{"urban", 102, 1360, 0.81, 0.88, 0.70, 0.93},
-		HeldOutWorld{"urban", 103, 1360, 0.91, 0.94, 0.84, 0.91}, HeldOutWorld{"urban", 104, 1360, 0.86, 0.93, 0.77, 0.89},
-		HeldOutWorld{"urban", 105, 1360, 0.92, 0.94, 0.88, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.74, 0.82, 0.63, 0.93},
-		HeldOutWorld{"rural", 202, 2400, 0.84, 0.92, 0.72, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.88, 0.96, 0.74, 0.96},
-		HeldOutWorld{"rural", 204, 2400, 0.85, 0.97, 0.63, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.92, 0.95, 0.87, 0.95}),
+		// Measured 2026-12-25 on drives whose scenes change between
+		// visits (parked cars coming and going, traffic, pedestrians: the
+		// simulator's SceneChanges; the default model trained again on its
+		// drives with them), the free-space check leaving out clusters the
+		// size of a car or a person (scan_movable_length_m,
+		// scan_movable_height_m), and as of 2026-12-24 SIFT at contrast
+		// 0.02, every frame verifying FAB-MAP's 15 best lidar candidates
+		// and 5 best video ones (FAB-MAP threshold and hypothesis floor
+		// 0), the lidar local maps, slide rivals, mutual stereo matches and
+		// the lidar stream's matches by both VD-LSD descriptors (OR recall,
+		// lidar same-direction and reverse accepted, of the revisits):
+		// urban 0.857 0.933 0.595, 0.802 0.860 0.673, 0.782 0.869 0.507,
+		// 0.750 0.796 0.560, 0.842 0.846 0.656; rural 0.744 0.825 0.622,
+		// 0.883 0.959 0.768, 0.903 0.941 0.742, 0.893 0.968 0.683, 0.933
+		// 0.955 0.897. Video acceptance (of the same-direction revisits
+		// whose tentative loop was at a true place): urban 1.000 0.980
+		// 0.933 0.902 0.931, rural 1.000 0.957 1.000 1.000 1.000. Each
+		// floor is 0.03 under its figure (the model is deterministic;
+		// retraining on slightly different drives moved single worlds by
+		// up to 0.08 with the ten together unchanged).
+		HeldOutWorld{"urban", 101, 1360, 0.82, 0.90, 0.56, 0.97}, HeldOutWorld{"urban", 102, 1360, 0.77, 0.82, 0.64, 0.95},
+		HeldOutWorld{"urban", 103, 1360, 0.75, 0.83, 0.47, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.72, 0.76, 0.53, 0.87},
+		HeldOutWorld{"urban", 105, 1360, 0.81, 0.81, 0.62, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.71, 0.79, 0.59, 0.97},
+		HeldOutWorld{"rural", 202, 2400, 0.85, 0.92, 0.73, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.87, 0.91, 0.71, 0.97},
+		HeldOutWorld{"rural", 204, 2400, 0.86, 0.93, 0.65, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.90, 0.92, 0.86, 0.97}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});

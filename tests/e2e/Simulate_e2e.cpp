@@ -60,9 +60,9 @@ TEST(SimulateTool, SceneChangesAreTheSeedsAndRecordedInTheWorldFile)
 	TempDir tmp;
 	std::string out;
 	for (const char* run : {"a", "b"})
-		ASSERT_EQ(simulate("--profile urban --seed 21 --scene-changes " + kSmall + "--out " + tmp.file(run), out), 0)
-			<< out;
-	ASSERT_EQ(simulate("--profile urban --seed 21 " + kSmall + "--out " + tmp.file("still"), out), 0) << out;
+		ASSERT_EQ(simulate("--profile urban --seed 21 " + kSmall + "--out " + tmp.file(run), out), 0) << out;
+	ASSERT_EQ(simulate("--profile urban --seed 21 --static-scene " + kSmall + "--out " + tmp.file("still"), out), 0)
+		<< out;
 	EXPECT_TRUE(readFile(tmp.file("a/drive.rawlog")) == readFile(tmp.file("b/drive.rawlog")));
 	EXPECT_FALSE(readFile(tmp.file("a/drive.rawlog")) == readFile(tmp.file("still/drive.rawlog")));
 	const std::string changing = readFile(tmp.file("a/world.json")), still = readFile(tmp.file("still/world.json"));
@@ -258,7 +258,7 @@ TEST(SimulateTool, BadOptionsAreRefusedBeforeAnyWork)
 		{"--profile urban --seed 1 --colour red" + out_dir, "colour"},
 		{"--profile kittti --seed 1" + out_dir, "or kitti"},
 		{"--profile urban --rig kitty --seed 1" + out_dir, "unknown sensor rig 'kitty' (valid: reference, kitti)"},
-		{"--profile urban --seed 1 --scene-changes --parking-stay 0" + out_dir, "parking stay must be positive"},
+		{"--profile urban --seed 1 --parking-stay 0" + out_dir, "parking stay must be positive"},
 		{"--profile urban --seed 1 --traffic-headway -5" + out_dir, "headways must be positive"},
 	};
 	for (const Case& c : cases)

@@ -28,6 +28,13 @@ struct Street
 	float end_x = 0.0f;
 	/** Poles on the far kerb (y = -pole_y). */
 	std::vector<float> far_pole_x = {};
+	/** Axis-aligned boxes standing on the road: centre x, y, half length
+	 * and width, height (parked cars, a hedge). */
+	struct Block
+	{
+		float x, y, half_x, half_y, height;
+	};
+	std::vector<Block> blocks = {};
 
 	std::optional<Eigen::Vector3f> cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d) const
 	{
@@ -53,6 +60,26 @@ struct Street
 			const float t = (-b - std::sqrt(disc)) / (2 * a);
 			if (t > 0 && o.z() + t * d.z() < 5.0f) best = std::min(best, t);
 		};
+		for (const Block& b : blocks)
+		{
+			// Slabs: the entry distance into the box, if the ray meets it.
+			float t0 = 0, t1 = 1e9f;
+			const float lo[3] = {b.x - b.half_x, b.y - b.half_y, 0}, hi[3] = {b.x + b.half_x, b.y + b.half_y, b.height};
+			bool miss = false;
+			for (int a = 0; a < 3 && !miss; a++)
+			{
+				if (std::abs(d[a]) < 1e-9f)
+				{
+					miss = o[a] < lo[a] || o[a] > hi[a];
+					continue;
+				}
+				float ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+				if (ta > tb) std::swap(ta, tb);
+				t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+				miss = t0 > t1;
+			}
+			if (!miss && t0 > 0) best = std::min(best, t0);
+		}
 		for (float px : pole_x) poles(px, pole_y);
 		for (float px : far_pole_x) poles(px, -pole_y);
 		if (best >= 80.0f) return std::nullopt;
@@ -224,4 +251,39 @@ TEST(FreeSpace, ASlidPoseThatSeesThroughTheMatchIsNoRival)
 	EXPECT_TRUE(v.accepted) << v.reason;
 	EXPECT_NEAR(v.T_match_query.x, 5.0, 0.05);
 	EXPECT_NEAR(v.T_match_query.y, -1.5, 0.05);
+}
+
+TEST(FreeSpace, ACarThatCameBetweenTheVisitsIsNoConflictButALongOrTallThingIs)
+{
+	// The same street; the query finds a car parked on its right kerb, and
+	// another time a hedge 20 m long, where the match saw the road empty.
+	const Street here{{-14, -4, 7, 16}};
+	const RayEnds match(sweep(here, 0, 0, false), kSensor);
+	MovableSize movable;
+	movable.length_m = 6.0;
+	movable.height_m = 2.2;
+	Street with_car = here, with_hedge = here;
+	with_car.blocks = {{12, -4.5f, 2.3f, 0.9f, 1.5f}};
+	with_hedge.blocks = {{14, 4.5f, 10, 0.5f, 1.6f}};
+	const Eigen::Isometry3d T = placed(5, -1.5f, false);
+
+	const auto car = sweep(with_car, 5, -1.5f, false);
+	const FreeSpaceConflicts all = freeSpaceConflicts(match, car, T, 0.5, 1.0, 0.05);
+	const FreeSpaceConflicts sized = freeSpaceConflicts(match, car, T, 0.5, 1.0, 0.05, movable);
+	EXPECT_GT(all.fraction(), 0.02) << all.conflicts << " of " << all.checked;
+	EXPECT_LT(sized.fraction(), 0.002) << sized.conflicts << " of " << sized.checked;
+	EXPECT_EQ(sized.conflicts + sized.movable, all.conflicts);
+	EXPECT_NEAR(sized.fractionWithMovable(), all.fraction(), 1e-12);
+
+	const auto hedge = sweep(with_hedge, 5, -1.5f, false);
+	const FreeSpaceConflicts long_one = freeSpaceConflicts(match, hedge, T, 0.5, 1.0, 0.05, movable);
+	EXPECT_GT(long_one.fraction(), 0.02) << long_one.conflicts << " of " << long_one.checked;
+	EXPECT_LT(long_one.movable * 20, long_one.conflicts);  // a stray point or two beside it
+
+	// The poles of a repeated street stand 5 m high: counted whatever
+	// their footprint.
+	const Street elsewhere{{-9, 1, 12, 21}};
+	const FreeSpaceConflicts poles =
+		freeSpaceConflicts(match, sweep(elsewhere, 5, -1.5f, false), T, 0.5, 1.0, 0.05, movable);
+	EXPECT_GT(poles.fraction(), 0.02) << poles.conflicts << " of " << poles.checked;
 }

@@ -24,10 +24,12 @@ namespace
 {
 constexpr double kNoon = 12 * 3600.0;
 
-SceneChangeOptions changing()
+SceneChangeOptions changing() { return {}; }
+
+SceneChangeOptions still()
 {
 	SceneChangeOptions o;
-	o.enabled = true;
+	o.enabled = false;
 	return o;
 }
 
@@ -86,7 +88,7 @@ TEST(SceneChanges, SameWorldSameChangesAndAStaticSceneKeepsItsFirstCars)
 	EXPECT_GT(kinds[size_t(TransientKind::Vehicle)], 50u);
 	EXPECT_GT(kinds[size_t(TransientKind::Pedestrian)], 100u);
 
-	const SceneChanges s(w, SceneChangeOptions{}, own);
+	const SceneChanges s(w, still(), own);
 	size_t firsts = 0;
 	for (const ParkingSpace& p : w.parking) firsts += p.first.has_value();
 	ASSERT_EQ(s.transients().size(), firsts);

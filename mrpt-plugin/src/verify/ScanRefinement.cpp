@@ -27,10 +27,13 @@ constexpr double kSeenThroughMarginM = 1.0, kSeenThroughMarginPerM = 0.05;
  * saw through: one test for the found pose and for its slide rivals. */
 FreeSpaceConflicts seenThroughAt(
 	const RayEnds& match_rays, const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T_match_query,
-	double structure_height_m)
+	double structure_height_m, const VerificationOptions& o)
 {
+	MovableSize movable;
+	movable.length_m = o.scan_movable_length_m;
+	movable.height_m = o.scan_movable_height_m;
 	return freeSpaceConflicts(
-		match_rays, query, T_match_query, structure_height_m, kSeenThroughMarginM, kSeenThroughMarginPerM);
+		match_rays, query, T_match_query, structure_height_m, kSeenThroughMarginM, kSeenThroughMarginPerM, movable);
 }
 }  // namespace
 
@@ -112,7 +115,7 @@ SlideRival bestSlideRival(
 			const ScanOverlap at = match.overlapAt(query, r.T_match_query);
 			if (at.overlap < o.scan_min_overlap) continue;
 			if (match_rays &&
-				seenThroughAt(*match_rays, query, r.T_match_query, match.params().structure_height_m)
+				seenThroughAt(*match_rays, query, r.T_match_query, match.params().structure_height_m, o)
 						.fraction() > o.scan_max_seen_through)
 				continue;
 			if (!best.found || at.structure_overlap > best.structure_overlap)
@@ -174,10 +177,10 @@ ScanRefinementResult refineWithScanRegistration(
 	std::optional<RayEnds> match_rays;
 	auto seenThrough = [&] {
 		match_rays.emplace(match, match_scan.sensor_origin);
-		out.seen_through = seenThroughAt(*match_rays, query, reg.T_match_query, params.structure_height_m);
+		out.seen_through = seenThroughAt(*match_rays, query, reg.T_match_query, params.structure_height_m, o);
 		return out.seen_through.fraction();
 	};
-	char why[200];
+	char why[256];
 	if (!reg.converged || reg.overlap < o.scan_min_overlap)
 	{
 		out.check = ScanCheck::NoOverlap;
@@ -193,8 +196,10 @@ ScanRefinementResult refineWithScanRegistration(
 	{
 		out.check = ScanCheck::NoOverlap;
 		std::snprintf(why, sizeof why,
-					  "scenes differ (%.1f%% of the structure where the match saw through, structure overlap %.2f)",
-					  100 * out.seen_through.fraction(), reg.structure_overlap);
+					  "scenes differ (%.1f%% of the structure where the match saw through, %.1f%% with things the size "
+					  "of a car or person, structure overlap %.2f)",
+					  100 * out.seen_through.fraction(), 100 * out.seen_through.fractionWithMovable(),
+					  reg.structure_overlap);
 	}
 	else if (out.weakest_constraint < o.scan_min_constraint)
 	{
@@ -235,14 +240,16 @@ ScanRefinementResult refineWithScanRegistration(
 		v.information = mrptLoopInformation(reg.hessian / (sigma * sigma), reg.T_match_query);
 		if (out.slide_rival.found)
 			std::snprintf(why, sizeof why,
-						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f, slid "
-						  "%.1f m: %.2f",
-						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint,
+						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f (%.3f), constraint %.3f, "
+						  "slid %.1f m: %.2f",
+						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(),
+						  out.seen_through.fractionWithMovable(), out.weakest_constraint,
 						  out.slide_rival.distance_m, out.slide_rival.structure_overlap);
 		else
 			std::snprintf(why, sizeof why,
-						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f, constraint %.3f",
-						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(), out.weakest_constraint);
+						  "accepted (scan-refined, overlap %.2f, structure %.2f, seen through %.3f (%.3f), constraint %.3f",
+						  reg.overlap, reg.structure_overlap, out.seen_through.fraction(),
+						  out.seen_through.fractionWithMovable(), out.weakest_constraint);
 		v.reason = why;
 		if (v.guided_matches > 0) v.reason += ", guided matches " + std::to_string(v.guided_matches);
 		if (out.features_overruled)

@@ -20,7 +20,7 @@ struct SceneChangeOptions
 {
 	/** Off: the cars parked when the day begins stay all day, and nothing
 	 * moves (the scene of every visit is the same). */
-	bool enabled = false;
+	bool enabled = true;
 	/** Mean time a car stays in a parking space (exponential); spaces stay
 	 * empty for as long again as keeps a third of them taken. */
 	double parking_stay_s = 600;

@@ -49,12 +49,32 @@ class RayEnds
 struct FreeSpaceConflicts
 {
 	size_t checked = 0;	 ///< structure points with a return around their direction
+	/** Conflicting points, less those of `movable` clusters. */
 	size_t conflicts = 0;
+	/** Conflicting points in clusters the size of a car or a person
+	 * standing on the road (MovableSize): what came between the two
+	 * visits, not what a wrong pose misplaced. */
+	size_t movable = 0;
 	double fraction() const { return checked ? double(conflicts) / double(checked) : 0.0; }
+	/** With the movable clusters counted too. */
+	double fractionWithMovable() const { return checked ? double(conflicts + movable) / double(checked) : 0.0; }
 };
 
+/** The largest thing that comes and goes between two visits of a place:
+ * parked and passing cars, pedestrians. A cluster of conflicting points
+ * (neighbours within `cell_m` on the ground) no longer than `length_m`
+ * across and no higher than `height_m` above the query's road is one of
+ * them; walls, hedges, poles and tree crowns are longer or higher. Zero
+ * length: every conflict counts. */
+struct MovableSize
+{
+	double length_m = 0, height_m = 0;
+	double cell_m = 0.5;
+};
+
+/** Query points in the query's vehicle frame (road at z = 0). */
 FreeSpaceConflicts freeSpaceConflicts(
 	const RayEnds& match, const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T_match_query,
-	double structure_height_m, double margin_m, double margin_per_m);
+	double structure_height_m, double margin_m, double margin_per_m, const MovableSize& movable = {});
 
 }  // namespace placerec

@@ -164,6 +164,15 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 	 * 301, 302, rural 401 - 404): true places 0.000 - 0.006 (0.000 - 0.001
 	 * at structure overlaps 0.45 - 0.64), false ones 0.057 - 0.31. */
 	double scan_max_seen_through = 0.02;
+	/** ... not counting conflicts in clusters no longer across than
+	 * scan_movable_length_m and no higher above the query's road than
+	 * scan_movable_height_m: the size of a car or a person (MovableSize).
+	 * Between two visits parked cars come and go and traffic and people
+	 * pass; a car that was not there before stands where the first visit's
+	 * rays reached the kerb. Physical sizes, not fitted to drives (cars of
+	 * 3.9 - 4.9 m, people up to 1.95 m; 0: every conflict counts). */
+	double scan_movable_length_m = 6.0;
+	double scan_movable_height_m = 2.2;
 	/** The lidar's sample spacing (degrees): a structure point overlaps
 	 * when a match point lies within 0.4 m or 1.5 spacings at its range,
 	 * as two scans sample a far tree or wall at different spots (0: 0.4 m
@@ -252,6 +261,8 @@ struct VerificationOptions : public OptionsBase<VerificationOptions>
 		v.real("scan_min_overlap", scan_min_overlap, 0.0, 1.0, "fraction of the query scan");
 		v.real("scan_min_structure_overlap", scan_min_structure_overlap, 0.0, 1.0, "fraction of the structure points");
 		v.real("scan_max_seen_through", scan_max_seen_through, 0.0, 1.0, "fraction of the structure points");
+		v.real("scan_movable_length_m", scan_movable_length_m, 0.0, 100.0, "metres, 0: every conflict counts");
+		v.real("scan_movable_height_m", scan_movable_height_m, 0.0, 100.0, "metres above the road");
 		v.real("scan_sample_spacing_deg", scan_sample_spacing_deg, 0.0, 10.0, "degrees, 0: a fixed distance");
 		v.real("scan_max_correction_m", scan_max_correction_m, 0.0, 100.0, "metres");
 		v.real("scan_max_correction_deg", scan_max_correction_deg, 0.0, 180.0, "degrees");
