@@ -45,7 +45,7 @@ constexpr double kCameraSightM = 300;
 double cruiseSpeed(const DriveOptions& o)
 {
 	if (o.speed_mps > 0) return o.speed_mps;
-	return o.profile == Profile::Urban ? 8.0 : 11.0;
+	return profileCruiseSpeed(o.profile);
 }
 
 std::vector<double> runHours(const DriveOptions& o)

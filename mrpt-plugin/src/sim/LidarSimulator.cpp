@@ -4,6 +4,7 @@
 #include <placerec/sim/SimRandom.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace placerec::sim
@@ -138,6 +139,9 @@ SimulatedSweep LidarSimulator::sweep(
 	img.range.assign(size_t(img.rows) * img.columns, 0);
 	img.intensity.assign(img.range.size(), 0);
 
+	// The things there now, with their bounds found once for every ray.
+	const std::optional<TransientScene> now =
+		transients ? std::optional<TransientScene>(std::in_place, *transients) : std::nullopt;
 	const int columns = int(m_columns);
 #pragma omp parallel for schedule(dynamic, 16)
 	for (int c = 0; c < columns; c++)
@@ -159,7 +163,7 @@ SimulatedSweep LidarSimulator::sweep(
 			const auto& ds = m_directions[idx];
 			double d[3];
 			for (int k = 0; k < 3; k++) d[k] = R(k, 0) * ds[0] + R(k, 1) * ds[1] + R(k, 2) * ds[2];
-			const auto hit = m_caster.cast(o, d, m_opts.max_range_m, passes_canopy, transients);
+			const auto hit = m_caster.cast(o, d, m_opts.max_range_m, passes_canopy, now ? &*now : nullptr);
 			if (!hit) continue;
 			const double range = hit->range_m + noise +
 								 (hit->material && *hit->material == Material::Foliage ? into_leaves : 0.0);

@@ -120,46 +120,61 @@ double sphereHit(const Sphere& sp, const double o[3], const double d[3], bool sk
 	return t > 0 ? t : kNoHit;
 }
 
-/** Whether the ray passes within `radius` of `centre` ahead of its
- * origin (or starts within it): the cheap test before an exact one. */
-bool passesNear(const double o[3], const double d[3], double cx, double cy, double cz, double radius)
+/** Whether the ray passes within the bounding sphere (centre, radius)
+ * ahead of its origin (or starts within it): the cheap test before an
+ * exact one. */
+bool passesNear(const double o[3], const double d[3], const std::array<double, 4>& sphere)
 {
-	const double px = cx - o[0], py = cy - o[1], pz = cz - o[2];
+	const double px = sphere[0] - o[0], py = sphere[1] - o[1], pz = sphere[2] - o[2];
 	const double along = px * d[0] + py * d[1] + pz * d[2];
-	const double r2 = radius * radius, p2 = px * px + py * py + pz * pz;
+	const double r2 = sphere[3] * sphere[3], p2 = px * px + py * py + pz * pz;
 	if (along < 0) return p2 <= r2;
 	return p2 - along * along <= r2;
 }
 
-/** The nearest hit among a few primitives that change from frame to frame
- * (SceneChanges::at), each tried only when the ray passes near it. */
-double nearestTransient(const Primitives& p, const double o[3], const double d[3], bool skip_foliage,
+/** The nearest hit among the few primitives that change from frame to
+ * frame, each tried only when the ray passes near it. */
+double nearestTransient(const TransientScene& scene, const double o[3], const double d[3], bool skip_foliage,
 						std::optional<Material>& material)
 {
+	const Primitives& p = scene.primitives();
+	const auto& bounds = scene.bounds();
 	double best = kNoHit;
+	size_t k = 0;
 	for (const Box& b : p.boxes)
-	{
-		const double r = std::sqrt(b.half_x * b.half_x + b.half_y * b.half_y + b.height * b.height / 4);
-		if (!passesNear(o, d, b.cx, b.cy, b.z0 + b.height / 2, r)) continue;
-		const double t = boxHit(b, o, d);
-		if (t < best) best = t, material = b.material;
-	}
+		if (passesNear(o, d, bounds[k++]))
+		{
+			const double t = boxHit(b, o, d);
+			if (t < best) best = t, material = b.material;
+		}
 	for (const Cylinder& c : p.cylinders)
-	{
-		const double h = (c.z1 - c.z0) / 2;
-		if (!passesNear(o, d, c.cx, c.cy, c.z0 + h, std::sqrt(c.radius * c.radius + h * h))) continue;
-		const double t = cylinderHit(c, o, d);
-		if (t < best) best = t, material = c.material;
-	}
+		if (passesNear(o, d, bounds[k++]))
+		{
+			const double t = cylinderHit(c, o, d);
+			if (t < best) best = t, material = c.material;
+		}
 	for (const Sphere& s : p.spheres)
-	{
-		if (!passesNear(o, d, s.cx, s.cy, s.cz, s.radius)) continue;
-		const double t = sphereHit(s, o, d, skip_foliage);
-		if (t < best) best = t, material = s.material;
-	}
+		if (passesNear(o, d, bounds[k++]))
+		{
+			const double t = sphereHit(s, o, d, skip_foliage);
+			if (t < best) best = t, material = s.material;
+		}
 	return best;
 }
 }  // namespace
+
+TransientScene::TransientScene(const Primitives& primitives) : m_primitives(primitives)
+{
+	for (const Box& b : primitives.boxes)
+		m_bounds.push_back({b.cx, b.cy, b.z0 + b.height / 2,
+							std::sqrt(b.half_x * b.half_x + b.half_y * b.half_y + b.height * b.height / 4)});
+	for (const Cylinder& c : primitives.cylinders)
+	{
+		const double h = (c.z1 - c.z0) / 2;
+		m_bounds.push_back({c.cx, c.cy, c.z0 + h, std::sqrt(c.radius * c.radius + h * h)});
+	}
+	for (const Sphere& s : primitives.spheres) m_bounds.push_back({s.cx, s.cy, s.cz, s.radius});
+}
 
 double RayCaster::primitiveHit(uint32_t ref, const double o[3], const double d[3], bool skip_foliage) const
 {
@@ -214,7 +229,7 @@ double RayCaster::terrainHit(const double o[3], const double d[3], double t_max)
 }
 
 std::optional<RayHit> RayCaster::cast(
-	const double o[3], const double d[3], double max_range_m, bool skip_foliage, const Primitives* transients) const
+	const double o[3], const double d[3], double max_range_m, bool skip_foliage, const TransientScene* transients) const
 {
 	double best = kNoHit;
 	uint32_t best_ref = 0;

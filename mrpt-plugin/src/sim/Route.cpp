@@ -71,8 +71,7 @@ Route::Route(const World& world, double cruise_speed_mps)
 	if (m_waypoints.size() < 2)
 		throw std::runtime_error(std::string("the ") + profileName(world.profile) + " world of seed " +
 								 std::to_string(world.seed) + " has no drivable route");
-	const double lane = world.profile == Profile::Urban ? 1.8 : 1.5;
-	sample(lane, 8.0);
+	sample(laneOffset(world.profile), 8.0);
 }
 
 void Route::sample(double lane_offset_m, double corner_radius_m)

@@ -14,10 +14,6 @@ namespace placerec::sim
 {
 namespace
 {
-/** Right-hand traffic: the lane centre Route drives, off the centre line. */
-double laneOffset(Profile p) { return p == Profile::Urban ? 1.8 : 1.5; }
-double cruiseSpeed(Profile p) { return p == Profile::Urban ? 8.0 : 11.0; }
-
 double exponential(SimRandom& rng, double mean) { return -mean * std::log(1.0 - rng.uniform()); }
 
 CarLook randomCar(SimRandom& rng)
@@ -58,8 +54,6 @@ bool overlap(const Footprint& a, const Footprint& b)
 
 /** The vehicle's own footprint: an estate car with half a metre to spare
  * all round (nothing passes closer). */
-/** Town sidewalks stand this high above the road (World's kerbs). */
-constexpr double kKerbHeight = 0.15;
 constexpr double kOwnHalfLength = 2.4 + 0.5, kOwnHalfWidth = 0.95 + 0.4;
 }  // namespace
 
@@ -138,7 +132,7 @@ void SceneChanges::parkedCars(double from, double to)
 void SceneChanges::passages(TransientKind kind, double headway_s, double from, double to)
 {
 	const bool vehicles = kind == TransientKind::Vehicle;
-	const double lane = laneOffset(m_world.profile), cruise = cruiseSpeed(m_world.profile);
+	const double lane = laneOffset(m_world.profile), cruise = profileCruiseSpeed(m_world.profile);
 	const StreetNetwork& n = m_world.network;
 	for (size_t s = 0; s < n.streets.size(); s++)
 	{
@@ -251,7 +245,7 @@ Primitives SceneChanges::at(double t_s, double x, double y, double radius_m) con
 		if (std::hypot(p[0] - x, p[1] - y) > radius_m) continue;
 		const double z = m_world.terrain.height(p[0], p[1]);
 		if (tr.kind == TransientKind::Pedestrian)
-			appendPedestrian(p[0], p[1], z + (m_world.profile == Profile::Urban ? kKerbHeight : 0.0), tr.height_m,
+			appendPedestrian(p[0], p[1], z + (m_world.profile == Profile::Urban ? kTownKerbHeightM : 0.0), tr.height_m,
 							 tr.clothes, out);
 		else
 			appendCar(tr.car, p[0], p[1], z, p[2], out.boxes);

@@ -355,7 +355,7 @@ class WorldBuilder
 
 	void buildUrban()
 	{
-		const double kerb = 0.15;
+		const double kerb = kTownKerbHeightM;
 		for (const Street& s : m_world.network.streets)
 			for (int side : {-1, 1})
 			{

@@ -3,6 +3,7 @@
 
 #include <placerec/sim/World.h>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -18,6 +19,23 @@ struct RayHit
 	bool on_road = false;
 };
 
+/** Things there only now (SceneChanges::at) as the ray caster tries them:
+ * each with its bounding sphere, found once for all the rays of a sweep.
+ * Holds a reference: `primitives` must outlive it. */
+class TransientScene
+{
+   public:
+	explicit TransientScene(const Primitives& primitives);
+	const Primitives& primitives() const { return m_primitives; }
+	/** Centre and radius of each box, then each cylinder, then each
+	 * sphere. */
+	const std::vector<std::array<double, 4>>& bounds() const { return m_bounds; }
+
+   private:
+	const Primitives& m_primitives;
+	std::vector<std::array<double, 4>> m_bounds;
+};
+
 /** Exact ray casting against a World: boxes, cylinders and spheres through
  * a uniform 2-D grid walked cell by cell along the ray, and the terrain
  * (a plane, or the wave relief by conservative sphere-tracing steps with the
@@ -28,11 +46,11 @@ class RayCaster
 	explicit RayCaster(const World& world, double cell_m = 8.0);
 
 	/** `skip_foliage`: the ray passes through tree crowns (gaps in the
-	 * canopy). `transients`: things there only now (SceneChanges::at),
+	 * canopy). `transients`: things there only now (TransientScene),
 	 * hit as well as the world's own. */
 	std::optional<RayHit> cast(
 		const double origin[3], const double direction[3], double max_range_m, bool skip_foliage = false,
-		const Primitives* transients = nullptr) const;
+		const TransientScene* transients = nullptr) const;
 
 	/** Whether (x, y) lies on a road's carriageway. */
 	bool onRoad(double x, double y) const;

@@ -34,6 +34,12 @@ struct RouteRevisit
 	double gap_s = 0;
 };
 
+/** How far right of a street's centre line traffic drives: the lane centre
+ * of the vehicle's route and of the traffic around it (SceneChanges). */
+inline double laneOffset(Profile p) { return p == Profile::Urban ? 1.8 : 1.5; }
+/** The speed a profile's traffic cruises at when none is given. */
+inline double profileCruiseSpeed(Profile p) { return p == Profile::Urban ? 8.0 : 11.0; }
+
 /** The driven path of the world's route plan (planRoute on its network),
  * sampled by arc length, with a speed profile: cruising on the straights,
  * slowing so that the lateral acceleration stays under 2 m/s^2 through

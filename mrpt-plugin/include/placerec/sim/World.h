@@ -75,6 +75,9 @@ struct Primitives
 	bool empty() const { return boxes.empty() && cylinders.empty() && spheres.empty(); }
 };
 
+/** How high town sidewalks stand above the road. */
+constexpr double kTownKerbHeightM = 0.15;
+
 /** A car's size and paint, parked or driving. */
 struct CarLook
 {
