@@ -138,3 +138,41 @@ TEST(CloudFiles, HeadersThatDeclareNoPointsOrFieldsOutsideAPointAreHandled)
 	const std::string msg = errorOf(dir.file("wide.pcd"));
 	EXPECT_NE(msg.find(dir.file("wide.pcd")), std::string::npos) << msg;
 }
+
+// Found by the CloudFiles fuzz target: PCL takes any line whose first word
+// starts with a keyword as that keyword (`SIZE0` is SIZE), reads on past
+// DATA while the lines look like header lines, and allocates its points as
+// it reads: every header PCL could size from must be bounded by the file.
+TEST(CloudFiles, HeaderLinesPclReadsByKeywordPrefixCannotDeclareHugeClouds)
+{
+	TempDir dir;
+	const auto refused = [&](const std::string& name, const std::string& content, const char* says) {
+		writeFile(dir.file(name), content);
+		const std::string msg = errorOf(dir.file(name));
+		EXPECT_NE(msg.find(dir.file(name)), std::string::npos) << name << ": " << msg;
+		EXPECT_NE(msg.find(says), std::string::npos) << name << ": " << msg;
+	};
+	const auto with = [](std::string s, const std::string& from, const std::string& to) {
+		return s.replace(s.find(from), from.size(), to);
+	};
+	const std::string ascii = pcdHeader(3, "ascii") + asciiRows(3);
+	const std::string binary = pcdHeader(3, "binary") + binaryRows(3);
+
+	refused("size0.pcd", with(ascii, "SIZE 4 4 4 4", "SIZE0 4 0 5555555555555555555550 5"), "SIZE value");
+	refused("negative_size.pcd", with(binary, "SIZE 4 4 4 4", "SIZE 4 4 4 -4"), "SIZE value '-4'");
+	refused("negative_width.pcd", with(ascii, "WIDTH 3", "WIDTH -1"), "WIDTH value '-1'");
+	refused("count_word.pcd", with(ascii, "COUNT 1 1 1 1", "COUNTS 1 1 1 x"), "COUNT value 'x'");
+	refused("points_after_data.pcd", pcdHeader(3, "binary") + "POINTS 4000000000\n" + binaryRows(3),
+			"bytes of points");
+	std::string many_fields = "FIELDS x y z";
+	for (int k = 0; k < 4000; k++) many_fields += " f" + std::to_string(k);
+	refused("default_sizes.pcd", "VERSION 0.7\n" + many_fields + "\nPOINTS 1000000\nDATA ascii\n", "bytes of points");
+	refused("data_without_type.pcd", with(ascii, "DATA ascii", "DATA"), "PCD");
+
+	// The well-formed files around these still read, with or without the
+	// optional header lines PCL fills in itself.
+	writeFile(dir.file("good.pcd"), binary);
+	expectThePoints(readCloudFile(dir.file("good.pcd")), true);
+	writeFile(dir.file("no_viewpoint.pcd"), with(ascii, "VIEWPOINT 0 0 0 1 0 0 0\n", ""));
+	expectThePoints(readCloudFile(dir.file("no_viewpoint.pcd")), true);
+}

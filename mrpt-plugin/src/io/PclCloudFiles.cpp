@@ -95,21 +95,87 @@ long double number(const std::string& s)
 	return end != s.c_str() && std::isfinite(v) && v > 0 ? v : 0;
 }
 
-/** PCD: WIDTH x HEIGHT (or POINTS) points of sum(SIZE x COUNT) bytes. */
+/** A PCD header value PCL reads as a count or a size: a whole number from
+ * 0 to `most`, or the file is refused (PCL reads "-1" into an unsigned
+ * width as 4294967295, and a negative field size into a huge point step). */
+long double pcdWholeNumber(const std::string& path, const std::string& keyword, const std::string& token,
+						   long double most)
+{
+	const bool digits = !token.empty() && std::all_of(token.begin(), token.end(), [](char c) {
+		return c >= '0' && c <= '9';
+	});
+	const long double v = digits ? std::strtold(token.c_str(), nullptr) : -1;
+	if (!digits || v > most)
+		throw InputError(path, "PCD header's " + keyword + " value '" + token.substr(0, 32) +
+								   "' is not a whole number from 0 to " +
+								   std::to_string((unsigned long long)(most)));
+	return v;
+}
+
+/** PCD: the points PCL allocates for, times the widest point it can compute.
+ *
+ * Modelled on PCL's own header loop rather than on the format's grammar,
+ * because PCL allocates while it reads (found by fuzzing: `SIZE0 1 0 5...`
+ * is a SIZE line to PCL, which matches keywords by their first letters, and
+ * its overflowing size made PCL's readHeader allocate 12.9 GB): every line
+ * whose first word starts with a keyword counts, DATA does not end the
+ * header (PCL reads on until a line it does not know), and the point step
+ * taken is the largest any stage of the header gives. */
 void checkPcdHeader(const std::string& path)
 {
-	long double width = 0, height = 1, points = 0, point_bytes = 0;
-	std::vector<long double> sizes, counts;
-	for (const auto& w : headerLines(path, "DATA"))
+	constexpr long double kMostPoints = 4294967295.0L;	// PCL's width and height are 32-bit
+	constexpr long double kMostFieldBytes = 8, kMostCount = 1u << 24;
+	constexpr size_t kMostHeaderBytes = size_t(16) << 20;
+	const auto starts = [](const std::string& word, const char* keyword) {
+		return word.rfind(keyword, 0) == 0;
+	};
+
+	std::ifstream in(path, std::ios::binary);
+	long double width = 0, height = 1, points = 0, widest_point = 0;
+	std::vector<long double> sizes;
+	size_t read = 0;
+	for (std::string line; std::getline(in, line);)
 	{
-		if (w[0] == "WIDTH" && w.size() > 1) width = number(w[1]);
-		else if (w[0] == "HEIGHT" && w.size() > 1) height = number(w[1]);
-		else if (w[0] == "POINTS" && w.size() > 1) points = number(w[1]);
-		else if (w[0] == "SIZE") for (size_t k = 1; k < w.size(); k++) sizes.push_back(number(w[k]));
-		else if (w[0] == "COUNT") for (size_t k = 1; k < w.size(); k++) counts.push_back(number(w[k]));
+		if ((read += line.size() + 1) > kMostHeaderBytes)
+			throw InputError(path, "PCD header longer than 16 MB (not a PCD file?)");
+		if (line.empty()) continue;
+		std::istringstream words(line);
+		std::vector<std::string> w;
+		for (std::string t; words >> t;) w.push_back(t);
+		if (w.empty()) break;
+		const std::string& key = w[0];
+		if (key[0] == '#' || starts(key, "VERSION") || starts(key, "TYPE") || starts(key, "VIEWPOINT") ||
+			starts(key, "DATA"))
+			continue;
+		if (starts(key, "FIELDS") || starts(key, "COLUMNS"))
+			widest_point = std::max(widest_point, 4.0L * (w.size() - 1));  // PCL's default: 4-byte floats
+		else if (starts(key, "SIZE"))
+		{
+			sizes.clear();
+			for (size_t k = 1; k < w.size(); k++)
+				sizes.push_back(pcdWholeNumber(path, "SIZE", w[k], kMostFieldBytes));
+			long double step = 0;
+			for (const long double s : sizes) step += s;
+			widest_point = std::max(widest_point, step);
+		}
+		else if (starts(key, "COUNT"))
+		{
+			long double step = 0;
+			for (size_t k = 1; k < w.size(); k++)
+				step += pcdWholeNumber(path, "COUNT", w[k], kMostCount) *
+						(k - 1 < sizes.size() ? sizes[k - 1] : kMostFieldBytes);
+			widest_point = std::max(widest_point, step);
+		}
+		else if (starts(key, "WIDTH") && w.size() > 1)
+			width = std::max(width, pcdWholeNumber(path, "WIDTH", w[1], kMostPoints));
+		else if (starts(key, "HEIGHT") && w.size() > 1)
+			height = std::max(height, pcdWholeNumber(path, "HEIGHT", w[1], kMostPoints));
+		else if (starts(key, "POINTS") && w.size() > 1)
+			points = std::max(points, pcdWholeNumber(path, "POINTS", w[1], kMostPoints));
+		else if (!starts(key, "WIDTH") && !starts(key, "HEIGHT") && !starts(key, "POINTS"))
+			break;	// PCL's header ends at the first line it does not know
 	}
-	for (size_t k = 0; k < sizes.size(); k++) point_bytes += sizes[k] * (k < counts.size() ? counts[k] : 1);
-	checkDeclaredData(path, "PCD", std::max(width * height, points) * std::max(1.0L, point_bytes));
+	checkDeclaredData(path, "PCD", std::max(width * height, points) * std::max(1.0L, widest_point));
 }
 
 /** PLY: each element's count times its properties' bytes (8 for lists). */
@@ -129,6 +195,23 @@ void checkPlyHeader(const std::string& path)
 	}
 	total += count * std::max(1.0L, bytes);
 	checkDeclaredData(path, "PLY", total);
+}
+
+/** Whether a PCL reader call returned success. PCL reports most bad input
+ * by its return value but lets some through as standard exceptions (a PCD
+ * `DATA` line without its type indexes a missing word), whose texts mean
+ * nothing to a user: both become one refusal naming the file. */
+template <class Call>
+bool pclSucceeds(Call call)
+{
+	try
+	{
+		return call() >= 0;
+	}
+	catch (const std::exception&)
+	{
+		return false;
+	}
 }
 
 LidarCloud fromBlob(const std::string& path, const pcl::PCLPointCloud2& blob, const char* format)
@@ -168,14 +251,14 @@ LidarCloud readPcdFile(const std::string& path)
 	Eigen::Quaternionf orientation;
 	int version = 0, data_type = 0;
 	unsigned int data_idx = 0;
-	if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) < 0)
+	if (!pclSucceeds([&] { return reader.readHeader(path, header, origin, orientation, version, data_type, data_idx); }))
 		throw InputError(path, "not a readable PCD file (bad header)");
 	if (!hasField(header, "x") || !hasField(header, "y") || !hasField(header, "z"))
 		throw InputError(path, "PCD file has no x, y, z fields");
 	const size_t declared = size_t(header.width) * header.height;
 
 	pcl::PCLPointCloud2 blob;
-	if (reader.read(path, blob, origin, orientation, version) < 0)
+	if (!pclSucceeds([&] { return reader.read(path, blob, origin, orientation, version); }))
 		throw InputError(
 			path, "PCD data cannot be read: the file is truncated or corrupt (its header declares " +
 					  std::to_string(declared) + " points)");
@@ -194,7 +277,7 @@ LidarCloud readPlyFile(const std::string& path)
 	checkPlyHeader(path);
 	pcl::PCLPointCloud2 blob;
 	pcl::PLYReader reader;
-	if (reader.read(path, blob) < 0)
+	if (!pclSucceeds([&] { return reader.read(path, blob); }))
 		throw InputError(path, "not a readable PLY file, or truncated");
 	if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z"))
 		throw InputError(path, "PLY file has no x, y, z vertex properties");
