@@ -11,6 +11,7 @@ set(PLACEREC_SOURCES
   src/bow/VocabularyTree.cpp
   src/core/BeamTable.cpp
   src/core/FrameGrouper.cpp
+  src/core/GroundClusters.cpp
   src/core/LidarCloud.cpp
   src/core/PointGrid.cpp
   src/core/PoseInformation.cpp
@@ -46,6 +47,7 @@ set(PLACEREC_SOURCES
   src/io/MotionAdaptor.cpp
   src/io/NeighbourSweeps.cpp
   src/io/PclCloudFiles.cpp
+  src/io/PlyCloudFile.cpp
   src/io/RawlogBreak.cpp
   src/io/GzFileStream.cpp
   src/io/RawlogReader.cpp

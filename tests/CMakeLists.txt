@@ -49,6 +49,7 @@ add_executable(placerec_unittests
   unit/TrajectoryError_unittest.cpp
   unit/RawlogReader_unittest.cpp
   unit/FreeSpace_unittest.cpp
+  unit/GroundClusters_unittest.cpp
   unit/ScanRegistration_unittest.cpp
   unit/SiftStereo_unittest.cpp
   unit/SceneChanges_unittest.cpp

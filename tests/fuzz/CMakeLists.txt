@@ -37,6 +37,7 @@ placerec_fuzz_target(TumFile ${PLACEREC_SRC}/io/TumFile.cpp ${PLACEREC_SRC}/io/A
 placerec_fuzz_target(KittiFiles ${PLACEREC_SRC}/io/KittiFiles.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp
   ${PLACEREC_SRC}/core/LidarCloud.cpp)
 placerec_fuzz_target(CloudFiles ${PLACEREC_SRC}/io/CloudFiles.cpp ${PLACEREC_SRC}/io/PclCloudFiles.cpp
+  ${PLACEREC_SRC}/io/PlyCloudFile.cpp
   ${PLACEREC_SRC}/io/KittiFiles.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp ${PLACEREC_SRC}/core/LidarCloud.cpp)
 target_link_libraries(fuzz_CloudFiles PRIVATE PkgConfig::PCL_IO)
 placerec_fuzz_target(IniConfig ${PLACEREC_SRC}/config/AppConfig.cpp ${PLACEREC_SRC}/config/IniSyntax.cpp

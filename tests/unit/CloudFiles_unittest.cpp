@@ -5,6 +5,9 @@
 
 #include "TestData.h"
 
+#include <algorithm>
+#include <cstring>
+
 using namespace placerec;
 using namespace placerec::test;
 
@@ -175,4 +178,90 @@ TEST(CloudFiles, HeaderLinesPclReadsByKeywordPrefixCannotDeclareHugeClouds)
 	expectThePoints(readCloudFile(dir.file("good.pcd")), true);
 	writeFile(dir.file("no_viewpoint.pcd"), with(ascii, "VIEWPOINT 0 0 0 1 0 0 0\n", ""));
 	expectThePoints(readCloudFile(dir.file("no_viewpoint.pcd")), true);
+}
+
+namespace
+{
+/** The points as binary PLY values of `type` (float or double), in the
+ * byte order asked for. */
+template <class T>
+std::string plyBinaryRows(bool big_endian, size_t n, bool with_intensity)
+{
+	std::string s;
+	for (size_t i = 0; i < n; i++)
+		for (int k = 0; k < (with_intensity ? 4 : 3); k++)
+		{
+			const T v = T(kPoints[i][k]);
+			char bytes[sizeof(T)];
+			std::memcpy(bytes, &v, sizeof(T));
+			if (big_endian) std::reverse(bytes, bytes + sizeof(T));
+			s.append(bytes, sizeof(T));
+		}
+	return s;
+}
+}  // namespace
+
+// PLY is read by the project's own parser (PCL's corrupted the heap under
+// fuzzing): both byte orders, any scalar type, other elements before the
+// vertices (skipped, lists included), and every malformed header or short
+// file refused by name.
+TEST(CloudFiles, PlyOfEitherByteOrderAndOtherElementsIsRead)
+{
+	TempDir dir;
+	const std::string props = "property float x\nproperty float y\nproperty float z\nproperty float intensity\n";
+	writeFile(dir.file("le.ply"), "ply\nformat binary_little_endian 1.0\ncomment made by a test\nelement vertex 3\n" +
+									  props + "end_header\n" + plyBinaryRows<float>(false, 3, true));
+	expectThePoints(readCloudFile(dir.file("le.ply")), true);
+	writeFile(dir.file("be.ply"), "ply\r\nformat binary_big_endian 1.0\r\nelement vertex 3\r\n" +
+									  std::string("property double x\nproperty double y\nproperty double z\n") +
+									  "end_header\n" + plyBinaryRows<double>(true, 3, false));
+	expectThePoints(readCloudFile(dir.file("be.ply")), false);
+
+	// A face element first: two faces of 3 and 4 uchar-counted int indices.
+	std::string faces;
+	for (const uint8_t count : {3, 4})
+	{
+		faces.push_back(char(count));
+		for (int32_t k = 0; k < count; k++) faces.append(reinterpret_cast<const char*>(&k), 4);
+	}
+	writeFile(dir.file("faces.ply"), "ply\nformat binary_little_endian 1.0\nelement face 2\n"
+									 "property list uchar int vertex_indices\nelement vertex 3\n" +
+										 props + "end_header\n" + faces + plyBinaryRows<float>(false, 3, true));
+	expectThePoints(readCloudFile(dir.file("faces.ply")), true);
+	writeFile(dir.file("faces.txt.ply"), "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int v\n"
+										 "element vertex 3\n" + props + "end_header\n3 0 1 2\n" + asciiRows(3));
+	expectThePoints(readCloudFile(dir.file("faces.txt.ply")), true);
+}
+
+TEST(CloudFiles, MalformedOrShortPlyFilesAreRefusedByName)
+{
+	TempDir dir;
+	const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+							 "property float x\nproperty float y\nproperty float z\nproperty float intensity\n";
+	const std::string rows = plyBinaryRows<float>(false, 3, true);
+	const std::vector<std::pair<std::string, std::string>> cases = {
+		{"not_ply", "plx\n" + head.substr(4) + "end_header\n" + rows},
+		{"no_end", head},
+		{"short", head + "end_header\n" + rows.substr(0, rows.size() - 5)},
+		{"huge_count", "ply\nformat binary_little_endian 1.0\nelement vertex 4294967295\nproperty float x\n"
+					   "property float y\nproperty float z\nend_header\n" + rows},
+		{"too_many", "ply\nformat ascii 1.0\nelement vertex 99999999999999999999\nproperty float x\nend_header\n"},
+		{"bad_type", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n1\n"},
+		{"orphan_property", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n1\n"},
+		{"unknown_keyword", "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n1\n"},
+		{"bad_format", "ply\nformat binary_middle_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n"},
+		{"no_xyz", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"},
+		{"not_a_number", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+						 "property float z\nend_header\n1 2 three\n"},
+		{"long_list", "ply\nformat ascii 1.0\nelement face 1\nproperty list uint int v\nelement vertex 1\n"
+					  "property float x\nproperty float y\nproperty float z\nend_header\n4000000000 1\n1 2 3\n"},
+	};
+	for (const auto& [name, content] : cases)
+	{
+		const std::string path = dir.file(name + ".ply");
+		writeFile(path, content);
+		const std::string msg = errorOf(path);
+		EXPECT_NE(msg.find(path), std::string::npos) << name << ": " << msg;
+		EXPECT_NE(msg.find("PLY"), std::string::npos) << name << ": " << msg;
+	}
 }

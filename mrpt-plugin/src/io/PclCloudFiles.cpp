@@ -1,10 +1,9 @@
 /* Multi-sensor place recognition (placerec). */
-// The only translation unit that includes PCL, so the rest of the library
-// builds without its heavy headers.
+// PCD files through PCL. The only translation unit that includes PCL, so
+// the rest of the library builds without its heavy headers.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 #include <placerec/io/CloudFiles.h>
 #include <placerec/io/InputError.h>
@@ -65,34 +64,6 @@ void checkDeclaredData(const std::string& path, const char* format, long double 
 																			 declared_bytes, 1e19L))) +
 								   " bytes of points, more than a " + std::to_string(file_size) +
 								   "-byte file can hold (corrupt header?)");
-}
-
-/** The header lines of a text-headed file, up to and with the line that
- * starts with `last` (at most 64 KB of header). */
-std::vector<std::vector<std::string>> headerLines(const std::string& path, const std::string& last)
-{
-	std::ifstream in(path, std::ios::binary);
-	std::vector<std::vector<std::string>> lines;
-	std::string line;
-	size_t read = 0;
-	while (read < 65536 && std::getline(in, line))
-	{
-		read += line.size() + 1;
-		std::istringstream words(line);
-		std::vector<std::string> w;
-		for (std::string t; words >> t;) w.push_back(t);
-		if (w.empty() || w[0][0] == '#') continue;
-		lines.push_back(w);
-		if (w[0] == last) break;
-	}
-	return lines;
-}
-
-long double number(const std::string& s)
-{
-	char* end = nullptr;
-	const long double v = std::strtold(s.c_str(), &end);
-	return end != s.c_str() && std::isfinite(v) && v > 0 ? v : 0;
 }
 
 /** A PCD header value PCL reads as a count or a size: a whole number from
@@ -178,25 +149,6 @@ void checkPcdHeader(const std::string& path)
 	checkDeclaredData(path, "PCD", std::max(width * height, points) * std::max(1.0L, widest_point));
 }
 
-/** PLY: each element's count times its properties' bytes (8 for lists). */
-void checkPlyHeader(const std::string& path)
-{
-	long double total = 0, count = 0, bytes = 0;
-	for (const auto& w : headerLines(path, "end_header"))
-	{
-		if (w[0] == "element" && w.size() > 2)
-		{
-			total += count * std::max(1.0L, bytes);
-			count = number(w[2]);
-			bytes = 0;
-		}
-		else if (w[0] == "property")
-			bytes += (w.size() > 1 && w[1] == "list") ? 8 : 4;
-	}
-	total += count * std::max(1.0L, bytes);
-	checkDeclaredData(path, "PLY", total);
-}
-
 /** Whether a PCL reader call returned success. PCL reports most bad input
  * by its return value but lets some through as standard exceptions (a PCD
  * `DATA` line without its type indexes a missing word), whose texts mean
@@ -270,18 +222,6 @@ LidarCloud readPcdFile(const std::string& path)
 					  std::to_string(std::min(got, bytes / std::max(1u, blob.point_step))) +
 					  " of " + std::to_string(declared) + ")");
 	return fromBlob(path, blob, "PCD");
-}
-
-LidarCloud readPlyFile(const std::string& path)
-{
-	checkPlyHeader(path);
-	pcl::PCLPointCloud2 blob;
-	pcl::PLYReader reader;
-	if (!pclSucceeds([&] { return reader.read(path, blob); }))
-		throw InputError(path, "not a readable PLY file, or truncated");
-	if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z"))
-		throw InputError(path, "PLY file has no x, y, z vertex properties");
-	return fromBlob(path, blob, "PLY");
 }
 
 }  // namespace placerec

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 namespace placerec
 {
@@ -60,71 +59,6 @@ float RayEnds::nearestReturnAround(const Eigen::Vector3f& p) const
 	return std::isfinite(nearest) ? nearest : -1;
 }
 
-namespace
-{
-/** Splits conflicting points into clusters of ground cells (8-connected,
- * `cell_m` square) and sorts each cluster's points into `movable` when it
- * fits MovableSize, into `conflicts` otherwise. */
-void sortConflicts(const std::vector<Eigen::Vector3f>& points, const MovableSize& size, FreeSpaceConflicts& out)
-{
-	std::unordered_map<int64_t, std::vector<size_t>> cells;
-	auto key = [](int64_t ix, int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); };
-	for (size_t i = 0; i < points.size(); i++)
-		cells[key(int64_t(std::floor(points[i].x() / size.cell_m)), int64_t(std::floor(points[i].y() / size.cell_m)))]
-			.push_back(i);
-	std::unordered_map<int64_t, bool> visited;
-	for (const auto& [start, unused] : cells)
-	{
-		if (visited[start]) continue;
-		// Flood fill over occupied neighbouring cells.
-		std::vector<size_t> members;
-		std::vector<int64_t> stack{start};
-		visited[start] = true;
-		while (!stack.empty())
-		{
-			const int64_t cell = stack.back();
-			stack.pop_back();
-			const auto& here = cells.at(cell);
-			members.insert(members.end(), here.begin(), here.end());
-			const int64_t ix = cell >> 32, iy = int32_t(cell & 0xffffffff);
-			for (int64_t dx = -1; dx <= 1; dx++)
-				for (int64_t dy = -1; dy <= 1; dy++)
-				{
-					const int64_t next = key(ix + dx, iy + dy);
-					if ((dx || dy) && cells.count(next) && !visited[next])
-					{
-						visited[next] = true;
-						stack.push_back(next);
-					}
-				}
-		}
-		// Its extent along its own main axis and across it (a car parked
-		// at any angle to the vehicle measures its length and width).
-		double mx = 0, my = 0;
-		float top = -std::numeric_limits<float>::infinity();
-		for (size_t i : members) mx += points[i].x(), my += points[i].y(), top = std::max(top, points[i].z());
-		mx /= double(members.size()), my /= double(members.size());
-		double cxx = 0, cxy = 0, cyy = 0;
-		for (size_t i : members)
-		{
-			const double dx = points[i].x() - mx, dy = points[i].y() - my;
-			cxx += dx * dx, cxy += dx * dy, cyy += dy * dy;
-		}
-		const double axis = 0.5 * std::atan2(2 * cxy, cxx - cyy), ux = std::cos(axis), uy = std::sin(axis);
-		double lo_u = 0, hi_u = 0, lo_v = 0, hi_v = 0;
-		for (size_t i : members)
-		{
-			const double dx = points[i].x() - mx, dy = points[i].y() - my;
-			const double u = dx * ux + dy * uy, v = -dx * uy + dy * ux;
-			lo_u = std::min(lo_u, u), hi_u = std::max(hi_u, u), lo_v = std::min(lo_v, v), hi_v = std::max(hi_v, v);
-		}
-		const size_t count = members.size();
-		const double across = std::hypot(hi_u - lo_u, hi_v - lo_v);
-		(across <= size.length_m && top <= size.height_m ? out.movable : out.conflicts) += count;
-	}
-}
-}  // namespace
-
 FreeSpaceConflicts freeSpaceConflicts(
 	const RayEnds& match, const std::vector<Eigen::Vector3f>& query, const Eigen::Isometry3d& T,
 	double structure_height_m, double margin_m, double margin_per_m, const MovableSize& movable)
@@ -142,10 +76,11 @@ FreeSpaceConflicts freeSpaceConflicts(
 		const double range = (p - match.origin()).norm();
 		if (nearest > range + margin_m + margin_per_m * range) conflicting.push_back(q);
 	}
-	if (movable.length_m > 0)
-		sortConflicts(conflicting, movable, out);
-	else
+	if (!movable.enabled())
 		out.conflicts = conflicting.size();
+	else
+		for (const GroundCluster& c : groundClusters(conflicting, movable.cell_m))
+			(movable.fits(c) ? out.movable : out.conflicts) += c.members.size();
 	return out;
 }
 

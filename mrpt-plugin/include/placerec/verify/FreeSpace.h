@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <placerec/core/GroundClusters.h>
 
 #include <vector>
 
@@ -58,18 +59,6 @@ struct FreeSpaceConflicts
 	double fraction() const { return checked ? double(conflicts) / double(checked) : 0.0; }
 	/** With the movable clusters counted too. */
 	double fractionWithMovable() const { return checked ? double(conflicts + movable) / double(checked) : 0.0; }
-};
-
-/** The largest thing that comes and goes between two visits of a place:
- * parked and passing cars, pedestrians. A cluster of conflicting points
- * (neighbours within `cell_m` on the ground) no longer than `length_m`
- * across and no higher than `height_m` above the query's road is one of
- * them; walls, hedges, poles and tree crowns are longer or higher. Zero
- * length: every conflict counts. */
-struct MovableSize
-{
-	double length_m = 0, height_m = 0;
-	double cell_m = 0.5;
 };
 
 /** Query points in the query's vehicle frame (road at z = 0). */
