@@ -4,6 +4,7 @@ add_library(placerec_rawlog_tool STATIC
   ImportKitti.cpp
   ImportClouds.cpp
   Info.cpp
+  Annotate.cpp
   Simulate.cpp
 )
 target_include_directories(placerec_rawlog_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

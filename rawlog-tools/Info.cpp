@@ -8,6 +8,7 @@
 #include <placerec/app/CommandLine.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/RawlogReader.h>
+#include <placerec/obs/CObservationAppearance.h>
 
 #include <map>
 #include <ostream>
@@ -48,6 +49,8 @@ std::string pipelineUse(const mrpt::obs::CObservation* obs, const mrpt::obs::CAc
 	if (dynamic_cast<const mrpt::obs::CObservationStereoImages*>(obs)) return "video stream";
 	if (dynamic_cast<const mrpt::obs::CObservationOdometry*>(obs)) return "odometry";
 	if (dynamic_cast<const mrpt::obs::CObservationGPS*>(obs)) return "GPS (ENU track)";
+	if (const auto* a = dynamic_cast<const CObservationAppearance*>(obs))
+		return a->stream + " words (train fabmap, detect --fabmap-" + a->stream + ")";
 	return "not used";
 }
 }  // namespace

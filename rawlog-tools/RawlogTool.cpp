@@ -39,6 +39,13 @@ const Entry kSubcommands[] = {
 	 "      in DIR/drive_Images), DIR/ground_truth.txt (TUM), DIR/world.json;\n"
 	 "      lighting: one run per hour 09:00-21:00 in DIR/hour_HH/; kitti: the urban\n"
 	 "      world seen by KITTI's HDL-64E and 1241x376 stereo pair at 10 Hz"},
+	{"annotate", annotate,
+	 "IN.rawlog OUT.rawlog [--model MODEL.ini] [--config FILE.ini]\n"
+	 "      a copy of IN with each frame's bag of words: one CObservationAppearance\n"
+	 "      per frame and stream (the model's vocabularies, default the bundled\n"
+	 "      model) beside the observations it came from; rawlog-edit and\n"
+	 "      RawLogViewer show them with the plugin, placerec-train fabmap and\n"
+	 "      placerec-detect --fabmap-X read them"},
 	{"info", info,
 	 "RAWLOG\n"
 	 "      what a rawlog holds: sensors, counts, rates, time span, and which\n"

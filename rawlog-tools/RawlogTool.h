@@ -15,6 +15,7 @@ using Subcommand = int (*)(const std::vector<std::string>& args, std::ostream& o
 int importKitti(const std::vector<std::string>& args, std::ostream& out);
 int importClouds(const std::vector<std::string>& args, std::ostream& out);
 int info(const std::vector<std::string>& args, std::ostream& out);
+int annotate(const std::vector<std::string>& args, std::ostream& out);
 int simulate(const std::vector<std::string>& args, std::ostream& out);
 
 /** `placerec-rawlog SUBCOMMAND ...`: dispatches through the table in

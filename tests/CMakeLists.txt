@@ -75,6 +75,7 @@ add_executable(placerec_unittests
   e2e/GraphSlamDecider_e2e.cpp
   e2e/LoopDetection_e2e.cpp
   e2e/RawlogTools_e2e.cpp
+  e2e/RawlogAnnotate_e2e.cpp
   e2e/NeighbourSweeps_e2e.cpp
   e2e/NeighbourHypotheses_e2e.cpp
   e2e/ParallelStreams_e2e.cpp

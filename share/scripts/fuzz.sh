@@ -19,11 +19,8 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 smoke=false
 if [ "${1:-}" = --smoke ]; then smoke=true; seconds=600; else seconds=${1:-60}; fi
-# Smoke executions per target: about 20 s each on two cores. CloudFiles
-# fewer: PCL's readers (not instrumented) once corrupted the heap in about
-# 700,000 inputs (share/doc/hardening.md), still open, and a smoke test
-# must not fail at random on it.
-declare -A smoke_runs=([TumFile]=300000 [KittiFiles]=60000 [CloudFiles]=10000 [IniConfig]=25000
+# Smoke executions per target: about 20 s each on two cores.
+declare -A smoke_runs=([TumFile]=300000 [KittiFiles]=60000 [CloudFiles]=100000 [IniConfig]=25000
   [RunFolder]=30000 [ModelFiles]=200000 [RawlogRecords]=7000)
 root=$PWD
 build=$root/build-fuzz

@@ -55,6 +55,7 @@ TEST(RawlogReader, ReadsTheObservationsOnlyFormat)
 	const auto items = readAll(mrptDataset("test_velodyne_VLP16.rawlog"));
 	ASSERT_EQ(items.size(), 1u);
 	EXPECT_TRUE(std::dynamic_pointer_cast<mrpt::obs::CObservationVelodyneScan>(items[0].observation));
+	EXPECT_FALSE(items[0].grouped);
 }
 
 TEST(RawlogReader, UnrollsSensoryFramesAndActionCollections)
@@ -65,6 +66,7 @@ TEST(RawlogReader, UnrollsSensoryFramesAndActionCollections)
 	{
 		actions += it.action != nullptr;
 		observations += it.observation != nullptr;
+		EXPECT_TRUE(it.grouped);
 	}
 	// `placerec-rawlog info` and rawlog-edit --info agree: 224 odometry
 	// actions and 225 laser scans in 449 entries.

@@ -94,14 +94,14 @@ bool RawlogReader::next(RawlogItem& item)
 		const size_t idx = d.entry_index++;
 		if (auto sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(obj))
 		{
-			for (const auto& o : *sf) d.queued.push_back({o, nullptr, idx});
+			for (const auto& o : *sf) d.queued.push_back({o, nullptr, idx, true});
 		}
 		else if (
 			auto acts =
 				std::dynamic_pointer_cast<mrpt::obs::CActionCollection>(obj))
 		{
 			for (size_t i = 0; i < acts->size(); i++)
-				d.queued.push_back({nullptr, acts->get(i), idx});
+				d.queued.push_back({nullptr, acts->get(i), idx, true});
 		}
 		else if (auto o = std::dynamic_pointer_cast<mrpt::obs::CObservation>(obj))
 		{

@@ -20,6 +20,10 @@ struct RawlogItem
 	mrpt::obs::CAction::Ptr action;
 	/** Index of the top-level object in the file this item came from. */
 	size_t entry_index = 0;
+	/** It came inside a CSensoryFrame or a CActionCollection (the
+	 * actions/sensory-frames format) rather than on its own; the items of
+	 * one such entry share its entry_index. */
+	bool grouped = false;
 };
 
 /** Streams a rawlog, plain or gz-compressed, in either MRPT format
