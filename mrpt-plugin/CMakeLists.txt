@@ -47,6 +47,7 @@ set(PLACEREC_SOURCES
   src/io/MotionAdaptor.cpp
   src/io/NeighbourSweeps.cpp
   src/io/PclCloudFiles.cpp
+  src/io/PcdHeaderCheck.cpp
   src/io/PlyCloudFile.cpp
   src/io/RawlogBreak.cpp
   src/io/GzFileStream.cpp

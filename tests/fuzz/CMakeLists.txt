@@ -36,7 +36,7 @@ placerec_fuzz_target(TumFile ${PLACEREC_SRC}/io/TumFile.cpp ${PLACEREC_SRC}/io/A
   ${PLACEREC_SRC}/core/Trajectory.cpp)
 placerec_fuzz_target(KittiFiles ${PLACEREC_SRC}/io/KittiFiles.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp
   ${PLACEREC_SRC}/core/LidarCloud.cpp)
-placerec_fuzz_target(CloudFiles ${PLACEREC_SRC}/io/CloudFiles.cpp ${PLACEREC_SRC}/io/PclCloudFiles.cpp
+placerec_fuzz_target(CloudFiles ${PLACEREC_SRC}/io/CloudFiles.cpp ${PLACEREC_SRC}/io/PclCloudFiles.cpp ${PLACEREC_SRC}/io/PcdHeaderCheck.cpp
   ${PLACEREC_SRC}/io/PlyCloudFile.cpp
   ${PLACEREC_SRC}/io/KittiFiles.cpp ${PLACEREC_SRC}/io/AtomicFile.cpp ${PLACEREC_SRC}/core/LidarCloud.cpp)
 target_link_libraries(fuzz_CloudFiles PRIVATE PkgConfig::PCL_IO)

@@ -144,9 +144,11 @@ TEST(CloudFiles, HeadersThatDeclareNoPointsOrFieldsOutsideAPointAreHandled)
 
 // Found by the CloudFiles fuzz target: PCL takes any line whose first word
 // starts with a keyword as that keyword (`SIZE0` is SIZE), reads on past
-// DATA while the lines look like header lines, and allocates its points as
-// it reads: every header PCL could size from must be bounded by the file.
-TEST(CloudFiles, HeaderLinesPclReadsByKeywordPrefixCannotDeclareHugeClouds)
+// DATA while the lines look like header lines, allocates its points at
+// POINTS from the fields sized so far and writes them by the layout it has
+// at the end (the heap corrupted under fuzzing): a header must be as the
+// format defines it before PCL sees the file.
+TEST(CloudFiles, PcdHeadersPclWouldMisreadAreRefusedBeforeItReadsThem)
 {
 	TempDir dir;
 	const auto refused = [&](const std::string& name, const std::string& content, const char* says) {
@@ -161,23 +163,36 @@ TEST(CloudFiles, HeaderLinesPclReadsByKeywordPrefixCannotDeclareHugeClouds)
 	const std::string ascii = pcdHeader(3, "ascii") + asciiRows(3);
 	const std::string binary = pcdHeader(3, "binary") + binaryRows(3);
 
-	refused("size0.pcd", with(ascii, "SIZE 4 4 4 4", "SIZE0 4 0 5555555555555555555550 5"), "SIZE value");
+	refused("size0.pcd", with(ascii, "SIZE 4 4 4 4", "SIZE0 4 0 5555555555555555555550 5"), "unknown header line 'SIZE0'");
+	refused("huge_size.pcd", with(ascii, "SIZE 4 4 4 4", "SIZE 4 4 4 5555555555555555555550"), "SIZE value");
 	refused("negative_size.pcd", with(binary, "SIZE 4 4 4 4", "SIZE 4 4 4 -4"), "SIZE value '-4'");
 	refused("negative_width.pcd", with(ascii, "WIDTH 3", "WIDTH -1"), "WIDTH value '-1'");
-	refused("count_word.pcd", with(ascii, "COUNT 1 1 1 1", "COUNTS 1 1 1 x"), "COUNT value 'x'");
+	refused("count_word.pcd", with(ascii, "COUNT 1 1 1 1", "COUNT 1 1 1 x"), "COUNT value 'x'");
 	refused("points_after_data.pcd", pcdHeader(3, "binary") + "POINTS 4000000000\n" + binaryRows(3),
+			"PCL reads as a header line");
+	refused("points_before_sizes.pcd",
+			"VERSION 0.7\nFIELDS x y z\nPOINTS 3\nSIZE 8 8 8\nTYPE F F F\nDATA ascii\n1 2 3\n4 5 6\n7 8 9\n",
+			"no SIZE line before POINTS");
+	refused("twice.pcd", with(ascii, "TYPE F F F F\n", "TYPE F F F F\nSIZE 8 8 8 8\n"), "out of the format's order");
+	refused("no_type.pcd", with(ascii, "TYPE F F F F\n", ""), "no TYPE line");
+	refused("float_of_2.pcd", with(ascii, "SIZE 4 4 4 4", "SIZE 4 4 4 2"), "are no number type");
+	refused("fewer_sizes.pcd", with(ascii, "SIZE 4 4 4 4", "SIZE 4 4 4"), "SIZE has 3 values for 4 fields");
+	refused("points_not_width.pcd", with(ascii, "POINTS 3", "POINTS 2"), "is not POINTS");
+	refused("blank_line.pcd", with(ascii, "HEIGHT 1\n", "HEIGHT 1\n \n"), "blank line");
+	refused("data_without_type.pcd", with(ascii, "DATA ascii", "DATA"), "DATA is not one of");
+	refused("huge_points.pcd", with(with(ascii, "WIDTH 3", "WIDTH 4000000"), "POINTS 3", "POINTS 4000000"),
 			"bytes of points");
-	std::string many_fields = "FIELDS x y z";
-	for (int k = 0; k < 4000; k++) many_fields += " f" + std::to_string(k);
-	refused("default_sizes.pcd", "VERSION 0.7\n" + many_fields + "\nPOINTS 1000000\nDATA ascii\n", "bytes of points");
-	refused("data_without_type.pcd", with(ascii, "DATA ascii", "DATA"), "PCD");
 
 	// The well-formed files around these still read, with or without the
-	// optional header lines PCL fills in itself.
+	// optional header lines.
 	writeFile(dir.file("good.pcd"), binary);
 	expectThePoints(readCloudFile(dir.file("good.pcd")), true);
-	writeFile(dir.file("no_viewpoint.pcd"), with(ascii, "VIEWPOINT 0 0 0 1 0 0 0\n", ""));
+	writeFile(dir.file("no_viewpoint.pcd"), with(with(ascii, "VIEWPOINT 0 0 0 1 0 0 0\n", ""), "COUNT 1 1 1 1\n", ""));
 	expectThePoints(readCloudFile(dir.file("no_viewpoint.pcd")), true);
+	writeFile(dir.file("crlf.pcd"), "# a comment\r\nVERSION 0.7\r\nFIELDS x y z intensity\r\nSIZE 4 4 4 4\r\n"
+									"TYPE F F F F\r\nWIDTH 3\r\nHEIGHT 1\r\nPOINTS 3\r\nDATA ascii\r\n" +
+									asciiRows(3));
+	expectThePoints(readCloudFile(dir.file("crlf.pcd")), true);
 }
 
 namespace
