@@ -179,7 +179,7 @@ int annotate(const std::vector<std::string>& args, std::ostream& out)
 
 	LoopDetectorSettings settings;
 	settings.load(*openAppConfig(cl.get("config", defaultConfigPath())));
-	const std::string model = cl.get("model", shareDirectory() + "/model/model.ini");
+	const std::string model = cl.get("model", defaultModelPath());
 	const std::vector<StreamModel> models =
 	    loadModel(model, settings.vdlsd, settings.sift, settings.quantisation);
 

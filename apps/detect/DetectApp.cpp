@@ -33,7 +33,6 @@ namespace placerec
 namespace fs = std::filesystem;
 
 std::string defaultSampleRawlog() { return shareDirectory() + "/sample/urban/drive.rawlog"; }
-std::string defaultModelPath() { return shareDirectory() + "/model/model.ini"; }
 
 namespace
 {

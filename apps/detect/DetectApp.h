@@ -1,6 +1,7 @@
 /* Multi-sensor place recognition (placerec). */
 #pragma once
 
+#include <placerec/app/ShareDirectory.h>  // defaultModelPath()
 #include <placerec/bow/QuantisationOptions.h>
 #include <placerec/fabmap/FabMapOptions.h>
 #include <placerec/features/SiftOptions.h>
@@ -120,7 +121,5 @@ class DetectApp
 
 /** The sample drive in shareDirectory(). */
 std::string defaultSampleRawlog();
-/** The model trained at build time, in shareDirectory(). */
-std::string defaultModelPath();
 
 }  // namespace placerec

@@ -38,7 +38,7 @@ std::map<std::pair<std::string, double>, WordIds> modelWords(const std::string& 
 {
 	LoopDetectorSettings s;
 	s.load(*openAppConfig(defaultConfigPath()));
-	const auto models = loadModel(shareDirectory() + "/model/model.ini", s.vdlsd, s.sift, s.quantisation);
+	const auto models = loadModel(defaultModelPath(), s.vdlsd, s.sift, s.quantisation);
 	std::map<std::pair<std::string, double>, WordIds> words;
 	DriveReader(rawlog, s.reading)
 	    .read(

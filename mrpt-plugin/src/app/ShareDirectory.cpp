@@ -18,6 +18,8 @@ std::string shareDirectory()
 
 std::string defaultConfigPath() { return shareDirectory() + "/config-ini/placerec.ini"; }
 
+std::string defaultModelPath() { return shareDirectory() + "/model/model.ini"; }
+
 std::string jsonEscape(const std::string& s)
 {
 	std::string out;

@@ -1,6 +1,8 @@
 /* Multi-sensor place recognition (placerec). */
 #include "PcdHeaderCheck.h"
 
+#include "DecimalCount.h"
+
 #include <placerec/io/InputError.h>
 
 #include <algorithm>
@@ -80,13 +82,11 @@ class PcdHeaderReader
 	/** A count: decimal digits only, at most `most`. */
 	uint64_t whole(const std::string& keyword, const std::string& token, uint64_t most) const
 	{
-		const bool digits =
-		    !token.empty() && token.size() <= 19 &&
-		    std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
-		if (!digits || std::stoull(token) > most)
+		const std::optional<uint64_t> v = decimalCount(token, most);
+		if (!v)
 			throw error(keyword + " value '" + token.substr(0, 32) + "' is not a whole number from 0 to " +
-			            std::to_string(most));
-		return std::stoull(token);
+						std::to_string(most));
+		return *v;
 	}
 
 	void check(std::istream& in, uint64_t file_bytes)

@@ -5,6 +5,8 @@
 #include <placerec/io/CloudFiles.h>
 #include <placerec/io/InputError.h>
 
+#include "DecimalCount.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -86,16 +88,6 @@ bool scalarNamed(const std::string& name, PlyScalar& out)
 	return false;
 }
 
-/** A whole number of the header (an element's count), at most `most`. */
-bool wholeNumber(const std::string& s, uint64_t most, uint64_t& out)
-{
-	if (s.empty() || s.size() > 19 ||
-	    !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
-		return false;
-	out = std::stoull(s);
-	return out <= most;
-}
-
 constexpr size_t kMostHeaderBytes = size_t(1) << 20;
 
 PlyHeader readHeader(const std::string& path, std::istream& in)
@@ -141,8 +133,11 @@ PlyHeader readHeader(const std::string& path, std::istream& in)
 		else if (w[0] == "element")
 		{
 			PlyElement e;
-			if (w.size() != 3 || !wholeNumber(w[2], std::numeric_limits<uint32_t>::max(), e.count))
+			const std::optional<uint64_t> count =
+				w.size() == 3 ? decimalCount(w[2], std::numeric_limits<uint32_t>::max()) : std::nullopt;
+			if (!count)
 				throw bad("an element line is not 'element NAME COUNT' with a count below 2^32" + at);
+			e.count = *count;
 			e.name = w[1];
 			h.elements.push_back(std::move(e));
 		}

@@ -46,7 +46,7 @@ struct PlaceRecognitionERD::Parts
 
 PlaceRecognitionERD::PlaceRecognitionERD() : m(std::make_unique<Parts>())
 {
-	m->model_path = shareDirectory() + "/model/model.ini";
+	m->model_path = defaultModelPath();
 	m->config_path = defaultConfigPath();
 }
 

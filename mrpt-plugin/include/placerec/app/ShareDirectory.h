@@ -14,6 +14,9 @@ std::string shareDirectory();
 /** The shipped configuration, share/placerec/config-ini/placerec.ini. */
 std::string defaultConfigPath();
 
+/** The bundled model's manifest, share/placerec/model/model.ini. */
+std::string defaultModelPath();
+
 /** Escapes a string for a JSON string literal (without the quotes). */
 std::string jsonEscape(const std::string& s);
 
