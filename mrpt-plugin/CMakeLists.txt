@@ -16,6 +16,7 @@ set(PLACEREC_SOURCES
   src/core/PointGrid.cpp
   src/core/PoseInformation.cpp
   src/core/RigidTransform.cpp
+  src/core/SweepDeskew.cpp
   src/core/Trajectory.cpp
   src/config/AppConfig.cpp
   src/config/IniSyntax.cpp
@@ -37,6 +38,7 @@ set(PLACEREC_SOURCES
   src/features/VdLsdExtractor.cpp
   src/io/AtomicFile.cpp
   src/io/StagedFolder.cpp
+  src/io/SweepDeskewQueue.cpp
   src/io/ChecksummedFile.cpp
   src/io/CloudFiles.cpp
   src/io/DriveReader.cpp

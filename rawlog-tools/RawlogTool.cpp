@@ -32,7 +32,7 @@ const Entry kSubcommands[] = {
 	 "      [--length M] [--rate HZ] [--speed MPS] [--max-frames N] [--hour H]\n"
 	 "      [--hours 9,13,21] [--lidar hdl64e|hdl32e|vlp16|none]\n"
 	 "      [--lidar-format rotating|pointcloud] [--azimuth-resolution DEG]\n"
-	 "      [--max-range M] [--camera on|off] [--image-size 640x480]\n"
+	 "      [--max-range M] [--sweep-duration S] [--camera on|off] [--image-size 640x480]\n"
 	 "      [--image-format png|jpg] [--static-scene] [--parking-stay S] [--traffic-headway S]\n"
 	 "      [--pedestrian-headway S]\n"
 	 "      a multi-sensor drive with exact ground truth: DIR/drive.rawlog (images\n"

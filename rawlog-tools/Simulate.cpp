@@ -67,6 +67,7 @@ sim::DriveOptions parse(const CommandLine& cl)
 	o.lidar_format = cl.get("lidar-format", o.lidar_format);
 	o.lidar.azimuth_resolution_deg = cl.getDouble("azimuth-resolution", o.lidar.azimuth_resolution_deg);
 	o.lidar.max_range_m = cl.getDouble("max-range", o.lidar.max_range_m);
+	o.lidar.sweep_duration_s = cl.getDouble("sweep-duration", o.lidar.sweep_duration_s);
 	const std::string camera = cl.get("camera", "on");
 	if (camera != "on" && camera != "off") throw UsageError("--camera must be on or off");
 	o.with_camera = camera == "on";
@@ -93,7 +94,7 @@ int simulate(const std::vector<std::string>& args, std::ostream& out)
 {
 	const CommandLine cl(args,
 						 {"profile", "rig", "seed", "out", "length", "rate", "speed", "max-frames", "hour", "hours", "lidar",
-						  "lidar-format", "azimuth-resolution", "max-range", "camera", "image-size", "image-format",
+						  "lidar-format", "azimuth-resolution", "max-range", "sweep-duration", "camera", "image-size", "image-format",
 						  "parking-stay", "traffic-headway", "pedestrian-headway"},
 						 {"static-scene"});
 	const sim::DriveOptions options = parse(cl);

@@ -21,6 +21,7 @@ set(PLACEREC_TEST_DEFINITIONS
 add_executable(placerec_unittests
   unit/AtomicFile_unittest.cpp
   unit/StagedFolder_unittest.cpp
+  unit/SweepDeskew_unittest.cpp
   unit/BeamTable_unittest.cpp
   unit/ChowLiuTree_unittest.cpp
   unit/CloudFiles_unittest.cpp
@@ -77,6 +78,7 @@ add_executable(placerec_unittests
   e2e/RawlogTools_e2e.cpp
   e2e/RawlogAnnotate_e2e.cpp
   e2e/NeighbourSweeps_e2e.cpp
+  e2e/SweepDeskew_e2e.cpp
   e2e/NeighbourHypotheses_e2e.cpp
   e2e/ParallelStreams_e2e.cpp
   e2e/Simulate_e2e.cpp

@@ -491,6 +491,8 @@ int DetectApp::runDrive(std::ostream& out, std::ostream& warnings)
 		  << "  \"frames_skipped\": " << drive.skipped_frames << ",\n"
 		  << "  \"frames_not_taken\": " << drive.frames_not_taken << ",\n"
 		  << "  \"frames_taken_without_odometry\": " << drive.frames_taken_without_odometry << ",\n"
+		  << "  \"sweeps_motion_compensated\": " << drive.sweeps_motion_compensated << ",\n"
+		  << "  \"sweeps_motion_unknown\": " << drive.sweeps_motion_unknown << ",\n"
 		  << "  \"frames_with_ground_truth\": " << with_gt << ",\n"
 		  << "  \"odometry_records\": " << drive.odometry_records << ",\n"
 		  << "  \"gps_fixes\": " << drive.gps_fixes << ",\n"
@@ -559,6 +561,10 @@ int DetectApp::runDrive(std::ostream& out, std::ostream& warnings)
 		out << mrpt::format("  not taken         %zu frames (min_spacing_m %g, min_interval_s %g); %zu taken without odometry\n",
 							drive.frames_not_taken, m_options.grouping.min_spacing_m, m_options.grouping.min_interval_s,
 							drive.frames_taken_without_odometry);
+	if (drive.sweeps_motion_unknown)
+		out << mrpt::format("  sweeps            %zu compensated for the motion during them, %zu left as fired "
+							"(no odometry over them)\n",
+							drive.sweeps_motion_compensated, drive.sweeps_motion_unknown);
 	for (const auto& f : record_fabmap)
 		out << mrpt::format(
 			"  FAB-MAP %-6s     %zu queries, %zu places, %zu tentative loops (p >= %.2f)%s\n", f.stream.c_str(),

@@ -42,8 +42,23 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 						 out),
 			  0)
 		<< out;
-	// The shipped engine configuration: a node about every frame, no window.
-	const std::string engine_ini = std::string(PLACEREC_SOURCE_DIR) + "/config-ini/graphslam.ini";
+	// The shipped engine configuration (a node about every frame, no
+	// window) and placerec configuration, but for the loop closer
+	// optimising every 5 loop edges instead of 10: the drive's first
+	// revisit gives it 9 - 11 loops, and it is to be seen optimising online.
+	const std::string source = std::string(PLACEREC_SOURCE_DIR) + "/config-ini/";
+	std::string placerec_ini = readFile(source + "placerec.ini");
+	const std::string every = "\noptimise_every_loops = 10\n";
+	ASSERT_NE(placerec_ini.find(every), std::string::npos);
+	placerec_ini.replace(placerec_ini.find(every), every.size(), "\noptimise_every_loops = 5\n");
+	writeFile(dir.file("placerec.ini"), placerec_ini);
+	std::string graphslam_ini = readFile(source + "graphslam.ini");
+	const std::string config_line = "\nplacerec_config =\n";
+	ASSERT_NE(graphslam_ini.find(config_line), std::string::npos);
+	graphslam_ini.replace(graphslam_ini.find(config_line), config_line.size(),
+						  "\nplacerec_config = " + dir.file("placerec.ini") + "\n");
+	writeFile(dir.file("graphslam.ini"), graphslam_ini);
+	const std::string engine_ini = dir.file("graphslam.ini");
 	auto* nrd = new mrpt::graphslam::deciders::CFixedIntervalsNRD<Graph>();
 	auto* erd = new PlaceRecognitionERD();
 	auto* gso = new mrpt::graphslam::optimizers::CLevMarqGSO<Graph>();
@@ -124,8 +139,9 @@ TEST(GraphSlamDecider, MrptsEngineClosesLoopsWithThePlaceRecogniser)
 	// loops are the edges', and its own graph of the frames, optimised as
 	// the loops came, is corrected against the odometry at the same
 	// frames, and solved whole at the end at least as much (the loops
-	// reach only the drive's second half: measured 0.634 m online and
-	// 0.633 m whole against the odometry's 1.215 m).
+	// reach only the drive's second half: measured 0.821 m online, after
+	// one optimisation at the fifth loop edge, and 0.625 m whole
+	// against the odometry's 1.215 m).
 	const DriveLoopCloser* closer = erd->loopCloser();
 	ASSERT_NE(closer, nullptr);
 	EXPECT_EQ(closer->loops().size(), erd->loopsRegistered() + erd->loopsOnOneNode());

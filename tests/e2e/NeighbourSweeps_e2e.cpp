@@ -16,11 +16,12 @@ using namespace placerec::test;
 
 namespace
 {
-std::vector<SensorFrame> readDrive(const std::string& rawlog, int sweeps, bool icp)
+std::vector<SensorFrame> readDrive(const std::string& rawlog, int sweeps, bool icp, bool deskew = true)
 {
 	DriveReaderOptions o;
 	o.lidar.local_map_sweeps = sweeps;
 	o.lidar.local_map_icp = icp;
+	o.lidar.deskew = deskew;
 	std::vector<SensorFrame> frames;
 	DriveReader(rawlog, o).read([&](SensorFrame& f) { frames.push_back(std::move(f)); });
 	return frames;
@@ -88,5 +89,13 @@ TEST(NeighbourSweeps, IcpPutsTheNeighbourSweepsWhereTheTruthDoes)
 	}
 	EXPECT_LT(worst_icp, 0.1) << "odometry alone: " << worst_odometry;
 	EXPECT_LT(worst_icp, worst_odometry);
-	std::printf("neighbour points' RMS error, worst frame: ICP %.3f m, odometry %.3f m\n", worst_icp, worst_odometry);
+	// The same sweeps as fired, the vehicle's motion during them left in:
+	// ICP aligns smeared sweeps less well.
+	const auto plain_as_fired = readDrive(rawlog, 0, false, false), icp_as_fired = readDrive(rawlog, 1, true, false);
+	double worst_as_fired = 0;
+	for (size_t i = 1; i + 1 < 8; i++)
+		worst_as_fired = std::max(worst_as_fired, neighbourErrorRms(plain_as_fired, icp_as_fired, truth, i));
+	EXPECT_LT(worst_icp, worst_as_fired);
+	std::printf("neighbour points' RMS error, worst frame: ICP %.3f m (sweeps as fired %.3f m), odometry %.3f m\n",
+				worst_icp, worst_as_fired, worst_odometry);
 }

@@ -7,6 +7,7 @@
 #include <placerec/io/MotionAdaptor.h>
 #include <placerec/io/FrameSelector.h>
 #include <placerec/io/NeighbourSweeps.h>
+#include <placerec/io/SweepDeskewQueue.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/StereoAdaptor.h>
 
@@ -52,6 +53,7 @@ DriveSummary DriveReader::read(
 	GpsToEnu gps(m_options.gps);
 	DriveSummary summary;
 	NeighbourSweeps neighbours(m_options.lidar);
+	SweepDeskewQueue deskew(m_options.lidar.deskew);
 	FrameSelector selector(m_options.grouping);
 	// After the local maps (a frame's neighbours are the sweeps around it,
 	// taken or not): the frames the pipeline takes, numbered and counted.
@@ -69,6 +71,16 @@ DriveSummary DriveReader::read(
 		summary.last_frame_s = frame.timestamp_s;
 		summary.frames++;
 		on_frame(frame);
+	};
+
+	// Each sweep compensated for the motion during it before its local map
+	// is built from it and its neighbours.
+	const SweepDeskewQueue::Sink toNeighbours = [&](SensorFrame frame) {
+		neighbours.push(std::move(frame), odometry.trajectory(), take);
+	};
+	const auto flushAll = [&] {
+		deskew.flush(odometry.trajectory(), toNeighbours);
+		neighbours.flush(odometry.trajectory(), take);
 	};
 
 	// Observations waiting for the grouper to settle their frame.
@@ -131,7 +143,7 @@ DriveSummary DriveReader::read(
 				summary.skipped_frames++;
 				continue;
 			}
-			neighbours.push(std::move(frame), odometry.trajectory(), take);
+			deskew.push(std::move(frame), odometry.trajectory(), toNeighbours);
 		}
 	};
 
@@ -147,16 +159,34 @@ DriveSummary DriveReader::read(
 			}
 			if (item.action)
 			{
-				if (odometry.add(*item.action)) m_odometry_records_read = ++summary.odometry_records;
+				if (odometry.add(*item.action))
+				{
+					m_odometry_records_read = ++summary.odometry_records;
+					deskew.odometryGrew(odometry.trajectory(), toNeighbours);
+				}
 				else summary.ignored_records++;
 				continue;
 			}
 			const auto& obs = *item.observation;
-			const double t = mrpt::Clock::toDouble(obs.timestamp);
+			double t = mrpt::Clock::toDouble(obs.timestamp);
 			if (isLidarObservation(obs) &&
 				labelMatches(m_options.grouping.lidar_sensor_label, obs.sensorLabel))
 			{
 				summary.lidar_observations++;
+				try
+				{
+					t = lidarObservationTime(obs);
+				}
+				catch (const std::exception& e)
+				{
+					const InputError bad(
+						m_path, "entry " + std::to_string(item.entry_index) + " ('" +
+									obs.sensorLabel + "'): " + e.what());
+					if (!m_on_bad) throw bad;
+					summary.bad_observations++;
+					m_on_bad(bad);
+					continue;
+				}
 				pending[next_id] = {item.observation, item.entry_index};
 				emit(grouper.push(SensorKind::Lidar, t, next_id++));
 			}
@@ -169,7 +199,10 @@ DriveSummary DriveReader::read(
 				emit(grouper.push(SensorKind::Camera, t, next_id++));
 			}
 			else if (odometry.add(obs))
+			{
 				m_odometry_records_read = ++summary.odometry_records;
+				deskew.odometryGrew(odometry.trajectory(), toNeighbours);
+			}
 			else if (gps.enu(obs))
 				summary.gps_fixes++;
 			else
@@ -180,18 +213,20 @@ DriveSummary DriveReader::read(
 	catch (const InputError&)
 	{
 		// A drive cut by a bad entry still hands on the frames read before
-		// it that were waiting for their neighbour sweeps.
-		neighbours.flush(odometry.trajectory(), take);
+		// it that were waiting for their odometry or neighbour sweeps.
+		flushAll();
 		throw;
 	}
 	emit(grouper.flush());
-	neighbours.flush(odometry.trajectory(), take);
+	flushAll();
 	if (reader.brokenAt())
 	{
 		summary.rawlog_break = reader.brokenAt();
 		m_on_break(*summary.rawlog_break);
 	}
 	summary.frames_taken_without_odometry = selector.takenWithoutOdometry();
+	summary.sweeps_motion_compensated = deskew.compensated();
+	summary.sweeps_motion_unknown = deskew.motionUnknown();
 	if (on_progress) on_progress(1.0);
 	m_odometry = odometry.trajectory();
 	m_gps = gps.track();

@@ -66,6 +66,19 @@ std::optional<BeamTable> lidarBeamTable(const std::string& model)
 	return t;
 }
 
+double lidarObservationTime(const mrpt::obs::CObservation& obs)
+{
+	const double t = mrpt::Clock::toDouble(obs.timestamp);
+	const auto* r = dynamic_cast<const CObservationRotatingScan*>(&obs);
+	if (!r || r->sweepDuration == 0) return t;
+	if (!(r->sweepDuration > 0 && r->sweepDuration <= kMaxSweepDurationS))
+		throw std::runtime_error(
+			"rotating scan's sweepDuration " + std::to_string(r->sweepDuration) +
+			" s is not within [0, " + std::to_string(int(kMaxSweepDurationS)) +
+			"] seconds");
+	return t + r->sweepDuration / 2;
+}
+
 bool isLidarObservation(const mrpt::obs::CObservation& obs)
 {
 	return dynamic_cast<const CObservationVelodyneScan*>(&obs) ||
@@ -224,6 +237,8 @@ LidarCloud fromRotatingScan(
 		cloudFromRangeImage(img, *beams, min_range, opts.max_range_m);
 	copyCommon(o, cloud);
 	cloud.lidar_model = beams->model;
+	cloud.timestamp_s = lidarObservationTime(o);
+	cloud.sweep_duration_s = o.sweepDuration;
 	return cloud;
 }
 

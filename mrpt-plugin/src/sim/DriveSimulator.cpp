@@ -174,11 +174,19 @@ class GpsModel
 	double m_bias[3] = {0, 0, 0};
 };
 
-mrpt::obs::CObservation::Ptr lidarObservation(const SimulatedSweep& sweep, const LidarSimulator& lidar,
-											  const DriveOptions& o, double t_abs)
+/** The frame's sweep at `tf` (route time) as the drive's lidar format
+ * records it. A rotating scan is fired over the sweep's duration around
+ * `tf` while the vehicle moves, and stamped, as MRPT stamps one, with its
+ * first column's instant. A point cloud carries no firing times, so it is
+ * written as a driver that compensated the motion would: every column from
+ * the pose at `tf`. */
+mrpt::obs::CObservation::Ptr lidarObservation(const LidarSimulator& lidar, const Route& route, double tf,
+											  uint64_t frame_seed, const Primitives& near, const DriveOptions& o,
+											  double t_abs)
 {
 	if (o.lidar_format == "pointcloud")
 	{
+		const SimulatedSweep sweep = lidar.sweep(route.poseAt(tf), frame_seed, &near);
 		LidarCloud cloud = cloudFromRangeImage(sweep.image, lidar.beams(), o.lidar.min_range_m, o.lidar.max_range_m);
 		cloud.timestamp_s = t_abs;
 		cloud.sensor_label = "VELODYNE";
@@ -186,9 +194,11 @@ mrpt::obs::CObservation::Ptr lidarObservation(const SimulatedSweep& sweep, const
 		cloud.lidar_model = sweep.lidar_model;
 		return pointCloudObservation(cloud);
 	}
+	const SimulatedSweep sweep = lidar.sweep([&](double dt) { return route.poseAtExtended(tf + dt); },
+											 o.lidar.sweep_duration_s, frame_seed, &near);
 	auto obs = rotatingScanObservation(sweep, o.lidar.min_range_m, o.lidar.max_range_m);
 	obs->sensorLabel = "VELODYNE";
-	obs->timestamp = mrpt::Clock::fromDouble(t_abs);
+	obs->timestamp = mrpt::Clock::fromDouble(t_abs - sweep.duration_s / 2);
 	return obs;
 }
 
@@ -287,7 +297,7 @@ DriveRun driveOnce(const World& world, const Route& route, const SceneChanges& c
 		if (lidar)
 		{
 			const Primitives near = changes.at(time_of_day, pose.x, pose.y, o.lidar.max_range_m + 5);
-			writer.write(*lidarObservation(lidar->sweep(pose, frame_seed, &near), *lidar, o, t0 + tf));
+			writer.write(*lidarObservation(*lidar, route, tf, frame_seed, near, o, t0 + tf));
 		}
 		if (camera)
 			writer.write(*stereoObservation(*camera, pose, frame_seed, next_frame, images_dir, o, t0 + tf,
@@ -365,7 +375,7 @@ void writeWorldJson(const std::string& path, const World& w, const Route& route,
 		  << ", \"lidar\": " << (o.with_lidar ? "\"" + o.lidar.model + "\"" : "null")
 		  << ", \"lidar_format\": \"" << o.lidar_format << "\", \"azimuth_resolution_deg\": "
 		  << num(o.lidar.azimuth_resolution_deg) << ", \"max_range_m\": " << num(o.lidar.max_range_m)
-		  << ", \"camera\": " << (o.with_camera ? "true" : "false") << ", \"image_size\": [" << o.camera.width
+		  << ", \"sweep_duration_s\": " << num(o.lidar.sweep_duration_s) << ", \"camera\": " << (o.with_camera ? "true" : "false") << ", \"image_size\": [" << o.camera.width
 		  << ", " << o.camera.height << "], \"image_format\": \"" << o.image_format << "\"},\n";
 		j << "  \"frame\": \"x east, y north, z up, metres; vehicle x forward, y left, z up\",\n";
 		j << "  \"geodetic_origin\": [" << num(o.origin_latitude_deg) << ", " << num(o.origin_longitude_deg) << ", "
@@ -491,6 +501,8 @@ void validateDriveOptions(const DriveOptions& o)
 			fail("lidar azimuth resolution must be within (0.01, 10] degrees");
 		if (!(o.lidar.max_range_m > o.lidar.min_range_m && o.lidar.min_range_m >= 0))
 			fail("lidar range limits must satisfy 0 <= min < max");
+		if (!(o.lidar.sweep_duration_s >= 0 && o.lidar.sweep_duration_s <= 1))
+			fail("lidar sweep duration must be within [0, 1] seconds");
 		if (o.lidar_format != "rotating" && o.lidar_format != "pointcloud")
 			fail("unknown lidar format '" + o.lidar_format + "' (valid: rotating, pointcloud)");
 	}

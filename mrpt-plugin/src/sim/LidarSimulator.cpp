@@ -85,7 +85,7 @@ mrpt::obs::CObservationRotatingScan::Ptr rotatingScanObservation(
 	obs->rangeResolution = img.range_resolution_m;
 	obs->startAzimuth = img.start_azimuth_rad;
 	obs->azimuthSpan = img.azimuth_span_rad;
-	obs->sweepDuration = 0.1;
+	obs->sweepDuration = sweep.duration_s;
 	obs->lidarModel = sweep.lidar_model;
 	obs->minRange = min_range_m;
 	obs->maxRange = max_range_m;
@@ -119,16 +119,46 @@ LidarSimulator::LidarSimulator(const World& world, const LidarSimOptions& option
 	}
 }
 
+double columnTimeOffset(uint32_t c, uint32_t columns, double duration_s)
+{
+	if (columns < 2) return 0;
+	return duration_s * (double(c) / double(columns - 1) - 0.5);
+}
+
 SimulatedSweep LidarSimulator::sweep(
 	const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, const Primitives* transients) const
+{
+	return sweep([&](double) { return vehicle_pose; }, 0.0, noise_seed, transients);
+}
+
+SimulatedSweep LidarSimulator::sweep(
+	const VehiclePoseAt& vehicle_pose_at, double duration_s, uint64_t noise_seed, const Primitives* transients) const
 {
 	SimulatedSweep out;
 	out.lidar_model = m_beams.model;
 	out.sensor_on_vehicle = {m_opts.mount_x_m, 0, m_opts.mount_z_m, 0, 0, 0};
-	const mrpt::poses::CPose3D sensor =
-		mrpt::poses::CPose3D(vehicle_pose) + mrpt::poses::CPose3D(out.sensor_on_vehicle);
-	const auto R = sensor.getRotationMatrix();
-	const double o[3] = {sensor.x(), sensor.y(), sensor.z()};
+	out.duration_s = duration_s;
+
+	// Where the sensor is when each column fires (one pose for an instant
+	// sweep), found before the columns are spread over threads.
+	struct SensorAt
+	{
+		mrpt::math::CMatrixDouble33 R;
+		double o[3];
+	};
+	const auto sensorAt = [&](double dt) {
+		const mrpt::poses::CPose3D sensor =
+			mrpt::poses::CPose3D(vehicle_pose_at(dt)) + mrpt::poses::CPose3D(out.sensor_on_vehicle);
+		return SensorAt{sensor.getRotationMatrix(), {sensor.x(), sensor.y(), sensor.z()}};
+	};
+	std::vector<SensorAt> sensor_at;
+	if (duration_s > 0)
+	{
+		sensor_at.reserve(m_columns);
+		for (uint32_t c = 0; c < m_columns; c++) sensor_at.push_back(sensorAt(columnTimeOffset(c, m_columns, duration_s)));
+	}
+	else
+		sensor_at.push_back(sensorAt(0));
 
 	RangeImage& img = out.image;
 	img.rows = uint16_t(m_beams.beams());
@@ -146,6 +176,9 @@ SimulatedSweep LidarSimulator::sweep(
 #pragma omp parallel for schedule(dynamic, 16)
 	for (int c = 0; c < columns; c++)
 	{
+		const SensorAt& sensor = sensor_at[sensor_at.size() == 1 ? 0 : size_t(c)];
+		const auto& R = sensor.R;
+		const double* o = sensor.o;
 		// One noise stream per column: the result does not depend on how
 		// columns are spread over threads.
 		SimRandom rng = SimRandom::stream(noise_seed, "lidar-column", uint64_t(c));

@@ -295,4 +295,21 @@ mrpt::math::TPose3D Route::poseAt(double t_s) const
 	return {x, y, m_world.terrain.height(x, y), yaw, -std::atan(forward), std::atan(left)};
 }
 
+mrpt::math::TPose3D Route::poseAtExtended(double t_s) const
+{
+	const double end = duration();
+	if ((t_s >= 0 && t_s <= end) || end <= 0) return poseAt(t_s);
+	// The velocity over the last (or first) few centimetres of the route.
+	constexpr double kStepS = 0.01;
+	const double at = t_s < 0 ? 0.0 : end;
+	const double inside = t_s < 0 ? std::min(kStepS, end) : std::max(0.0, end - kStepS);
+	mrpt::math::TPose3D p = poseAt(at);
+	const mrpt::math::TPose3D q = poseAt(inside);
+	const double f = (t_s - at) / (at - inside);
+	p.x += (p.x - q.x) * f;
+	p.y += (p.y - q.y) * f;
+	p.z = m_world.terrain.height(p.x, p.y);
+	return p;
+}
+
 }  // namespace placerec::sim

@@ -7,6 +7,7 @@
 #include <placerec/config/AppConfig.h>
 #include <placerec/core/FrameGrouper.h>
 #include <placerec/core/PoseInformation.h>
+#include <placerec/core/SweepDeskew.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/StereoAdaptor.h>
@@ -110,8 +111,20 @@ bool PlaceRecognitionERD::updateState(
 	else if (const bool lidar = isLidarObservation(*observation);
 			 lidar || dynamic_cast<const mrpt::obs::CObservationStereoImages*>(observation.get()))
 	{
+		// A rotating scan stands for its sweep's middle (lidarObservationTime);
+		// one whose sweep duration makes no sense is not used.
+		double at = t;
+		try
+		{
+			if (lidar) at = lidarObservationTime(*observation);
+		}
+		catch (const std::exception& e)
+		{
+			MRPT_LOG_WARN_STREAM("placerec: lidar observation '" << observation->sensorLabel << "' not used: " << e.what());
+			return false;
+		}
 		m->waiting[m->next_id] = observation;
-		settled = m->grouper->push(lidar ? SensorKind::Lidar : SensorKind::Camera, t, m->next_id++);
+		settled = m->grouper->push(lidar ? SensorKind::Lidar : SensorKind::Camera, at, m->next_id++);
 	}
 	for (const FrameSlots& f : settled) processFrame(f);
 	return this->m_just_inserted_lc;
@@ -132,6 +145,9 @@ void PlaceRecognitionERD::processFrame(const FrameSlots& slots)
 	frame.index = m_frames;
 	frame.timestamp_s = t;
 	if (lidar) frame.lidar = lidarCloudFromObservation(*lidar, m->reading.lidar);
+	// The odometry read so far reaches about the frame's time; the sweep's
+	// last columns are compensated by its motion carried on (deskewSweep).
+	if (frame.lidar && m->reading.lidar.deskew) deskewSweep(*frame.lidar, m->odometry);
 	if (stereo)
 		frame.stereo = stereoPairFromObservation(
 			dynamic_cast<const mrpt::obs::CObservationStereoImages&>(*stereo), m->reading.stereo, "graph-slam");

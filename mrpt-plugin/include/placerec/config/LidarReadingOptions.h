@@ -33,6 +33,12 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 	 * point 20 m out 0.7 m off. A neighbour ICP cannot align (overlap under
 	 * 0.3, or more than 2 m or 5 degrees from odometry) is left out. */
 	bool local_map_icp = true;
+	/** Take the vehicle's motion out of each sweep whose observation says
+	 * how long it took (a rotating scan's sweepDuration): at 10 m/s a sweep
+	 * of 0.1 s is smeared over a metre, and a revisit driven the other way
+	 * is smeared the other way. Needs the drive's odometry; a sweep it does
+	 * not cover is used as it is (SweepDeskewQueue.h). */
+	bool deskew = true;
 
 	template <class V>
 	void visitFields(V& v)
@@ -48,6 +54,7 @@ struct LidarReadingOptions : public OptionsBase<LidarReadingOptions>
 		v.integer("local_map_stride", local_map_stride, 1, 100, "sweeps");
 		v.real("local_map_max_gap_s", local_map_max_gap_s, 0.0, 1000.0, "seconds");
 		v.flag("local_map_icp", local_map_icp, "refine the neighbours' placement by ICP");
+		v.flag("deskew", deskew, "take the vehicle's motion out of each sweep by odometry");
 	}
 };
 

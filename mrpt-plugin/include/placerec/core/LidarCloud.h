@@ -32,8 +32,18 @@ struct LidarCloud
 	uint32_t columns = 0;
 
 	mrpt::math::TPose3D sensor_pose_on_vehicle;
-	/** Seconds since the UNIX epoch (MRPT timestamps converted). */
+	/** Seconds since the UNIX epoch (MRPT timestamps converted): the
+	 * instant the sweep stands for, its middle when it has firing times. */
 	double timestamp_s = 0;
+	/** Firing times of an organised sweep: column c of `columns` fired
+	 * `sweep_duration_s * (c / (columns - 1) - 0.5)` seconds after
+	 * timestamp_s, each point in the sensor frame of its own instant (0:
+	 * no firing times known, as for a point-cloud file). */
+	double sweep_duration_s = 0;
+	/** Whether every point has been moved into the sensor frame at
+	 * timestamp_s (deskewSweep): what the vehicle moved while the sensor
+	 * turned is taken out. */
+	bool motion_compensated = false;
 	std::string sensor_label;
 	/** Lidar model name (e.g. "VLP16", "HDL64") where known, else empty. */
 	std::string lidar_model;

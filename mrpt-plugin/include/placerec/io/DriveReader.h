@@ -60,6 +60,9 @@ struct DriveSummary
 	 * taken (the counts above are of frames taken), and frames taken
 	 * because no odometry told their spacing. */
 	size_t frames_not_taken = 0, frames_taken_without_odometry = 0;
+	/** LidarReadingOptions::deskew: sweeps whose motion was taken out, and
+	 * sweeps with firing times that odometry did not cover. */
+	size_t sweeps_motion_compensated = 0, sweeps_motion_unknown = 0;
 	/** With a broken-rawlog handler: where the rawlog broke off (the drive
 	 * is the part before it). */
 	std::optional<RawlogBreak> rawlog_break;

@@ -34,6 +34,17 @@ BeamTable beamTableFromCalibration(
  * CObservationVelodyneScan, CObservationRotatingScan, CObservationPointCloud. */
 bool isLidarObservation(const mrpt::obs::CObservation& obs);
 
+/** The longest sweep a rotating scan may declare (a spinning lidar turns
+ * at 5 - 20 Hz; a slow one still turns within a few seconds). */
+constexpr double kMaxSweepDurationS = 10.0;
+
+/** The instant a lidar observation stands for: MRPT stamps a rotating scan
+ * with its first column, so a scan with a `sweepDuration` stands for its
+ * middle, half the duration later; any other observation for its
+ * timestamp. Throws std::runtime_error for a negative, non-finite or longer
+ * than kMaxSweepDurationS sweepDuration. */
+double lidarObservationTime(const mrpt::obs::CObservation& obs);
+
 /** The cloud of a lidar observation, in the sensor frame, with its sensor
  * pose on the vehicle:
  * - CObservationVelodyneScan: raw packets decoded with MRPT's

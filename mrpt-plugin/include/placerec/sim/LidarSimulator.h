@@ -7,6 +7,7 @@
 #include <placerec/sim/RayCaster.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,11 @@ struct LidarSimOptions
 	 * (x forward, z up from the road): by default a utility vehicle 3.0 x
 	 * 1.5 m whose cab roof is 1.6 m high, 0.4 m below the lidar. */
 	double body_rear_m = -1.6, body_front_m = 1.4, body_half_width_m = 0.75, body_height_m = 1.6;
+	/** The time one revolution takes (10 Hz). A moving sweep's columns are
+	 * fired in order over it, each from where the vehicle is then, so a
+	 * sweep at 10 m/s is smeared over a metre as a real one is; 0: every
+	 * column at one instant. */
+	double sweep_duration_s = 0.1;
 };
 
 /** The beam table name a simulated model writes into `lidarModel`
@@ -40,18 +46,31 @@ std::string simulatedLidarModelName(const std::string& model);
 
 /** One simulated sweep: the organised range image of a spinning
  * multi-beam lidar, as the reader's cloudFromRangeImage() decodes it with
- * the model's beam table, in the sensor frame (x forward, z up). The sweep
- * is taken at one instant (no motion skew). */
+ * the model's beam table, in the sensor frame (x forward, z up). Column c
+ * of C was fired `duration_s * (c / (C - 1) - 0.5)` seconds after the
+ * sweep's middle instant, each in the sensor frame of its own instant
+ * (duration 0: all at one instant). */
 struct SimulatedSweep
 {
 	RangeImage image;
 	std::string lidar_model;
 	mrpt::math::TPose3D sensor_on_vehicle;
+	double duration_s = 0;
 };
 
+/** Seconds from a sweep's middle instant to the firing of column `c` of
+ * `columns` (MRPT's CObservationRotatingScan: the sweep's `sweepDuration`
+ * runs from its first column to its last). */
+double columnTimeOffset(uint32_t c, uint32_t columns, double duration_s);
+
+/** The vehicle's pose `dt_s` seconds after a sweep's middle instant. */
+using VehiclePoseAt = std::function<mrpt::math::TPose3D(double dt_s)>;
+
 /** A sweep as the CObservationRotatingScan a spinning lidar records: range
- * and intensity images, the beam table's model name, the sensor pose and
- * the range limits (label and timestamp left to the caller). */
+ * and intensity images, the beam table's model name, the sensor pose, the
+ * range limits and the sweep's duration (label and timestamp left to the
+ * caller: MRPT stamps a sweep with the instant of its first column, half
+ * the duration before its middle). */
 mrpt::obs::CObservationRotatingScan::Ptr rotatingScanObservation(
 	const SimulatedSweep& sweep, double min_range_m, double max_range_m);
 
@@ -64,6 +83,12 @@ class LidarSimulator
 	 * `transients` are the things there at the sweep's time besides the
 	 * world's own (SceneChanges::at). */
 	SimulatedSweep sweep(const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed,
+						 const Primitives* transients = nullptr) const;
+
+	/** A sweep fired over `duration_s` while the vehicle moves: column c
+	 * from `vehicle_pose_at(columnTimeOffset(c, columns(), duration_s))`,
+	 * the transients as they are at the middle instant. */
+	SimulatedSweep sweep(const VehiclePoseAt& vehicle_pose_at, double duration_s, uint64_t noise_seed,
 						 const Primitives* transients = nullptr) const;
 
 	const BeamTable& beams() const { return m_beams; }

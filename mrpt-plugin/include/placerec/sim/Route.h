@@ -56,6 +56,12 @@ class Route
 	/** The vehicle's pose at time t (from the start): on the terrain, with
 	 * the pitch and roll of its slope. */
 	mrpt::math::TPose3D poseAt(double t_s) const;
+	/** poseAt, and outside [0, duration()] the vehicle driving on at the
+	 * speed and heading it has at that end: the drive starts and ends
+	 * moving, so a sweep fired around its first or last frame reaches back
+	 * before it or on after it (the odometry, which starts and ends with
+	 * the frames, is carried on the same way by the reader). */
+	mrpt::math::TPose3D poseAtExtended(double t_s) const;
 	const std::vector<RouteLeg>& legs() const { return m_legs; }
 	const RoutePlan& plan() const { return m_plan; }
 	/** Every revisit, in route order (revisitsOf the plan, placed on the
