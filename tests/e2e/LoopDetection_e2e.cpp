@@ -162,31 +162,32 @@ TEST_P(LoopDetectionAcceptance, NoFalseLoopInAnyStreamAndRecallAboveItsFloor)
 INSTANTIATE_TEST_SUITE_P(
 	HeldOutWorlds, LoopDetectionAcceptance,
 	::testing::Values(
-		// Measured 2026-12-25 on drives whose scenes change between
-		// visits (parked cars coming and going, traffic, pedestrians: the
-		// simulator's SceneChanges; the default model trained again on its
-		// drives with them), the free-space check leaving out clusters the
-		// size of a car or a person (scan_movable_length_m,
-		// scan_movable_height_m), and as of 2026-12-24 SIFT at contrast
-		// 0.02, every frame verifying FAB-MAP's 15 best lidar candidates
-		// and 5 best video ones (FAB-MAP threshold and hypothesis floor
-		// 0), the lidar local maps, slide rivals, mutual stereo matches and
-		// the lidar stream's matches by both VD-LSD descriptors (OR recall,
-		// lidar same-direction and reverse accepted, of the revisits):
-		// urban 0.857 0.933 0.595, 0.802 0.860 0.673, 0.782 0.869 0.507,
-		// 0.750 0.796 0.560, 0.842 0.846 0.656; rural 0.744 0.825 0.622,
-		// 0.883 0.959 0.768, 0.903 0.941 0.742, 0.893 0.968 0.683, 0.933
-		// 0.955 0.897. Video acceptance (of the same-direction revisits
-		// whose tentative loop was at a true place): urban 1.000 0.980
-		// 0.933 0.902 0.931, rural 1.000 0.957 1.000 1.000 1.000. Each
-		// floor is 0.03 under its figure (the model is deterministic;
-		// retraining on slightly different drives moved single worlds by
-		// up to 0.08 with the ten together unchanged).
-		HeldOutWorld{"urban", 101, 1360, 0.82, 0.90, 0.56, 0.97}, HeldOutWorld{"urban", 102, 1360, 0.77, 0.82, 0.64, 0.95},
-		HeldOutWorld{"urban", 103, 1360, 0.75, 0.83, 0.47, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.72, 0.76, 0.53, 0.87},
-		HeldOutWorld{"urban", 105, 1360, 0.81, 0.81, 0.62, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.71, 0.79, 0.59, 0.97},
-		HeldOutWorld{"rural", 202, 2400, 0.85, 0.92, 0.73, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.87, 0.91, 0.71, 0.97},
-		HeldOutWorld{"rural", 204, 2400, 0.86, 0.93, 0.65, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.90, 0.92, 0.86, 0.97}),
+		// Measured 2026-12-25 (evening) on drives whose sweeps are fired
+		// over 0.1 s while the vehicle moves, deskewed by the reader from
+		// the odometry (the default model trained again on such drives),
+		// whose scenes change between visits (parked cars coming and going,
+		// traffic, pedestrians: the simulator's SceneChanges), the
+		// free-space check leaving out clusters the size of a car or a
+		// person (scan_movable_length_m, scan_movable_height_m), SIFT at
+		// contrast 0.02, every frame verifying FAB-MAP's 15 best lidar
+		// candidates and 5 best video ones (FAB-MAP threshold and
+		// hypothesis floor 0), the lidar local maps, slide rivals, mutual
+		// stereo matches and the lidar stream's matches by both VD-LSD
+		// descriptors (OR recall, lidar same-direction and reverse
+		// accepted, of the revisits): urban 0.884 0.960 0.676, 0.736 0.754
+		// 0.551, 0.794 0.879 0.493, 0.712 0.667 0.500, 0.842 0.885 0.656;
+		// rural 0.762 0.789 0.658, 0.878 0.979 0.747, 0.897 0.941 0.712,
+		// 0.904 0.992 0.714, 0.926 0.970 0.876. Video acceptance (of the
+		// same-direction revisits whose tentative loop was at a true
+		// place): urban 1.000 0.980 0.933 0.902 0.931, rural 1.000 0.957
+		// 1.000 1.000 1.000. Each floor is 0.03 under its figure (the model
+		// is deterministic; retraining on slightly different drives moved
+		// single worlds by up to 0.12 with the ten together within 2%).
+		HeldOutWorld{"urban", 101, 1360, 0.85, 0.93, 0.64, 0.97}, HeldOutWorld{"urban", 102, 1360, 0.70, 0.72, 0.52, 0.95},
+		HeldOutWorld{"urban", 103, 1360, 0.76, 0.84, 0.46, 0.90}, HeldOutWorld{"urban", 104, 1360, 0.68, 0.63, 0.47, 0.87},
+		HeldOutWorld{"urban", 105, 1360, 0.81, 0.85, 0.62, 0.90}, HeldOutWorld{"rural", 201, 2400, 0.73, 0.75, 0.62, 0.97},
+		HeldOutWorld{"rural", 202, 2400, 0.84, 0.94, 0.71, 0.92}, HeldOutWorld{"rural", 203, 2400, 0.86, 0.91, 0.68, 0.97},
+		HeldOutWorld{"rural", 204, 2400, 0.87, 0.96, 0.68, 0.97}, HeldOutWorld{"rural", 205, 2400, 0.89, 0.93, 0.84, 0.97}),
 	[](const ::testing::TestParamInfo<HeldOutWorld>& i) {
 		return std::string(i.param.profile) + std::to_string(i.param.seed);
 	});
