@@ -10,6 +10,7 @@
 #include <placerec/config/AppConfig.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/io/InputError.h>
+#include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/RawlogWriter.h>
 #include <placerec/obs/CObservationAppearance.h>
@@ -28,12 +29,25 @@ namespace
 namespace fs = std::filesystem;
 
 /** Which observation a frame's stream came from: its sensor label and
- * timestamp, as the adaptors convert them. */
+ * the instant it stands for, as the adaptors convert them (a rotating
+ * scan's sweep middle, lidarObservationTime; the instant its words carry). */
 using SourceKey = std::pair<std::string, double>;
 
 SourceKey sourceOf(const mrpt::obs::CObservation& o)
 {
-	return {o.sensorLabel, mrpt::Clock::toDouble(o.timestamp)};
+	double t = mrpt::Clock::toDouble(o.timestamp);
+	if (isLidarObservation(o))
+	{
+		try
+		{
+			t = lidarObservationTime(o);
+		}
+		catch (const std::exception&)
+		{
+			// The reader refused it: no frame has words of it.
+		}
+	}
+	return {o.sensorLabel, t};
 }
 
 /** The appearance records of every frame, by the observation each stream

@@ -8,6 +8,7 @@
 #include <mrpt/serialization/CArchive.h>
 #include <placerec/app/ShareDirectory.h>
 #include <placerec/config/AppConfig.h>
+#include <placerec/io/LidarAdaptor.h>
 #include <placerec/io/RawlogReader.h>
 #include <placerec/io/RawlogWriter.h>
 #include <placerec/obs/CObservationAppearance.h>
@@ -98,13 +99,15 @@ TEST(RawlogAnnotate, EachFramesWordsSitBesideItsObservationAndNothingElseChanges
 		{
 			copied.push_back(identity(*it.observation));
 			previous_label = it.observation->sensorLabel;
-			previous_time = mrpt::Clock::toDouble(it.observation->timestamp);
+			// The words are of the instant the observation stands for (a
+			// rotating scan's sweep middle, the frame's instant).
+			previous_time = lidarObservationTime(*it.observation);
 			continue;
 		}
 		records++;
 		EXPECT_TRUE(a->isValid());
 		EXPECT_EQ(a->sensorLabel, previous_label + "_BOW");
-		EXPECT_EQ(mrpt::Clock::toDouble(a->timestamp), previous_time);
+		EXPECT_NEAR(mrpt::Clock::toDouble(a->timestamp), previous_time, 1e-6);
 		const auto words = expected.find({previous_label, previous_time});
 		ASSERT_NE(words, expected.end()) << previous_label;
 		EXPECT_EQ(a->word_ids, words->second) << previous_label << " " << previous_time;
