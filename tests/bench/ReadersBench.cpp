@@ -5,9 +5,12 @@
 #include <mrpt/obs/CObservationRotatingScan.h>
 #include <mrpt/obs/CObservationVelodyneScan.h>
 #include <mrpt/obs/CRawlog.h>
+#include <placerec/core/SweepDeskew.h>
 #include <placerec/io/DriveReader.h>
 #include <placerec/io/KittiFiles.h>
 #include <placerec/io/LidarAdaptor.h>
+
+#include <cmath>
 
 #include "TestData.h"
 
@@ -72,5 +75,39 @@ static void BM_ReadSampleDrivePerFrame(benchmark::State& state)
 	state.SetItemsProcessed(int64_t(frames));
 }
 BENCHMARK(BM_ReadSampleDrivePerFrame)->Unit(benchmark::kMillisecond);
+
+// The vehicle's motion taken out of a sweep at KITTI's size (64 rows x
+// 2,000 columns, 128,000 points) by odometry at 10 Hz (deskewSweep): one
+// pose interpolated and one rigid motion applied a column.
+static void BM_DeskewKittiSizeSweep(benchmark::State& state)
+{
+	LidarCloud sweep;
+	sweep.rows = 64;
+	sweep.columns = 2000;
+	sweep.timestamp_s = 100;
+	sweep.sweep_duration_s = 0.1;
+	sweep.sensor_pose_on_vehicle = {0, 0, 1.73, 0, 0, 0};
+	for (uint32_t c = 0; c < sweep.columns; c++)
+		for (uint16_t r = 0; r < sweep.rows; r++)
+		{
+			const double az = -2 * M_PI * c / sweep.columns, range = 5 + (r * 37 + c) % 60;
+			sweep.points_sensor.emplace_back(float(range * std::cos(az)), float(range * std::sin(az)), -1.5f);
+			sweep.ring.push_back(r);
+			sweep.column.push_back(c);
+		}
+	Trajectory odometry;
+	for (int k = 0; k <= 20; k++)
+		odometry.append(99 + 0.1 * k, {10.0 * 0.1 * k, 0.02 * k, 0, 0.01 * k, 0, 0});
+	for (auto _ : state)
+	{
+		state.PauseTiming();
+		LidarCloud cloud = sweep;
+		state.ResumeTiming();
+		benchmark::DoNotOptimize(deskewSweep(cloud, odometry));
+	}
+	state.counters["points"] = double(sweep.size());
+	state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DeskewKittiSizeSweep)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
