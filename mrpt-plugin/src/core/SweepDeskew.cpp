@@ -43,9 +43,7 @@ std::optional<CPose3D> vehiclePoseAt(const Trajectory& trajectory, double t_s)
 
 SweepDeskew deskewSweep(LidarCloud& cloud, const Trajectory& vehicle_motion)
 {
-	if (cloud.motion_compensated || !(cloud.sweep_duration_s > 0) || cloud.columns < 2 ||
-	    cloud.column.size() != cloud.size())
-		return SweepDeskew::NoFiringTimes;
+	if (!cloud.awaitsMotionCompensation()) return SweepDeskew::NoFiringTimes;
 	const auto reference = vehiclePoseAt(vehicle_motion, cloud.timestamp_s);
 	if (!reference) return SweepDeskew::MotionUnknown;
 	const CPose3D sensor_on_vehicle(cloud.sensor_pose_on_vehicle);
@@ -56,8 +54,7 @@ SweepDeskew deskewSweep(LidarCloud& cloud, const Trajectory& vehicle_motion)
 	std::vector<Eigen::Matrix<float, 3, 4>> column_motion(cloud.columns);
 	for (uint32_t c = 0; c < cloud.columns; c++)
 	{
-		const double t =
-		    cloud.timestamp_s + cloud.sweep_duration_s * (double(c) / double(cloud.columns - 1) - 0.5);
+		const double t = cloud.timestamp_s + columnFiringOffsetS(c, cloud.columns, cloud.sweep_duration_s);
 		const auto vehicle = vehiclePoseAt(vehicle_motion, t);
 		if (!vehicle) return SweepDeskew::MotionUnknown;
 		const CPose3D m = world_to_reference + (*vehicle + sensor_on_vehicle);

@@ -83,6 +83,11 @@ DriveSummary DriveReader::read(
 		neighbours.flush(odometry.trajectory(), take);
 	};
 
+	// What is wrong with the observation at `entry`, named as bad input.
+	const auto observationError = [&](size_t entry, const mrpt::obs::CObservation& obs, const char* what) {
+		return InputError(m_path, "entry " + std::to_string(entry) + " ('" + obs.sensorLabel + "'): " + what);
+	};
+
 	// Observations waiting for the grouper to settle their frame.
 	std::map<size_t, std::pair<mrpt::obs::CObservation::Ptr, size_t>> pending;
 	size_t next_id = 0;
@@ -108,9 +113,7 @@ DriveSummary DriveReader::read(
 					}
 					catch (const std::exception& e)
 					{
-						throw InputError(
-							m_path, "entry " + std::to_string(entry) + " ('" +
-										obs->sensorLabel + "'): " + e.what());
+						throw observationError(entry, *obs, e.what());
 					}
 				}
 				catch (const InputError& e)
@@ -179,9 +182,7 @@ DriveSummary DriveReader::read(
 				}
 				catch (const std::exception& e)
 				{
-					const InputError bad(
-						m_path, "entry " + std::to_string(item.entry_index) + " ('" +
-									obs.sensorLabel + "'): " + e.what());
+					const InputError bad = observationError(item.entry_index, obs, e.what());
 					if (!m_on_bad) throw bad;
 					summary.bad_observations++;
 					m_on_bad(bad);

@@ -5,7 +5,7 @@ namespace placerec
 {
 bool SweepDeskewQueue::covered(const SensorFrame& frame, const Trajectory& odometry) const
 {
-	if (!frame.lidar || frame.lidar->motion_compensated || !(frame.lidar->sweep_duration_s > 0)) return true;
+	if (!frame.lidar || !frame.lidar->awaitsMotionCompensation()) return true;
 	const double sweep_end = frame.lidar->timestamp_s + frame.lidar->sweep_duration_s / 2;
 	return !odometry.empty() && odometry.poses().back().timestamp_s >= sweep_end;
 }

@@ -119,12 +119,6 @@ LidarSimulator::LidarSimulator(const World& world, const LidarSimOptions& option
 	}
 }
 
-double columnTimeOffset(uint32_t c, uint32_t columns, double duration_s)
-{
-	if (columns < 2) return 0;
-	return duration_s * (double(c) / double(columns - 1) - 0.5);
-}
-
 SimulatedSweep LidarSimulator::sweep(
 	const mrpt::math::TPose3D& vehicle_pose, uint64_t noise_seed, const Primitives* transients) const
 {
@@ -155,7 +149,7 @@ SimulatedSweep LidarSimulator::sweep(
 	if (duration_s > 0)
 	{
 		sensor_at.reserve(m_columns);
-		for (uint32_t c = 0; c < m_columns; c++) sensor_at.push_back(sensorAt(columnTimeOffset(c, m_columns, duration_s)));
+		for (uint32_t c = 0; c < m_columns; c++) sensor_at.push_back(sensorAt(columnFiringOffsetS(c, m_columns, duration_s)));
 	}
 	else
 		sensor_at.push_back(sensorAt(0));

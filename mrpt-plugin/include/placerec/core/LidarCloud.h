@@ -21,6 +21,15 @@ namespace placerec
  * it. `ring[i]` is the beam (row) of point i and `column[i]` its firing index
  * (column); `rows` x `columns` is the grid size. Unorganised clouds have
  * empty `ring`/`column` and rows == columns == 0. */
+/** Seconds from a sweep's middle instant to the firing of column `c` of
+ * `columns`, the sweep lasting `sweep_duration_s` from its first column to
+ * its last (MRPT's CObservationRotatingScan::sweepDuration). */
+inline double columnFiringOffsetS(uint32_t c, uint32_t columns, double sweep_duration_s)
+{
+	if (columns < 2) return 0;
+	return sweep_duration_s * (double(c) / double(columns - 1) - 0.5);
+}
+
 struct LidarCloud
 {
 	std::vector<Eigen::Vector3f> points_sensor;
@@ -35,10 +44,10 @@ struct LidarCloud
 	/** Seconds since the UNIX epoch (MRPT timestamps converted): the
 	 * instant the sweep stands for, its middle when it has firing times. */
 	double timestamp_s = 0;
-	/** Firing times of an organised sweep: column c of `columns` fired
-	 * `sweep_duration_s * (c / (columns - 1) - 0.5)` seconds after
-	 * timestamp_s, each point in the sensor frame of its own instant (0:
-	 * no firing times known, as for a point-cloud file). */
+	/** Firing times of an organised sweep: column c fired
+	 * columnFiringOffsetS(c, columns, sweep_duration_s) after timestamp_s,
+	 * each point in the sensor frame of its own instant (0: no firing
+	 * times known, as for a point-cloud file). */
 	double sweep_duration_s = 0;
 	/** Whether every point has been moved into the sensor frame at
 	 * timestamp_s (deskewSweep): what the vehicle moved while the sensor
@@ -57,6 +66,12 @@ struct LidarCloud
 	bool empty() const { return points_sensor.empty(); }
 	bool isOrganised() const { return rows > 0 && ring.size() == size(); }
 	bool hasIntensity() const { return intensity.size() == size(); }
+	/** Organised, with firing times, and not yet motion-compensated: what
+	 * deskewSweep works on. */
+	bool awaitsMotionCompensation() const
+	{
+		return !motion_compensated && sweep_duration_s > 0 && columns >= 2 && column.size() == size();
+	}
 
 	/** Points transformed into the vehicle frame. */
 	std::vector<Eigen::Vector3f> pointsInVehicleFrame() const;

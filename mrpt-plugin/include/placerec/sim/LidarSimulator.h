@@ -4,6 +4,7 @@
 #include <mrpt/math/TPose3D.h>
 #include <mrpt/obs/CObservationRotatingScan.h>
 #include <placerec/core/BeamTable.h>
+#include <placerec/core/LidarCloud.h>
 #include <placerec/sim/RayCaster.h>
 
 #include <cstdint>
@@ -47,8 +48,8 @@ std::string simulatedLidarModelName(const std::string& model);
 /** One simulated sweep: the organised range image of a spinning
  * multi-beam lidar, as the reader's cloudFromRangeImage() decodes it with
  * the model's beam table, in the sensor frame (x forward, z up). Column c
- * of C was fired `duration_s * (c / (C - 1) - 0.5)` seconds after the
- * sweep's middle instant, each in the sensor frame of its own instant
+ * of C was fired columnFiringOffsetS(c, C, duration_s) after the sweep's
+ * middle instant, each in the sensor frame of its own instant
  * (duration 0: all at one instant). */
 struct SimulatedSweep
 {
@@ -57,11 +58,6 @@ struct SimulatedSweep
 	mrpt::math::TPose3D sensor_on_vehicle;
 	double duration_s = 0;
 };
-
-/** Seconds from a sweep's middle instant to the firing of column `c` of
- * `columns` (MRPT's CObservationRotatingScan: the sweep's `sweepDuration`
- * runs from its first column to its last). */
-double columnTimeOffset(uint32_t c, uint32_t columns, double duration_s);
 
 /** The vehicle's pose `dt_s` seconds after a sweep's middle instant. */
 using VehiclePoseAt = std::function<mrpt::math::TPose3D(double dt_s)>;
@@ -86,7 +82,7 @@ class LidarSimulator
 						 const Primitives* transients = nullptr) const;
 
 	/** A sweep fired over `duration_s` while the vehicle moves: column c
-	 * from `vehicle_pose_at(columnTimeOffset(c, columns(), duration_s))`,
+	 * from `vehicle_pose_at(columnFiringOffsetS(c, columns(), duration_s))`,
 	 * the transients as they are at the middle instant. */
 	SimulatedSweep sweep(const VehiclePoseAt& vehicle_pose_at, double duration_s, uint64_t noise_seed,
 						 const Primitives* transients = nullptr) const;
